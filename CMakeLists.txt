@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.20)
+project(morphotex VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MORPHOTEX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MORPHOTEX_BUILD_BENCH "Build the Google Benchmark targets" ON)
+
+# Each dependency is found once, from Debian's packages, in third_party/.
+add_subdirectory(third_party)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(src)
+
+if(MORPHOTEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MORPHOTEX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

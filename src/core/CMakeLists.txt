@@ -1,0 +1,16 @@
+add_library(morphotex_core
+  cameras.cpp
+  deformation.cpp
+  heat_geodesics.cpp
+  mesh.cpp
+  operators.cpp
+  parallel.cpp
+  raster.cpp
+  shapes.cpp
+  solver.cpp
+  synthetic_scene.cpp
+  visibility.cpp
+)
+target_include_directories(morphotex_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::threads)
+add_library(morphotex::core ALIAS morphotex_core)

@@ -1,0 +1,49 @@
+#pragma once
+
+#include "core/surface_point.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace morphotex::core {
+
+/// Geodesic distances by the heat method (Crane, Weischedel & Wardetzky,
+/// "Geodesics in Heat", 2013) on the cotangent Laplacian, with t = h^2 for the
+/// mean edge length h. The two systems are factored once per shape; a new shape
+/// with the same faces reuses the symbolic analysis. All sources are solved as
+/// one multi-column right-hand side.
+class HeatGeodesics {
+public:
+  HeatGeodesics();
+  ~HeatGeodesics();
+  HeatGeodesics(const HeatGeodesics&) = delete;
+  HeatGeodesics& operator=(const HeatGeodesics&) = delete;
+
+  /// Factors both systems for the shape V (#V by 3) with faces F (#F by 3).
+  /// \param vertex_component component id per vertex (see connected_components)
+  /// \throw SolverError if a factorisation fails
+  void factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& vertex_component);
+
+  /// Distances from every source to every vertex: #V by #sources, in the units
+  /// of V, +infinity where a vertex is in another component than the source.
+  /// \pre factor() was called
+  [[nodiscard]] Eigen::MatrixXd distances(const std::vector<SurfacePoint>& sources) const;
+
+  [[nodiscard]] bool is_factored() const { return factored_; }
+
+private:
+  struct Factors;
+  std::unique_ptr<Factors> factors_;
+  Eigen::MatrixXd V_;
+  Eigen::MatrixXi F_;
+  std::vector<int> vertex_component_;
+  bool factored_ = false;
+};
+
+/// One-off convenience: factor and solve.
+[[nodiscard]] Eigen::MatrixXd heat_geodesic_distances(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                      const std::vector<SurfacePoint>& sources);
+
+} // namespace morphotex::core

@@ -1,0 +1,19 @@
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+namespace morphotex::core {
+
+/// Caps the worker threads of parallel_for (0 = all hardware threads).
+void set_thread_count(int threads);
+
+/// Number of threads parallel_for uses.
+[[nodiscard]] int thread_count();
+
+/// Calls body(begin, end) on disjoint chunks covering [0, n), in parallel.
+/// Small ranges run on the calling thread.
+void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
+                  std::size_t min_chunk = 1024);
+
+} // namespace morphotex::core

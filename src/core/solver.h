@@ -1,0 +1,122 @@
+#pragma once
+
+#include "core/cameras.h"
+#include "core/deformation.h"
+#include "core/mesh.h"
+#include "core/surface_point.h"
+#include "core/visibility.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+namespace morphotex::core {
+
+/// A mesh point and the photo pixel it must project onto (x right, y down,
+/// the top-left pixel's centre at (0.5, 0.5)).
+struct Feature {
+  SurfacePoint point;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
+/// What the solver works on: no files, no pixels beyond the optional alpha silhouette.
+struct Problem {
+  Mesh mesh;
+  int image_width = 0;
+  int image_height = 0;
+  std::vector<Feature> features;
+  std::vector<std::uint8_t> alpha; ///< optional, row-major width x height: the subject's silhouette
+};
+
+enum class DeformCamera {
+  Global, ///< the projection term uses the one global camera (decoupled, factored once)
+  Local   ///< every vertex's own camera: exact block-coordinate descent of Eq. 1
+};
+
+enum class GlobalCameraChoice {
+  Robust, ///< one scaled-orthographic camera fitted to all features by IRLS
+  Paper   ///< the local camera of the vertex with the least total geodesic distance to the features
+};
+
+struct SolverParams {
+  double alpha = 0.5;    ///< photo term weight in Eq. 1; 0 keeps the shape (texture only)
+  double beta = 2.0;     ///< exponent of the geodesic distance in the camera weights
+  double epsilon = 0.01; ///< regulariser of the camera weights, in bounding-box diagonals^beta
+  int iterations = 20;
+  double tolerance = 1e-3; ///< stop when |E_k - E_k-1| / E_k-1 falls below this
+  bool deform = true;
+  DeformMode deform_mode = DeformMode::Arap;
+  DeformCamera deform_camera = DeformCamera::Global;
+  GlobalCameraChoice global_camera = GlobalCameraChoice::Robust;
+  double bending = 0.02;           ///< SR-ARAP rotation smoothness
+  int arap_iterations = 2;         ///< local/global rounds per alternation step
+  double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
+  double geodesic_tolerance = 0.01; ///< recompute distances when mean relative edge-length change exceeds this
+  double grazing_angle_degrees = 80.0;
+};
+
+struct PhaseTimes {
+  double geodesic = 0, cameras = 0, deform = 0, visibility = 0, total = 0; ///< milliseconds
+};
+
+/// Everything one alternation step produced, by value: safe to hand to another thread.
+struct Snapshot {
+  int iteration = 0;           ///< 1 for the first step
+  std::uint64_t generation = 0; ///< identifies the solve (changes when the problem or parameters change)
+  Eigen::MatrixXd V;           ///< #V by 3 positions in the mesh's own units
+  Eigen::MatrixXd cameras;     ///< #V by 8 packed per-vertex cameras, mesh units to pixels
+  Eigen::MatrixXd uv;          ///< #V by 2 photo coordinates in pixels: M_i v_i + c_i
+  std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets the photo
+  AffineCamera global_camera;  ///< mesh units to pixels
+  double energy = 0, detail_term = 0, photo_term = 0;
+  PhaseTimes ms;
+  bool converged = false;
+  bool geodesics_recomputed = false;
+  double edge_length_change = 0; ///< mean relative edge-length change since distances were computed
+  double distance_error = -1;    ///< when recomputed: max change of a distance, in diagonals (-1: not measured)
+};
+
+/// The alternating least-squares solver of "Texturing and Deforming Meshes with
+/// Casual Images" (Shen, Wang, Chen & Chen). Each step: geodesic distances,
+/// local cameras (FlexiStickers), the global camera, the deformation, then
+/// visibility and Eq. 1. Not thread-safe: one thread drives it.
+class Solver {
+public:
+  /// \throw InputError for a bad mesh or features (the message names them)
+  Solver(Problem problem, const SolverParams& params, std::uint64_t generation = 0);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  /// One alternation step. Returns nothing (and changes nothing) if stop was
+  /// requested between two phases.
+  [[nodiscard]] std::optional<Snapshot> step(std::stop_token stop = {});
+
+  [[nodiscard]] bool converged() const;
+  [[nodiscard]] int iteration() const;
+  [[nodiscard]] const SolverParams& params() const;
+  [[nodiscard]] const Problem& problem() const;
+  /// Problems that were survived (clamped sliver faces, components without features).
+  [[nodiscard]] const std::vector<std::string>& warnings() const;
+  /// Current shape in mesh units.
+  [[nodiscard]] Eigen::MatrixXd positions() const;
+  /// Restarts from `V` (mesh units, same vertex count), keeping the features and parameters.
+  void restart_from(const Eigen::MatrixXd& V);
+
+private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// Validates features against the mesh and photo size.
+/// \throw InputError naming the feature: index out of range, barycentric
+///        coordinates not summing to 1, pixel outside the photo, NaN,
+///        duplicates, fewer than 4, or all on one line.
+void check_features(const Problem& problem);
+
+} // namespace morphotex::core

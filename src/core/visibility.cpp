@@ -1,0 +1,63 @@
+#include "core/visibility.h"
+
+#include "core/operators.h"
+#include "core/parallel.h"
+#include "core/raster.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numbers>
+
+namespace morphotex::core {
+
+std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                         const Eigen::MatrixXd& cameras, const Eigen::MatrixXd& uv,
+                                         const AffineCamera& global, int width, int height,
+                                         const VisibilitySettings& settings, const std::vector<std::uint8_t>& alpha,
+                                         const std::vector<std::uint8_t>& vertex_allowed) {
+  const Eigen::Index nf = F.rows();
+  const Eigen::MatrixXd N = face_normals(V, F);
+  const double cos_limit = std::cos(settings.grazing_angle_degrees * std::numbers::pi / 180.0);
+
+  // Depth under the global camera: distance along its viewing direction.
+  const Eigen::Vector3d view = global.view_direction();
+  DepthBuffer depth(width, height);
+  Eigen::MatrixXd projected(V.rows(), 2);
+  Eigen::VectorXd vertex_depth = V * view;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) projected.row(v) = global.project(V.row(v).transpose()).transpose();
+  for (Eigen::Index f = 0; f < nf; ++f)
+    depth.draw(projected.row(F(f, 0)), projected.row(F(f, 1)), projected.row(F(f, 2)),
+               Eigen::Vector3d(vertex_depth(F(f, 0)), vertex_depth(F(f, 1)), vertex_depth(F(f, 2))));
+
+  const double scale = std::max(1e-12, global.scale());
+  // Two mean edge lengths, plus the depth change across a pixel at the grazing limit.
+  const double tolerance = (settings.depth_tolerance > 0 ? settings.depth_tolerance : 2.0 * mean_edge_length(V, F)) +
+                           2.0 * std::tan(settings.grazing_angle_degrees * std::numbers::pi / 180.0) / scale;
+
+  std::vector<std::uint8_t> textured(nf, 0);
+  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
+      const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+      if (!vertex_allowed.empty() && !(vertex_allowed[a] && vertex_allowed[b] && vertex_allowed[c])) continue;
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) d += AffineCamera::unpack(cameras.row(F(f, k))).view_direction();
+      if (d.norm() <= 0) continue;
+      d.normalize();
+      if (-N.row(f).dot(d) < cos_limit) continue; // back-facing or grazing
+      const Eigen::Vector3d centre = (V.row(a) + V.row(b) + V.row(c)).transpose() / 3.0;
+      const Eigen::Vector2d p = global.project(centre);
+      const int px = static_cast<int>(std::floor(p.x())), py = static_cast<int>(std::floor(p.y()));
+      if (px < 0 || py < 0 || px >= width || py >= height) continue;
+      if (centre.dot(view) > depth.at(px, py) + tolerance) continue; // hidden
+      const Eigen::Vector2d q = (uv.row(a) + uv.row(b) + uv.row(c)).transpose() / 3.0;
+      const int qx = static_cast<int>(std::floor(q.x())), qy = static_cast<int>(std::floor(q.y()));
+      if (qx < 0 || qy < 0 || qx >= width || qy >= height) continue;
+      if (!alpha.empty() && alpha[static_cast<std::size_t>(qy) * width + qx] < 128) continue;
+      textured[f] = 1;
+    }
+  });
+  return textured;
+}
+
+} // namespace morphotex::core
