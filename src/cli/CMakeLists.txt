@@ -1,0 +1,10 @@
+add_library(morphotex_commands commands.cpp)
+target_include_directories(morphotex_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(morphotex_commands PUBLIC morphotex::io morphotex::core)
+
+add_executable(morphotex main.cpp)
+target_link_libraries(morphotex PRIVATE morphotex_commands morphotex::cli11)
+if(TARGET morphotex_app)
+  target_link_libraries(morphotex PRIVATE morphotex_app)
+  target_compile_definitions(morphotex PRIVATE MORPHOTEX_HAS_VIEWER=1)
+endif()

@@ -49,13 +49,18 @@ struct Deformer::Impl {
   std::vector<int> adj_start, adj_index;
   std::vector<double> adj_weight;
   std::vector<std::vector<int>> colours; // no two neighbours share a colour
-  SpMat detail;                          // the detail term's matrix (ARAP Laplacian or K M^-1 K)
+  SpMat detail;                          // the detail term's matrix (ARAP Laplacian [+ bending] or K M^-1 K)
   Eigen::MatrixXd rest_laplacian;        // K M^-1 K V0 (Laplacian mode)
+  SpMat cotan;                           // K, the true cotangent matrix
+  Eigen::VectorXd inv_mass;
+  Eigen::MatrixXd rest_normals;          // M^-1 K V0: rest mean-curvature normals (Arap bending)
+  double lambda = 0;                     // bending weight (Arap)
   SpMat selection;                       // #P by #V: feature positions = selection * V
   double gamma = 0;                      // rotation smoothness weight
   std::vector<Eigen::Matrix3d> rotations;
 
-  SparseCholesky global_solver;
+  SparseCholesky global_solver; // image axes: detail + photo + anchor
+  SparseCholesky depth_solver;  // viewing direction: detail + anchor only
   bool global_analyzed = false;
   Eigen::VectorXd global_weights; // the feature weights the global factor was built for
   SparseCholesky local_solver;
@@ -65,6 +70,11 @@ struct Deformer::Impl {
 
   Eigen::MatrixXd arap_rhs() const {
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n(), 3);
+    if (lambda > 0) {
+      Eigen::MatrixXd turned(n(), 3);
+      for (Eigen::Index i = 0; i < n(); ++i) turned.row(i) = (rotations[i] * rest_normals.row(i).transpose()).transpose();
+      b = lambda * (cotan * turned);
+    }
     parallel_for(n(), [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -73,13 +83,31 @@ struct Deformer::Impl {
           const Eigen::Vector3d e0 = (V0.row(i) - V0.row(j)).transpose();
           sum += 0.5 * adj_weight[k] * (rotations[i] + rotations[j]) * e0;
         }
-        b.row(i) = sum.transpose();
+        b.row(i) += sum.transpose();
       }
     });
     return b;
   }
 
   void fit_rotations(const Eigen::MatrixXd& V) {
+    Eigen::MatrixXd normals;
+    if (lambda > 0) normals = inv_mass.asDiagonal() * (cotan * V);
+    if (gamma == 0) {
+      // Each rotation depends only on its own vertex's terms: one parallel sweep is exact.
+      parallel_for(n(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          if (!movable[i]) continue;
+          Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+          for (int k = adj_start[i]; k < adj_start[i + 1]; ++k) {
+            const int j = adj_index[k];
+            C += adj_weight[k] * (V.row(i) - V.row(j)).transpose() * (V0.row(i) - V0.row(j));
+          }
+          if (lambda > 0) C += 2.0 * lambda * mass(i) * normals.row(i).transpose() * rest_normals.row(i);
+          rotations[i] = closest_rotation(C);
+        }
+      }, 256);
+      return;
+    }
     for (const auto& group : colours)
       parallel_for(group.size(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t g = begin; g < end; ++g) {
@@ -147,15 +175,23 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, std::vec
     d.colours[c].push_back(static_cast<int>(i));
   }
 
-  if (settings.mode == DeformMode::Arap) {
+  d.cotan = K;
+  d.inv_mass = d.mass.cwiseInverse();
+  const double area = face_areas(V0, F).sum();
+  if (settings.mode == DeformMode::Laplacian) {
+    d.detail = K * d.inv_mass.asDiagonal() * K;
+    d.rest_laplacian = d.detail * V0;
+  } else {
     d.detail.resize(nv, nv);
     d.detail.setFromTriplets(arap.begin(), arap.end());
-  } else {
-    const Eigen::VectorXd inv_mass = d.mass.cwiseInverse();
-    d.detail = K * inv_mass.asDiagonal() * K;
-    d.rest_laplacian = d.detail * V0;
+    if (settings.mode == DeformMode::SrArap) {
+      d.gamma = settings.bending * area;
+    } else if (settings.bending > 0) {
+      d.lambda = settings.bending * area;
+      d.rest_normals = d.inv_mass.asDiagonal() * (K * V0);
+      d.detail += d.lambda * SpMat(K * d.inv_mass.asDiagonal() * K);
+    }
   }
-  d.gamma = settings.bending * face_areas(V0, F).sum();
   d.rotations.assign(nv, Eigen::Matrix3d::Identity());
 
   std::vector<Eigen::Triplet<double>> sel;
@@ -183,25 +219,34 @@ Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCa
   frame.row(2) = Vs.col(0).cross(Vs.col(1)).transpose();
   const Eigen::Vector2d sigma = svd.singularValues().cwiseMax(1e-12);
 
-  // Targets in the frame: image axes from the pixels, depth where the feature is now.
+  // Targets in the frame's image axes; the photo says nothing about depth.
   const Eigen::Index P = pixels.rows();
-  Eigen::MatrixXd target(P, 3);
-  const Eigen::MatrixXd X = S * V;
+  Eigen::MatrixXd target(P, 2);
   for (Eigen::Index j = 0; j < P; ++j) {
     const Eigen::Vector2d q = svd.matrixU().transpose() * (pixels.row(j).transpose() - camera.c);
     target(j, 0) = q(0) / sigma(0);
     target(j, 1) = q(1) / sigma(1);
-    target(j, 2) = frame.row(2).dot(X.row(j));
   }
 
   if (!d.global_analyzed || d.global_weights.size() != feature_weight.size() ||
       (d.global_weights - feature_weight).norm() > 1e-12 * feature_weight.norm()) {
-    SpMat A = (1 - alpha) * d.detail + alpha * SpMat(S.transpose() * feature_weight.asDiagonal() * S);
-    for (Eigen::Index i = 0; i < d.n(); ++i) A.coeffRef(i, i) += settings_.anchor * d.mass(i);
+    // Same sparsity for both: the photo term's entries are explicit zeros in depth.
+    const SpMat photo = S.transpose() * feature_weight.asDiagonal() * S;
+    SpMat A = (1 - alpha) * d.detail + alpha * photo;
+    SpMat Az = (1 - alpha) * d.detail + 0.0 * photo;
+    for (Eigen::Index i = 0; i < d.n(); ++i) {
+      A.coeffRef(i, i) += settings_.anchor * d.mass(i);
+      Az.coeffRef(i, i) += settings_.anchor * d.mass(i);
+    }
     fix_rows(A, d.movable, 1);
-    if (!d.global_analyzed) d.global_solver.analyzePattern(A);
+    fix_rows(Az, d.movable, 1);
+    if (!d.global_analyzed) {
+      d.global_solver.analyzePattern(A);
+      d.depth_solver.analyzePattern(Az);
+    }
     d.global_solver.factorize(A);
-    if (d.global_solver.info() != Eigen::Success)
+    d.depth_solver.factorize(Az);
+    if (d.global_solver.info() != Eigen::Success || d.depth_solver.info() != Eigen::Success)
       throw SolverError("deformation: the system matrix is not positive definite");
     d.global_analyzed = true;
     d.global_weights = feature_weight;
@@ -209,21 +254,25 @@ Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCa
 
   const Eigen::MatrixXd photo_rhs = S.transpose() * (feature_weight.asDiagonal() * target);
   Eigen::MatrixXd current = V;
-  const int rounds = settings_.mode == DeformMode::Arap ? std::max(1, settings_.arap_iterations) : 1;
+  const int rounds = settings_.mode != DeformMode::Laplacian ? std::max(1, settings_.arap_iterations) : 1;
   for (int round = 0; round < rounds; ++round) {
     Eigen::MatrixXd detail_rhs;
-    if (settings_.mode == DeformMode::Arap) {
+    if (settings_.mode != DeformMode::Laplacian) {
       d.fit_rotations(current);
       detail_rhs = d.arap_rhs();
     } else {
       detail_rhs = d.rest_laplacian;
     }
     const Eigen::MatrixXd current_frame = current * frame.transpose();
-    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs * frame.transpose() + alpha * photo_rhs +
+    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs * frame.transpose() +
                           settings_.anchor * (d.mass.asDiagonal() * current_frame);
+    rhs.leftCols<2>() += alpha * photo_rhs;
     for (Eigen::Index i = 0; i < d.n(); ++i)
       if (!d.movable[i]) rhs.row(i) = current_frame.row(i);
-    current = d.global_solver.solve(rhs) * frame;
+    Eigen::MatrixXd solved(d.n(), 3);
+    solved.leftCols<2>() = d.global_solver.solve(rhs.leftCols<2>().eval());
+    solved.col(2) = d.depth_solver.solve(rhs.col(2).eval());
+    current = solved * frame;
   }
   return current;
 }
@@ -262,10 +311,10 @@ Eigen::MatrixXd Deformer::deform_local(const Eigen::MatrixXd& V, const std::vect
     throw SolverError("deformation (local cameras): the system matrix is not positive definite");
 
   Eigen::MatrixXd current = V;
-  const int rounds = settings_.mode == DeformMode::Arap ? std::max(1, settings_.arap_iterations) : 1;
+  const int rounds = settings_.mode != DeformMode::Laplacian ? std::max(1, settings_.arap_iterations) : 1;
   for (int round = 0; round < rounds; ++round) {
     Eigen::MatrixXd detail_rhs;
-    if (settings_.mode == DeformMode::Arap) {
+    if (settings_.mode != DeformMode::Laplacian) {
       d.fit_rotations(current);
       detail_rhs = d.arap_rhs();
     } else {
@@ -293,6 +342,12 @@ double Deformer::detail_energy(const Eigen::MatrixXd& V) const {
     return (U.transpose() * (d.detail * U)).trace();
   }
   double energy = 0;
+  if (d.lambda > 0) {
+    const Eigen::MatrixXd normals = d.inv_mass.asDiagonal() * (d.cotan * V);
+    for (Eigen::Index i = 0; i < d.n(); ++i)
+      energy += d.lambda * d.mass(i) *
+                (normals.row(i).transpose() - d.rotations[i] * d.rest_normals.row(i).transpose()).squaredNorm();
+  }
   for (Eigen::Index i = 0; i < d.n(); ++i)
     for (int k = d.adj_start[i]; k < d.adj_start[i + 1]; ++k) {
       const int j = d.adj_index[k];
@@ -305,7 +360,7 @@ double Deformer::detail_energy(const Eigen::MatrixXd& V) const {
 }
 
 void Deformer::fit_rotations(const Eigen::MatrixXd& V) {
-  if (settings_.mode == DeformMode::Arap) impl_->fit_rotations(V);
+  if (settings_.mode != DeformMode::Laplacian) impl_->fit_rotations(V);
 }
 
 } // namespace morphotex::core

@@ -13,15 +13,21 @@ namespace morphotex::core {
 
 enum class DeformMode {
   Laplacian, ///< Laplacian coordinates (the paper's Eq. 3): one sparse solve, no rotations
-  Arap       ///< smoothed-rotation as-rigid-as-possible (SR-ARAP, Levi & Gotsman 2014)
+  Arap,      ///< as-rigid-as-possible (Sorkine & Alexa 2007) plus rotated Laplacian coordinates for bending
+  SrArap     ///< as-rigid-as-possible with smoothed rotations (SR-ARAP, Levi & Gotsman 2014)
 };
 
 struct DeformSettings {
   DeformMode mode = DeformMode::Arap;
   double alpha = 0.5;        ///< weight of the photo term against the detail term, in [0, 1]
-  double bending = 0.02;     ///< SR-ARAP rotation smoothness, times the surface area
+  /// Bending stiffness, times the surface area. Arap: weight of
+  /// sum_i m_i ||(M^-1 K V')_i - R_i (M^-1 K V0)_i||^2, the rest mean-curvature
+  /// normals turned by each vertex's rotation (rotation-invariant, resists
+  /// dimples at point constraints). SrArap: weight of the rotation smoothness
+  /// sum_ij w_ij ||R_i - R_j||^2.
+  double bending = 0.01;
   double anchor = 1e-2;      ///< weak pull of every vertex to where it is (makes every alpha solvable)
-  int arap_iterations = 2;   ///< local/global rounds per call
+  int arap_iterations = 3;   ///< local/global rounds per call
 };
 
 /// Detail-preserving deformation with a projection constraint (Huang et al.

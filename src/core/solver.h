@@ -53,8 +53,8 @@ struct SolverParams {
   DeformMode deform_mode = DeformMode::Arap;
   DeformCamera deform_camera = DeformCamera::Global;
   GlobalCameraChoice global_camera = GlobalCameraChoice::Robust;
-  double bending = 0.02;           ///< SR-ARAP rotation smoothness
-  int arap_iterations = 2;         ///< local/global rounds per alternation step
+  double bending = 0.01;           ///< bending stiffness (see DeformSettings::bending)
+  int arap_iterations = 3;         ///< local/global rounds per alternation step
   double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
   double geodesic_tolerance = 0.01; ///< recompute distances when mean relative edge-length change exceeds this
   double grazing_angle_degrees = 80.0;

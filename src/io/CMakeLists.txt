@@ -1,0 +1,11 @@
+add_library(morphotex_io
+  atomic_output.cpp
+  image.cpp
+  mesh_io.cpp
+  preview.cpp
+  result_writer.cpp
+  scene.cpp
+)
+target_include_directories(morphotex_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(morphotex_io PUBLIC morphotex::core morphotex::json PRIVATE morphotex::openmesh morphotex::stb)
+add_library(morphotex::io ALIAS morphotex_io)

@@ -1,0 +1,2 @@
+add_executable(morphotex_evaluate evaluate_synthetic.cpp)
+target_link_libraries(morphotex_evaluate PRIVATE morphotex::core)

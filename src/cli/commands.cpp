@@ -1,0 +1,101 @@
+#include "cli/commands.h"
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/synthetic_scene.h"
+#include "io/atomic_output.h"
+#include "io/mesh_io.h"
+#include "io/preview.h"
+#include "io/result_writer.h"
+#include "io/scene.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace morphotex::cli {
+
+int run_solve(const SolveOptions& options, const std::function<void(const std::string&)>& print) {
+  if (options.threads > 0) core::set_thread_count(options.threads);
+  const io::Scene scene = io::load_scene(options.scene);
+  core::SolverParams params = options.params;
+  // Scene params under command-line flags.
+  core::SolverParams from_scene = params;
+  io::apply_scene_params(scene.params, from_scene);
+  if (!options.alpha_set) params.alpha = from_scene.alpha;
+  if (!options.beta_set) params.beta = from_scene.beta;
+  if (!options.epsilon_set) params.epsilon = from_scene.epsilon;
+  if (!options.iterations_set) params.iterations = from_scene.iterations;
+  if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
+
+  core::Solver solver(io::to_problem(scene), params);
+  for (const auto& warning : solver.warnings()) print("warning: " + warning);
+
+  io::SolveRecord record;
+  record.scene_path = options.scene;
+  record.params = params;
+  record.vertex_count = scene.mesh.vertex_count();
+  record.feature_count = static_cast<int>(scene.features.size());
+  record.warnings = solver.warnings();
+  char line[256];
+  std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features, alpha %.3g, beta %.3g, epsilon %.3g",
+                options.scene.c_str(), record.vertex_count, record.feature_count, params.alpha, params.beta,
+                params.epsilon);
+  print(line);
+  while (!solver.converged() && solver.iteration() < params.iterations) {
+    auto snap = solver.step();
+    if (!snap) break;
+    std::snprintf(line, sizeof line,
+                  "iteration %2d  E %.6e  (detail %.4e, photo %.4e)  %.1f ms  [geodesic %.1f, cameras %.1f, "
+                  "deform %.1f, visibility %.1f]%s",
+                  snap->iteration, snap->energy, snap->detail_term, snap->photo_term, snap->ms.total,
+                  snap->ms.geodesic, snap->ms.cameras, snap->ms.deform, snap->ms.visibility,
+                  snap->converged ? "  converged" : "");
+    print(line);
+    record.steps.push_back(std::move(*snap));
+  }
+  record.converged = solver.converged();
+  const core::Snapshot& last = record.steps.back();
+  const nlohmann::json report = io::make_report(record, last);
+  io::Image preview;
+  if (options.preview) {
+    Eigen::MatrixXd pixels(scene.features.size(), 2);
+    for (std::size_t j = 0; j < scene.features.size(); ++j) pixels.row(j) = scene.features[j].pixel.transpose();
+    preview = io::render_preview(scene.mesh.V, last.V, scene.mesh.F, last.uv, last.textured, scene.image,
+                                 last.global_camera, pixels);
+  }
+  io::write_result(options.out, scene.mesh.F, last, scene.image_path, scene.image, report,
+                   options.preview ? &preview : nullptr);
+  std::size_t textured = 0;
+  for (auto t : last.textured) textured += t;
+  std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
+                record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
+                last.textured.size(), options.out.c_str());
+  print(line);
+  return 0;
+}
+
+void write_demo_scene(const std::string& dir) {
+  const core::SyntheticScene synthetic = core::make_bent_tube_scene();
+  io::write_folder_atomically(dir, [&](const std::string& tmp) {
+    const std::filesystem::path folder(tmp);
+    io::save_mesh((folder / "mesh.off").string(), synthetic.problem.mesh);
+    io::Image photo;
+    photo.width = synthetic.problem.image_width;
+    photo.height = synthetic.problem.image_height;
+    photo.rgba = synthetic.rgba;
+    photo.has_alpha = true;
+    io::save_png((folder / "photo.png").string(), photo);
+    io::Scene scene;
+    scene.mesh_entry = "mesh.off";
+    scene.image_entry = "photo.png";
+    for (const auto& f : synthetic.problem.features) {
+      io::FeatureSpec spec;
+      spec.vertex = f.point.vertices(0);
+      spec.pixel = f.pixel;
+      scene.features.push_back(spec);
+    }
+    io::save_scene((folder / "scene.json").string(), scene);
+  });
+}
+
+} // namespace morphotex::cli

@@ -1,0 +1,29 @@
+#pragma once
+
+#include "core/solver.h"
+
+#include <functional>
+#include <string>
+
+namespace morphotex::cli {
+
+struct SolveOptions {
+  std::string scene;
+  std::string out;
+  core::SolverParams params;
+  // Which params the command line set (they override the scene's).
+  bool alpha_set = false, beta_set = false, epsilon_set = false, iterations_set = false, tolerance_set = false;
+  int threads = 0;
+  bool preview = true;
+};
+
+/// `morphotex solve`: loads the scene, alternates to convergence printing a
+/// line per iteration, writes DIR atomically. Returns the process exit code.
+/// \throw Error subclasses for bad input (the caller prints one line)
+int run_solve(const SolveOptions& options, const std::function<void(const std::string&)>& print);
+
+/// `morphotex demo DIR`: writes the generated default scene (a bent tube and a
+/// photo rendered from a known pose) into DIR: mesh.off, photo.png, scene.json.
+void write_demo_scene(const std::string& dir);
+
+} // namespace morphotex::cli

@@ -1,0 +1,96 @@
+// morphotex: texture and deform a triangle mesh from one casual photo.
+#include "cli/commands.h"
+#include "core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <map>
+
+#ifdef MORPHOTEX_HAS_VIEWER
+#include "app/viewer.h"
+#endif
+
+using namespace morphotex;
+
+int main(int argc, char** argv) {
+  CLI::App app{"morphotex: texture and deform a triangle mesh from one casual photo"};
+  app.require_subcommand(0, 1);
+
+  cli::SolveOptions solve;
+  auto* solve_cmd = app.add_subcommand("solve", "Solve a scene and write DIR/result.obj and DIR/report.json");
+  solve_cmd->add_option("scene", solve.scene, "SCENE.json")->required();
+  solve_cmd->add_option("--out", solve.out, "Output folder (written atomically)")->required();
+  auto* alpha = solve_cmd->add_option("--alpha", solve.params.alpha, "Photo term weight in [0, 1]; 0 keeps the shape");
+  auto* beta = solve_cmd->add_option("--beta", solve.params.beta, "Exponent of the geodesic distance in the camera weights");
+  auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights");
+  auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
+  auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at");
+  const std::map<std::string, core::DeformMode> modes{{"arap", core::DeformMode::Arap},
+                                                      {"laplacian", core::DeformMode::Laplacian},
+                                                      {"sr-arap", core::DeformMode::SrArap}};
+  solve_cmd->add_option("--deform", solve.params.deform_mode, "Deformation: arap (with bending stiffness), sr-arap (smoothed rotations) or laplacian")
+      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case));
+  const std::map<std::string, core::DeformCamera> deform_cameras{{"global", core::DeformCamera::Global},
+                                                                 {"local", core::DeformCamera::Local}};
+  solve_cmd->add_option("--deform-camera", solve.params.deform_camera, "Projection term camera: global or local")
+      ->transform(CLI::CheckedTransformer(deform_cameras, CLI::ignore_case));
+  bool no_deform = false;
+  solve_cmd->add_flag("--no-deform", no_deform, "Texture only: keep the shape (the FlexiStickers baseline)");
+  solve_cmd->add_option("--threads", solve.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  const std::map<std::string, core::GlobalCameraChoice> globals{{"robust", core::GlobalCameraChoice::Robust},
+                                                                {"paper", core::GlobalCameraChoice::Paper}};
+  solve_cmd->add_option("--global-camera", solve.params.global_camera,
+                        "Global camera: robust (IRLS scaled-orthographic fit) or paper (best vertex's local camera)")
+      ->transform(CLI::CheckedTransformer(globals, CLI::ignore_case));
+  solve_cmd->add_option("--bending", solve.params.bending, "SR-ARAP rotation smoothness (bending stiffness)");
+  solve_cmd->add_option("--grazing-angle", solve.params.grazing_angle_degrees,
+                        "Faces seen more obliquely than this many degrees stay untextured");
+  bool no_preview = false;
+  solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");
+
+  std::string demo_dir;
+  auto* demo_cmd = app.add_subcommand("demo", "Write the generated default scene (bent tube + photo) into DIR");
+  demo_cmd->add_option("dir", demo_dir, "Output folder")->required();
+
+#ifdef MORPHOTEX_HAS_VIEWER
+  app::ViewerOptions view;
+  auto* view_cmd = app::add_view_command(app, view);
+#endif
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*solve_cmd) {
+      solve.params.deform = !no_deform;
+      solve.preview = !no_preview;
+      solve.alpha_set = alpha->count() > 0;
+      solve.beta_set = beta->count() > 0;
+      solve.epsilon_set = epsilon->count() > 0;
+      solve.iterations_set = iterations->count() > 0;
+      solve.tolerance_set = tolerance->count() > 0;
+      return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });
+    }
+    if (*demo_cmd) {
+      cli::write_demo_scene(demo_dir);
+      std::cout << "wrote " << demo_dir << "/scene.json" << std::endl;
+      return 0;
+    }
+#ifdef MORPHOTEX_HAS_VIEWER
+    return app::run_view(view, *view_cmd);
+#else
+    std::cerr << "morphotex: this build has no viewer; use 'morphotex solve SCENE.json --out DIR'" << std::endl;
+    return 2;
+#endif
+  } catch (const Error& e) {
+    std::cerr << "morphotex: " << e.what() << std::endl;
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "morphotex: unexpected error: " << e.what() << std::endl;
+    return 3;
+  }
+}

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace morphotex::io {
+
+/// An 8-bit RGBA picture, rows top to bottom.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba; ///< width * height * 4
+  bool has_alpha = false;          ///< the file had an alpha channel (the subject's silhouette)
+
+  [[nodiscard]] std::vector<std::uint8_t> alpha() const;
+};
+
+/// Reads PNG, JPEG, BMP or TGA through stb_image.
+/// \throw IoError naming the file when it is missing or cannot be decoded
+[[nodiscard]] Image load_image(const std::string& path);
+
+/// Writes a PNG through stb_image_write (to a temporary name, then renamed).
+/// \throw IoError naming the file
+void save_png(const std::string& path, const Image& image);
+
+} // namespace morphotex::io

@@ -1,0 +1,131 @@
+#include "io/result_writer.h"
+
+#include "core/error.h"
+#include "io/atomic_output.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace morphotex::io {
+
+namespace {
+
+const char* mode_name(core::DeformMode mode) {
+  switch (mode) {
+  case core::DeformMode::Arap: return "arap";
+  case core::DeformMode::SrArap: return "sr-arap";
+  case core::DeformMode::Laplacian: return "laplacian";
+  }
+  return "arap";
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out.good()) throw IoError(path.string() + ": cannot write");
+}
+
+} // namespace
+
+json make_report(const SolveRecord& r, const core::Snapshot& last) {
+  json report;
+  report["scene"] = r.scene_path;
+  report["params"] = {
+      {"alpha", r.params.alpha},
+      {"beta", r.params.beta},
+      {"epsilon", r.params.epsilon},
+      {"iterations", r.params.iterations},
+      {"tolerance", r.params.tolerance},
+      {"deform", r.params.deform ? mode_name(r.params.deform_mode) : "none"},
+      {"deform_camera", r.params.deform_camera == core::DeformCamera::Local ? "local" : "global"},
+      {"global_camera", r.params.global_camera == core::GlobalCameraChoice::Paper ? "paper" : "robust"},
+      {"bending", r.params.bending},
+      {"grazing_angle", r.params.grazing_angle_degrees},
+  };
+  report["N"] = r.vertex_count;
+  report["P"] = r.feature_count;
+  report["converged"] = r.converged;
+  json steps = json::array();
+  for (const auto& s : r.steps) {
+    json step = {{"energy", s.energy},
+                 {"detail_term", s.detail_term},
+                 {"photo_term", s.photo_term},
+                 {"ms",
+                  {{"geodesic", s.ms.geodesic},
+                   {"cameras", s.ms.cameras},
+                   {"deform", s.ms.deform},
+                   {"visibility", s.ms.visibility},
+                   {"total", s.ms.total}}},
+                 {"geodesics_recomputed", s.geodesics_recomputed},
+                 {"edge_length_change", s.edge_length_change}};
+    if (s.distance_error >= 0) step["distance_error"] = s.distance_error;
+    steps.push_back(step);
+  }
+  report["iterations"] = steps;
+  std::size_t textured = 0;
+  for (auto t : last.textured) textured += t;
+  report["textured_faces"] = textured;
+  report["faces"] = last.textured.size();
+  const auto& cam = last.global_camera;
+  report["global_camera"] = {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
+                             {"c", {cam.c(0), cam.c(1)}}};
+  report["warnings"] = r.warnings;
+  return report;
+}
+
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
+               const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib) {
+  char line[160];
+  out << "# morphotex result: " << V.rows() << " vertices, " << F.rows() << " faces\n";
+  out << "mtllib " << mtllib << "\n";
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
+    out << line;
+  }
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+    std::snprintf(line, sizeof line, "vt %.9g %.9g\n", uv(v, 0) / width, 1.0 - uv(v, 1) / height);
+    out << line;
+  }
+  // Faces keep the input order; the material switches where it changes.
+  int current = -1;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int material = textured[f] ? 1 : 0;
+    if (material != current) {
+      out << (material ? "usemtl photo\n" : "usemtl untextured\n");
+      current = material;
+    }
+    const int a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
+    std::snprintf(line, sizeof line, "f %d/%d %d/%d %d/%d\n", a, a, b, b, c, c);
+    out << line;
+  }
+}
+
+void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
+                  const std::string& photo_path, const Image& photo, const json& report, const Image* preview) {
+  const std::string photo_name = fs::path(photo_path).filename().string();
+  write_folder_atomically(dir, [&](const std::string& tmp) {
+    const fs::path folder(tmp);
+    {
+      std::ofstream obj(folder / "result.obj", std::ios::binary);
+      write_obj(obj, last.V, F, last.uv, last.textured, photo.width, photo.height, "result.mtl");
+      if (!obj.good()) throw IoError(dir + "/result.obj: cannot write");
+    }
+    write_text(folder / "result.mtl",
+               "# morphotex materials\n"
+               "newmtl photo\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " +
+                   photo_name +
+                   "\n\n"
+                   "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n");
+    std::error_code ec;
+    fs::copy_file(photo_path, folder / photo_name, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError(photo_path + ": cannot copy the photo beside the result (" + ec.message() + ")");
+    write_text(folder / "report.json", report.dump(2) + "\n");
+    if (preview) save_png((folder / "preview.png").string(), *preview);
+  });
+}
+
+} // namespace morphotex::io

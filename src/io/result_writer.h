@@ -1,0 +1,39 @@
+#pragma once
+
+#include "core/solver.h"
+#include "io/image.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace morphotex::io {
+
+/// What a solve produced, for the report.
+struct SolveRecord {
+  std::string scene_path;
+  core::SolverParams params;
+  int vertex_count = 0, feature_count = 0;
+  bool converged = false;
+  std::vector<core::Snapshot> steps; ///< only energies and timings are read
+  std::vector<std::string> warnings;
+};
+
+/// report.json's content.
+[[nodiscard]] nlohmann::json make_report(const SolveRecord& record, const core::Snapshot& last);
+
+/// Writes result.obj (vertices in input order at their deformed positions, one
+/// vt per vertex, faces under "photo" or "untextured"), result.mtl, a copy of
+/// the photo, report.json and preview.png into `dir`, atomically: either the
+/// whole folder appears or nothing changes.
+/// \throw IoError naming the folder
+void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
+                  const std::string& photo_path, const Image& photo, const nlohmann::json& report,
+                  const Image* preview);
+
+/// Writes the OBJ text of a result (texture coordinates u = x / W, v = 1 - y / H).
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
+               const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib);
+
+} // namespace morphotex::io

@@ -1,0 +1,183 @@
+#include "io/scene.h"
+
+#include "core/error.h"
+#include "io/atomic_output.h"
+#include "io/mesh_io.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace morphotex::io {
+
+namespace {
+
+double finite_number(const json& value, const std::string& where) {
+  if (!value.is_number()) throw InputError(where + " must be a number");
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) throw InputError(where + " is not finite");
+  return x;
+}
+
+int integer(const json& value, const std::string& where) {
+  if (!value.is_number_integer()) throw InputError(where + " must be an integer");
+  return value.get<int>();
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> vector_of(const json& value, const std::string& where) {
+  if (!value.is_array() || value.size() != N)
+    throw InputError(where + " must be an array of " + std::to_string(N) + " numbers");
+  Eigen::Matrix<double, N, 1> v;
+  for (int k = 0; k < N; ++k) v(k) = finite_number(value[k], where + "[" + std::to_string(k) + "]");
+  return v;
+}
+
+std::string resolve(const std::string& scene_path, const std::string& entry) {
+  const fs::path p(entry);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(scene_path).parent_path() / p).lexically_normal().string();
+}
+
+} // namespace
+
+Scene load_scene(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw IoError(path + ": scene file not found");
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open the scene file");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  const std::string name = path + ": ";
+  if (!doc.is_object()) throw InputError(name + "the scene must be a JSON object");
+  Scene scene;
+  scene.path = path;
+  for (const char* key : {"mesh", "image"})
+    if (!doc.contains(key) || !doc[key].is_string())
+      throw InputError(name + "\"" + key + "\" must be a file name");
+  if (!doc.contains("features") || !doc["features"].is_array())
+    throw InputError(name + "\"features\" must be an array");
+  scene.mesh_entry = doc["mesh"].get<std::string>();
+  scene.image_entry = doc["image"].get<std::string>();
+  scene.mesh_path = resolve(path, scene.mesh_entry);
+  scene.image_path = resolve(path, scene.image_entry);
+
+  for (std::size_t j = 0; j < doc["features"].size(); ++j) {
+    const json& f = doc["features"][j];
+    const std::string where = name + "feature " + std::to_string(j);
+    if (!f.is_object()) throw InputError(where + " must be an object");
+    FeatureSpec spec;
+    if (f.contains("vertex") == f.contains("face"))
+      throw InputError(where + " needs exactly one of \"vertex\" or \"face\"");
+    if (f.contains("vertex")) spec.vertex = integer(f["vertex"], where + " vertex");
+    if (f.contains("face")) {
+      spec.face = integer(f["face"], where + " face");
+      if (!f.contains("bary")) throw InputError(where + " on a face needs \"bary\"");
+      spec.bary = vector_of<3>(f["bary"], where + " bary");
+    }
+    if (!f.contains("pixel")) throw InputError(where + " needs \"pixel\"");
+    spec.pixel = vector_of<2>(f["pixel"], where + " pixel");
+    scene.features.push_back(spec);
+  }
+  if (doc.contains("params")) {
+    const json& p = doc["params"];
+    if (!p.is_object()) throw InputError(name + "\"params\" must be an object");
+    if (p.contains("alpha")) scene.params.alpha = finite_number(p["alpha"], name + "params.alpha");
+    if (p.contains("beta")) scene.params.beta = finite_number(p["beta"], name + "params.beta");
+    if (p.contains("epsilon")) scene.params.epsilon = finite_number(p["epsilon"], name + "params.epsilon");
+    if (p.contains("tolerance")) scene.params.tolerance = finite_number(p["tolerance"], name + "params.tolerance");
+    if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
+  }
+
+  scene.mesh = load_mesh(scene.mesh_path);
+  scene.image = load_image(scene.image_path);
+  // Index ranges are checked here, where the message can say vertex or face.
+  const int nv = scene.mesh.vertex_count(), nf = scene.mesh.face_count();
+  for (std::size_t j = 0; j < scene.features.size(); ++j) {
+    const FeatureSpec& spec = scene.features[j];
+    const std::string where = name + "feature " + std::to_string(j);
+    if (spec.vertex && (*spec.vertex < 0 || *spec.vertex >= nv))
+      throw InputError(where + ": vertex " + std::to_string(*spec.vertex) + " is out of range (the mesh has " +
+                       std::to_string(nv) + " vertices)");
+    if (spec.face && (*spec.face < 0 || *spec.face >= nf))
+      throw InputError(where + ": face " + std::to_string(*spec.face) + " is out of range (the mesh has " +
+                       std::to_string(nf) + " faces)");
+  }
+  try {
+    core::check_features(to_problem(scene));
+  } catch (const InputError& e) {
+    throw InputError(name + e.what());
+  }
+  return scene;
+}
+
+core::Problem to_problem(const Scene& scene) {
+  core::Problem problem;
+  problem.mesh = scene.mesh;
+  problem.image_width = scene.image.width;
+  problem.image_height = scene.image.height;
+  if (scene.image.has_alpha) problem.alpha = scene.image.alpha();
+  for (const FeatureSpec& spec : scene.features) {
+    core::Feature feature;
+    if (spec.vertex) {
+      feature.point = core::SurfacePoint::at_vertex(*spec.vertex);
+    } else {
+      feature.point.vertices = scene.mesh.F.row(*spec.face).transpose();
+      feature.point.bary = spec.bary;
+    }
+    feature.pixel = spec.pixel;
+    problem.features.push_back(feature);
+  }
+  return problem;
+}
+
+json scene_to_json(const Scene& scene) {
+  json doc;
+  doc["mesh"] = scene.mesh_entry;
+  doc["image"] = scene.image_entry;
+  doc["features"] = json::array();
+  for (const FeatureSpec& spec : scene.features) {
+    json f;
+    if (spec.vertex) f["vertex"] = *spec.vertex;
+    if (spec.face) {
+      f["face"] = *spec.face;
+      f["bary"] = {spec.bary(0), spec.bary(1), spec.bary(2)};
+    }
+    f["pixel"] = {spec.pixel(0), spec.pixel(1)};
+    doc["features"].push_back(f);
+  }
+  json params = json::object();
+  if (scene.params.alpha) params["alpha"] = *scene.params.alpha;
+  if (scene.params.beta) params["beta"] = *scene.params.beta;
+  if (scene.params.epsilon) params["epsilon"] = *scene.params.epsilon;
+  if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
+  if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
+  if (!params.empty()) doc["params"] = params;
+  return doc;
+}
+
+void save_scene(const std::string& path, const Scene& scene) {
+  const std::string text = scene_to_json(scene).dump(2) + "\n";
+  write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary);
+    out << text;
+    if (!out.good()) throw IoError(path + ": cannot write the scene");
+  });
+}
+
+void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
+  if (params.alpha) solver.alpha = *params.alpha;
+  if (params.beta) solver.beta = *params.beta;
+  if (params.epsilon) solver.epsilon = *params.epsilon;
+  if (params.tolerance) solver.tolerance = *params.tolerance;
+  if (params.iterations) solver.iterations = *params.iterations;
+}
+
+} // namespace morphotex::io

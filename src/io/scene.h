@@ -1,0 +1,62 @@
+#pragma once
+
+#include "core/solver.h"
+#include "io/image.h"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace morphotex::io {
+
+/// A feature as the scene file writes it: on a vertex, or on a face at
+/// barycentric coordinates; and its pixel.
+struct FeatureSpec {
+  std::optional<int> vertex;
+  std::optional<int> face;
+  Eigen::Vector3d bary = Eigen::Vector3d(1, 0, 0);
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
+/// The "params" object of a scene; every field optional.
+struct SceneParams {
+  std::optional<double> alpha, beta, epsilon, tolerance;
+  std::optional<int> iterations;
+};
+
+/// SCENE.json: {"mesh": ..., "image": ..., "features": [...], "params": {...}},
+/// paths relative to the scene file.
+struct Scene {
+  std::string path;       ///< the scene file
+  std::string mesh_path;  ///< as resolved against the scene's folder
+  std::string image_path;
+  std::string mesh_entry; ///< as written in the file
+  std::string image_entry;
+  core::Mesh mesh;
+  Image image;
+  std::vector<FeatureSpec> features;
+  SceneParams params;
+};
+
+/// Reads the scene, its mesh and its photo and checks the features against them.
+/// \throw IoError for files that are missing or unreadable
+/// \throw InputError naming the file and feature for bad content
+[[nodiscard]] Scene load_scene(const std::string& path);
+
+/// Turns the scene into the solver's problem (features as surface points, the
+/// photo's alpha as silhouette).
+/// \throw InputError naming the scene file and the feature
+[[nodiscard]] core::Problem to_problem(const Scene& scene);
+
+/// The scene as JSON (mesh and image entries as written, features, params).
+[[nodiscard]] nlohmann::json scene_to_json(const Scene& scene);
+
+/// Writes the scene file atomically.
+void save_scene(const std::string& path, const Scene& scene);
+
+/// Applies the scene's params over the defaults.
+void apply_scene_params(const SceneParams& params, core::SolverParams& solver);
+
+} // namespace morphotex::io
