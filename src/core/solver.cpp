@@ -104,6 +104,7 @@ struct Solver::State {
   Eigen::MatrixXd lengths_at_D;     // face edge lengths when D was computed
   Eigen::Index paper_vertex = 0;    // least total distance to the features
 
+  Eigen::VectorXd omega; // per-feature photo weight of the global-camera deformation, fixed per solve
   AffineCamera prior; // all features, equal weights, on the rest shape (normalised units)
   double prior_scale = 1;
   std::unique_ptr<Deformer> deformer;
@@ -287,8 +288,9 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   double detail = 0;
   if (s.deformer) {
     if (!local_mode) {
-      const Eigen::VectorXd omega = s.W.transpose() * s.mass_fraction;
-      V_next = s.deformer->deform_global(s.V, global, s.pixels, omega);
+      // Fixed after the first distances so that the system is factored once per solve.
+      if (s.omega.size() == 0) s.omega = s.W.transpose() * s.mass_fraction;
+      V_next = s.deformer->deform_global(s.V, global, s.pixels, s.omega);
     } else {
       // Q_j = sum_i w'_ij M_i^T M_i, r_j = sum_i w'_ij M_i^T (p_j - c_i) with w' = m_i w_ij / s0^2.
       const Eigen::MatrixXd Wm = (s.mass_fraction.asDiagonal() * s.W) / (s.prior_scale * s.prior_scale);

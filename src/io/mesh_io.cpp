@@ -8,7 +8,10 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
+#include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace morphotex::io {
@@ -34,6 +37,14 @@ public:
     points.emplace_back(p[0], p[1], p[2]);
     return ImporterT<PolyMesh>::add_vertex(OpenMesh::Vec3f(p));
   }
+  OpenMesh::VertexHandle add_vertex() override {
+    points.emplace_back(0, 0, 0);
+    return ImporterT<PolyMesh>::add_vertex();
+  }
+  void set_point(OpenMesh::VertexHandle vh, const OpenMesh::Vec3f& p) override {
+    if (vh.idx() >= 0 && vh.idx() < static_cast<int>(points.size())) points[vh.idx()] = Eigen::Vector3d(p[0], p[1], p[2]);
+    ImporterT<PolyMesh>::set_point(vh, p);
+  }
   OpenMesh::FaceHandle add_face(const VHandles& indices) override {
     std::vector<int> face;
     for (const auto& vh : indices) face.push_back(vh.idx());
@@ -55,9 +66,37 @@ struct QuietOpenMesh {
 
 } // namespace
 
+/// OpenMesh's text readers stop at "nan" or "inf" and read garbage after it:
+/// find such a token first and say where it is.
+void check_text_numbers(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (ext == ".ply" || ext == ".PLY") {
+    std::getline(in, line);
+    std::getline(in, line);
+    if (line.find("ascii") == std::string::npos) return;
+  } else if (ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ") {
+    return;
+  }
+  in.seekg(0);
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string word;
+    while (words >> word) {
+      std::string lower;
+      for (char c : word) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+        throw InputError(path + ": line " + std::to_string(number) + " has a non-finite number (" + word + ")");
+    }
+  }
+}
+
 core::Mesh load_mesh(const std::string& path) {
   static QuietOpenMesh quiet;
   if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": mesh not found");
+  check_text_numbers(path);
   PolyMesh scratch;
   RawImporter importer(scratch);
   OpenMesh::IO::Options options;

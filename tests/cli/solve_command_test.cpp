@@ -1,0 +1,229 @@
+// Drives the real `morphotex` executable: bad input gets one clear line on
+// stderr, a non-zero exit and no output folder; good input writes the contract.
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string binary() {
+  const char* path = std::getenv("MORPHOTEX_BIN");
+  return path ? path : "morphotex";
+}
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Outcome run(const std::string& args, const fs::path& work) {
+  const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
+  const std::string command = binary() + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(command.c_str());
+  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+class SolveCommand : public ::testing::Test {
+protected:
+  void SetUp() override {
+    work_ = fs::temp_directory_path() /
+            ("morphotex_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(work_);
+    fs::create_directories(work_);
+    const Outcome demo = run("demo " + (work_ / "scene").string(), work_);
+    ASSERT_EQ(demo.code, 0) << demo.err;
+    scene_ = json::parse(slurp(work_ / "scene" / "scene.json"));
+  }
+  void TearDown() override { fs::remove_all(work_); }
+
+  fs::path write_scene(const json& doc) {
+    const fs::path path = work_ / "scene" / "edited.json";
+    std::ofstream(path) << doc.dump();
+    return path;
+  }
+
+  /// Expects a failure whose single stderr line contains `expected`, and no output.
+  void expect_refused(const fs::path& scene_path, const std::string& expected, const std::string& flags = "") {
+    const fs::path out = work_ / "out";
+    const Outcome r = run("solve " + scene_path.string() + " --out " + out.string() + " " + flags, work_);
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << "stderr: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& entry : fs::directory_iterator(work_))
+      EXPECT_EQ(entry.path().filename().string().find("out.tmp"), std::string::npos) << entry.path();
+  }
+
+  fs::path work_;
+  json scene_;
+};
+
+} // namespace
+
+TEST_F(SolveCommand, WritesResultWithVertexCountAndOrder) {
+  const fs::path out = work_ / "out";
+  const Outcome r = run("solve " + (work_ / "scene" / "scene.json").string() + " --out " + out.string() + " --no-deform",
+                    work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("iteration  1  E"), std::string::npos) << r.out;
+  // The input mesh's vertices, in order, against result.obj's.
+  std::ifstream off(work_ / "scene" / "mesh.off");
+  std::string header;
+  int nv = 0, nf = 0, ne = 0;
+  off >> header >> nv >> nf >> ne;
+  std::vector<Eigen::Vector3d> input(nv);
+  for (auto& p : input) off >> p.x() >> p.y() >> p.z();
+  std::ifstream obj(out / "result.obj");
+  std::string line;
+  std::vector<Eigen::Vector3d> output;
+  int vt = 0, faces = 0, photo_groups = 0;
+  while (std::getline(obj, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      Eigen::Vector3d p;
+      ls >> p.x() >> p.y() >> p.z();
+      output.push_back(p);
+    } else if (tag == "vt") {
+      ++vt;
+    } else if (tag == "f") {
+      ++faces;
+      std::string corner;
+      ls >> corner;
+      const auto slash = corner.find('/');
+      ASSERT_NE(slash, std::string::npos);
+      EXPECT_EQ(corner.substr(0, slash), corner.substr(slash + 1)) << "vt index must equal v index";
+    } else if (tag == "usemtl") {
+      std::string name;
+      ls >> name;
+      photo_groups += name == "photo";
+    }
+  }
+  ASSERT_EQ(static_cast<int>(output.size()), nv);
+  EXPECT_EQ(vt, nv);
+  EXPECT_EQ(faces, nf);
+  EXPECT_GE(photo_groups, 1);
+  for (int v = 0; v < nv; ++v) ASSERT_LT((output[v] - input[v]).norm(), 1e-5) << "vertex " << v;
+  EXPECT_NE(slurp(out / "result.mtl").find("map_Kd photo.png"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "photo.png"));
+  const json report = json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(report["N"], nv);
+  EXPECT_EQ(report["P"], scene_["features"].size());
+  EXPECT_TRUE(report["converged"].get<bool>());
+  ASSERT_GE(report["iterations"].size(), 1u);
+  for (const char* key : {"geodesic", "cameras", "deform", "visibility", "total"})
+    EXPECT_TRUE(report["iterations"][0]["ms"].contains(key)) << key;
+}
+
+TEST_F(SolveCommand, DeformedResultKeepsCountAndReplacesEarlierResult) {
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "scene.json").string();
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --no-deform", work_).code, 0);
+  const Outcome r = run("solve " + scene + " --out " + out.string() + " --alpha 0.6 --iterations 5 --threads 1", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(out / "report.json"));
+  EXPECT_DOUBLE_EQ(report["params"]["alpha"].get<double>(), 0.6);
+  EXPECT_EQ(report["params"]["deform"], "arap");
+  EXPECT_LE(report["iterations"].size(), 5u);
+  // A failing run into the same folder leaves the earlier result whole.
+  json bad = scene_;
+  bad["features"][0]["vertex"] = 10000000;
+  const Outcome failed = run("solve " + write_scene(bad).string() + " --out " + out.string(), work_);
+  EXPECT_NE(failed.code, 0);
+  EXPECT_TRUE(fs::exists(out / "result.obj"));
+  EXPECT_DOUBLE_EQ(json::parse(slurp(out / "report.json"))["params"]["alpha"].get<double>(), 0.6);
+}
+
+TEST_F(SolveCommand, RefusesMissingFiles) {
+  expect_refused(work_ / "nope.json", "nope.json: scene file not found");
+  json doc = scene_;
+  doc["mesh"] = "missing.off";
+  expect_refused(write_scene(doc), "missing.off: mesh not found");
+  doc = scene_;
+  doc["image"] = "missing.png";
+  expect_refused(write_scene(doc), "missing.png: photo not found");
+}
+
+TEST_F(SolveCommand, RefusesUnreadablePhotoAndMesh) {
+  std::ofstream(work_ / "scene" / "broken.png") << "this is not a picture";
+  json doc = scene_;
+  doc["image"] = "broken.png";
+  expect_refused(write_scene(doc), "broken.png: cannot decode the photo");
+  std::ofstream(work_ / "scene" / "broken.off") << "OFF\n3 1 0\n0 0 0\n1 0\n";
+  doc = scene_;
+  doc["mesh"] = "broken.off";
+  expect_refused(write_scene(doc), "broken.off");
+}
+
+TEST_F(SolveCommand, RefusesEmptyAndNonManifoldMeshes) {
+  std::ofstream(work_ / "scene" / "empty.off") << "OFF\n0 0 0\n";
+  json doc = scene_;
+  doc["mesh"] = "empty.off";
+  expect_refused(write_scene(doc), "empty");
+  // Three triangles on the edge (0, 1).
+  std::ofstream(work_ / "scene" / "fin.off")
+      << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+  doc["mesh"] = "fin.off";
+  expect_refused(write_scene(doc), "non-manifold edge (0, 1)");
+  std::ofstream(work_ / "scene" / "nan.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\nnan 1 0\n1 1 0\n3 0 1 2\n3 2 1 3\n";
+  doc["mesh"] = "nan.off";
+  expect_refused(write_scene(doc), "nan.off: line 5 has a non-finite number (nan)");
+}
+
+TEST_F(SolveCommand, RefusesBadFeatures) {
+  json doc = scene_;
+  doc["features"][2]["vertex"] = 99999999;
+  expect_refused(write_scene(doc), "feature 2: vertex 99999999 is out of range");
+  doc = scene_;
+  doc["features"][1] = {{"face", 77777777}, {"bary", {0.2, 0.3, 0.5}}, {"pixel", {100, 100}}};
+  expect_refused(write_scene(doc), "feature 1: face 77777777 is out of range");
+  doc = scene_;
+  doc["features"][1] = {{"face", 10}, {"bary", {0.2, 0.3, 0.6}}, {"pixel", {100, 100}}};
+  expect_refused(write_scene(doc), "feature 1: barycentric coordinates sum to");
+  doc = scene_;
+  doc["features"][4]["pixel"] = {5000, 20};
+  expect_refused(write_scene(doc), "feature 4: pixel (5000");
+  doc = scene_;
+  doc["features"].erase(doc["features"].begin() + 3, doc["features"].end());
+  expect_refused(write_scene(doc), "at least 4 features, got 3");
+  doc = scene_;
+  doc["features"][6] = doc["features"][2];
+  expect_refused(write_scene(doc), "features 2 and 6 are duplicates");
+  doc = scene_;
+  for (std::size_t j = 0; j < doc["features"].size(); ++j) doc["features"][j]["pixel"] = {100.0 + j, 200.0 + 2 * j};
+  expect_refused(write_scene(doc), "lie on one line in the photo");
+  doc = scene_;
+  doc["features"][0]["pixel"] = {"NaN", 3};
+  expect_refused(write_scene(doc), "feature 0 pixel[0] must be a number");
+  std::ofstream(work_ / "scene" / "nan.json") << "{\"mesh\": \"mesh.off\", \"image\": \"photo.png\", \"features\": [NaN]}";
+  expect_refused(work_ / "scene" / "nan.json", "not valid JSON");
+}
+
+TEST_F(SolveCommand, RefusesFeaturesOnOneLineOfTheMesh) {
+  // Vertices of one generator line of the tube's cylinder (segment 0 of
+  // consecutive rings): capsule(1, 0.25, 48, 64) numbers rings after 12 cap rings.
+  json doc = scene_;
+  doc["features"] = json::array();
+  for (int ring = 20; ring < 26; ++ring)
+    doc["features"].push_back({{"vertex", 1 + ring * 48}, {"pixel", {100.0 + 10 * ring, 100.0 + (ring % 3) * 15}}});
+  expect_refused(write_scene(doc), "all features lie on one line on the mesh");
+}

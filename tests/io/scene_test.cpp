@@ -1,0 +1,74 @@
+#include "core/error.h"
+#include "core/synthetic_scene.h"
+#include "io/image.h"
+#include "io/mesh_io.h"
+#include "io/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace morphotex;
+
+namespace {
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("morphotex_io_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+} // namespace
+
+TEST(MeshIo, RoundTripKeepsVertexOrder) {
+  const fs::path dir = fresh_folder("mesh");
+  const auto scene = core::make_bent_tube_scene({.segments = 16, .rings = 8});
+  for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
+    const std::string path = (dir / (std::string("tube") + ext)).string();
+    io::save_mesh(path, scene.problem.mesh);
+    const core::Mesh back = io::load_mesh(path);
+    ASSERT_EQ(back.vertex_count(), scene.problem.mesh.vertex_count()) << ext;
+    ASSERT_EQ(back.face_count(), scene.problem.mesh.face_count()) << ext;
+    // STL is a triangle soup: its vertices are numbered in order of first use.
+    if (std::string(ext) != ".stl") EXPECT_LT((back.V - scene.problem.mesh.V).cwiseAbs().maxCoeff(), 1e-5) << ext;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(MeshIo, QuadsAreSplitIntoTriangles) {
+  const fs::path dir = fresh_folder("quads");
+  std::ofstream(dir / "quad.off") << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  const core::Mesh m = io::load_mesh((dir / "quad.off").string());
+  EXPECT_EQ(m.face_count(), 2);
+  fs::remove_all(dir);
+}
+
+TEST(SceneIo, SaveAndLoadRoundTrip) {
+  const fs::path dir = fresh_folder("scene");
+  const auto synthetic = core::make_bent_tube_scene({.segments = 24, .rings = 16, .width = 320, .height = 240});
+  io::save_mesh((dir / "m.off").string(), synthetic.problem.mesh);
+  io::Image photo{320, 240, synthetic.rgba, true};
+  io::save_png((dir / "p.png").string(), photo);
+  io::Scene scene;
+  scene.mesh_entry = "m.off";
+  scene.image_entry = "p.png";
+  for (const auto& f : synthetic.problem.features) scene.features.push_back({f.point.vertices(0), {}, {1, 0, 0}, f.pixel});
+  scene.features[1] = {{}, 3, Eigen::Vector3d(0.25, 0.25, 0.5), Eigen::Vector2d(100.5, 120.25)};
+  scene.params.alpha = 0.7;
+  io::save_scene((dir / "s.json").string(), scene);
+  const io::Scene back = io::load_scene((dir / "s.json").string());
+  ASSERT_EQ(back.features.size(), scene.features.size());
+  EXPECT_EQ(*back.features[0].vertex, *scene.features[0].vertex);
+  EXPECT_EQ(*back.features[1].face, 3);
+  EXPECT_EQ(back.features[1].bary, scene.features[1].bary);
+  EXPECT_EQ(back.features[1].pixel, scene.features[1].pixel);
+  EXPECT_DOUBLE_EQ(*back.params.alpha, 0.7);
+  EXPECT_TRUE(back.image.has_alpha);
+  const core::Problem problem = io::to_problem(back);
+  EXPECT_EQ(problem.alpha.size(), 320u * 240u);
+  EXPECT_EQ(problem.features[1].point.vertices, synthetic.problem.mesh.F.row(3).transpose());
+  fs::remove_all(dir);
+}
