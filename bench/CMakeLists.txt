@@ -1,2 +1,8 @@
+# Accuracy table on the synthetic ground truth (docs/accuracy.md).
 add_executable(morphotex_evaluate evaluate_synthetic.cpp)
 target_link_libraries(morphotex_evaluate PRIVATE morphotex::core)
+
+# Speed (docs/benchmarks.md): Google Benchmark on CGAL's lion and its subdivisions.
+add_executable(morphotex_bench solver_bench.cpp)
+target_link_libraries(morphotex_bench PRIVATE morphotex::core morphotex::io morphotex::benchmark)
+target_compile_definitions(morphotex_bench PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

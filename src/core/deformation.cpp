@@ -26,7 +26,20 @@ void fix_rows(SpMat& A, const std::vector<std::uint8_t>& movable, int block) {
     }
 }
 
+/// The rotation R maximising tr(R^T C). Fast path: the polar factor
+/// C (C^T C)^-1/2 from a closed-form 3x3 eigen decomposition; an SVD where C is
+/// near singular or a reflection.
 Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& C) {
+  if (C.determinant() > 0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(C.transpose() * C);
+    const Eigen::Vector3d lambda = eig.eigenvalues();
+    if (lambda(0) > 1e-10 * lambda(2)) {
+      const Eigen::Matrix3d& Q = eig.eigenvectors();
+      const Eigen::Matrix3d R = C * Q * lambda.cwiseSqrt().cwiseInverse().asDiagonal() * Q.transpose();
+      if ((R.transpose() * R - Eigen::Matrix3d::Identity()).squaredNorm() < 1e-12) return R;
+    }
+  }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d U = svd.matrixU();
   Eigen::Matrix3d R = U * svd.matrixV().transpose();

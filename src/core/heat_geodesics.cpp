@@ -26,6 +26,7 @@ HeatGeodesics::~HeatGeodesics() = default;
 
 void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                            const std::vector<int>& vertex_component) {
+  limit_blas_threads();
   V_ = V;
   F_ = F;
   vertex_component_ = vertex_component;

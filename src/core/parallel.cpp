@@ -5,7 +5,21 @@
 #include <thread>
 #include <vector>
 
+// Present when the BLAS is OpenBLAS; null otherwise.
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+// Present when a library brought in OpenMP (CHOLMOD does); null otherwise.
+extern "C" void omp_set_num_threads(int) __attribute__((weak));
+
 namespace morphotex::core {
+
+void limit_blas_threads() {
+  static const bool done = [] {
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+    if (omp_set_num_threads) omp_set_num_threads(1);
+    return true;
+  }();
+  (void)done;
+}
 
 namespace {
 std::atomic<int> requested_threads{0};

@@ -11,6 +11,11 @@ void set_thread_count(int threads);
 /// Number of threads parallel_for uses.
 [[nodiscard]] int thread_count();
 
+/// Keeps the BLAS under the sparse factorisations single-threaded: its
+/// spinning worker threads would compete with parallel_for for the cores, and
+/// the dense blocks of these factors are too small to gain from them.
+void limit_blas_threads();
+
 /// Calls body(begin, end) on disjoint chunks covering [0, n), in parallel.
 /// Small ranges run on the calling thread.
 void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,

@@ -2,7 +2,8 @@
 
 #include <Eigen/Core>
 
-#include <functional>
+#include <algorithm>
+#include <cmath>
 
 namespace morphotex::core {
 
@@ -10,8 +11,30 @@ namespace morphotex::core {
 /// top-left pixel's centre at (0.5, 0.5)) into a width x height grid. For every
 /// pixel whose centre lies inside, calls visit(x, y, b) with the barycentric
 /// coordinates b of the centre. Either orientation is accepted.
+/// A template so that the per-pixel visit inlines.
+template <typename Visit>
 void rasterize_triangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, int width,
-                        int height, const std::function<void(int, int, const Eigen::Vector3d&)>& visit);
+                        int height, Visit&& visit) {
+  const double area = (p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x();
+  if (!(std::abs(area) > 1e-12)) return;
+  const double min_x = std::min({p0.x(), p1.x(), p2.x()}), max_x = std::max({p0.x(), p1.x(), p2.x()});
+  const double min_y = std::min({p0.y(), p1.y(), p2.y()}), max_y = std::max({p0.y(), p1.y(), p2.y()});
+  const int x0 = std::max(0, static_cast<int>(std::ceil(min_x - 0.5)));
+  const int x1 = std::min(width - 1, static_cast<int>(std::floor(max_x - 0.5)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(min_y - 0.5)));
+  const int y1 = std::min(height - 1, static_cast<int>(std::floor(max_y - 0.5)));
+  const double inv = 1.0 / area;
+  for (int y = y0; y <= y1; ++y) {
+    const double cy = y + 0.5;
+    for (int x = x0; x <= x1; ++x) {
+      const double cx = x + 0.5;
+      const double w0 = ((p2.x() - p1.x()) * (cy - p1.y()) - (p2.y() - p1.y()) * (cx - p1.x())) * inv;
+      const double w1 = ((p0.x() - p2.x()) * (cy - p2.y()) - (p0.y() - p2.y()) * (cx - p2.x())) * inv;
+      const double w2 = 1.0 - w0 - w1;
+      if (w0 >= 0 && w1 >= 0 && w2 >= 0) visit(x, y, Eigen::Vector3d(w0, w1, w2));
+    }
+  }
+}
 
 /// A float depth buffer (smaller is nearer) over a width x height grid.
 struct DepthBuffer {

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/heat_geodesics.h"
 #include "core/operators.h"
+#include "core/parallel.h"
 
 #include <Eigen/Dense>
 
@@ -159,6 +160,7 @@ struct Solver::State {
 
 Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t generation)
     : state_(std::make_unique<State>()) {
+  limit_blas_threads();
   auto& s = *state_;
   check_manifold(problem.mesh, "");
   check_features(problem);

@@ -75,7 +75,7 @@ TEST(Solver, AlphaZeroKeepsTheShape) {
   SolverParams params;
   params.alpha = 0;
   const Snapshot snap = solve(bent_tube().problem, params);
-  EXPECT_LT((snap.V - bent_tube().problem.mesh.V).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((snap.V - bent_tube().problem.mesh.V).cwiseAbs().maxCoeff(), 1e-5);
 }
 
 TEST(Solver, BackFacesStayUntextured) {

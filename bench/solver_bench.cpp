@@ -1,0 +1,134 @@
+// Per-step cost of the alternation on CGAL's lion.off (7.5 k vertices) and its
+// Loop subdivisions (30 k, 120 k, 480 k) with 86 features, on one thread.
+// scripts/bench.sh runs each size in its own process and prints the table.
+#include "core/operators.h"
+#include "core/parallel.h"
+#include "core/shapes.h"
+#include "core/solver.h"
+#include "io/mesh_io.h"
+
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <Eigen/Geometry>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <random>
+
+using namespace morphotex;
+
+namespace {
+
+std::string assets() {
+  const char* dir = std::getenv("MORPHOTEX_ASSETS");
+  return dir ? dir : MORPHOTEX_SOURCE_DIR "/assets/fetched";
+}
+
+/// The lion, subdivided `levels` times, with 86 features whose pixels are the
+/// projection of a smoothly displaced copy (so the deformation has work to do).
+const core::Problem& lion_problem(int levels) {
+  static std::map<int, core::Problem> cache;
+  if (auto it = cache.find(levels); it != cache.end()) return it->second;
+  const std::string path = assets() + "/cgal/lion.off";
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + " missing: run scripts/fetch-assets.sh");
+  core::Mesh mesh = io::load_mesh(path);
+  for (int k = 0; k < levels; ++k) mesh = core::loop_subdivide(mesh);
+  core::Problem problem;
+  problem.mesh = mesh;
+  problem.image_width = 1024;
+  problem.image_height = 1024;
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const double s = 0.8 * 1024 / (hi - lo).maxCoeff();
+  core::AffineCamera cam;
+  cam.M << s, 0, 0, 0, -s, 0;
+  cam.c = Eigen::Vector2d(512, 512) - cam.M * (0.5 * (lo + hi)).transpose();
+  // Farthest-point features over the front-facing half.
+  const Eigen::MatrixXd N = core::vertex_normals(mesh.V, mesh.F);
+  std::vector<int> front;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (N(v, 2) > 0.2) front.push_back(static_cast<int>(v));
+  std::vector<double> nearest(front.size(), 1e300);
+  std::size_t pick = 0;
+  const double diag = (hi - lo).norm();
+  for (int j = 0; j < 86; ++j) {
+    const int v = front[pick];
+    const Eigen::Vector3d p = mesh.V.row(v);
+    const Eigen::Vector3d moved = p + 0.03 * diag * Eigen::Vector3d(std::sin(6 * p.y() / diag), std::cos(5 * p.x() / diag), 0);
+    problem.features.push_back({core::SurfacePoint::at_vertex(v), cam.project(moved)});
+    double far = -1;
+    for (std::size_t k = 0; k < front.size(); ++k) {
+      nearest[k] = std::min(nearest[k], (mesh.V.row(front[k]) - mesh.V.row(v)).squaredNorm());
+      if (nearest[k] > far) {
+        far = nearest[k];
+        pick = k;
+      }
+    }
+  }
+  return cache[levels] = std::move(problem);
+}
+
+double peak_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+void report(benchmark::State& state, const std::vector<core::Snapshot>& steps) {
+  core::PhaseTimes mean;
+  for (const auto& s : steps) {
+    mean.geodesic += s.ms.geodesic / steps.size();
+    mean.cameras += s.ms.cameras / steps.size();
+    mean.deform += s.ms.deform / steps.size();
+    mean.visibility += s.ms.visibility / steps.size();
+    mean.total += s.ms.total / steps.size();
+  }
+  state.counters["geodesic_ms"] = mean.geodesic;
+  state.counters["cameras_ms"] = mean.cameras;
+  state.counters["deform_ms"] = mean.deform;
+  state.counters["visibility_ms"] = mean.visibility;
+  state.counters["step_ms"] = mean.total;
+  state.counters["alternation_ms"] = mean.geodesic + mean.cameras + mean.deform;
+  state.counters["N"] = static_cast<double>(lion_problem(static_cast<int>(state.range(0))).mesh.vertex_count());
+  state.counters["peak_MiB"] = peak_mib();
+}
+
+/// The first step: factors the heat systems and the deformation, computes all distances.
+void BM_FirstStep(benchmark::State& state) {
+  core::set_thread_count(1);
+  const core::Problem& problem = lion_problem(static_cast<int>(state.range(0)));
+  std::vector<core::Snapshot> steps;
+  for (auto _ : state) {
+    core::Solver solver(problem, core::SolverParams{});
+    steps.push_back(*solver.step());
+  }
+  report(state, steps);
+}
+
+/// A later step: distances kept (edge lengths changed by less than the tolerance), factors reused.
+void BM_Step(benchmark::State& state) {
+  core::set_thread_count(1);
+  const core::Problem& problem = lion_problem(static_cast<int>(state.range(0)));
+  core::Solver solver(problem, core::SolverParams{});
+  (void)solver.step();
+  std::vector<core::Snapshot> steps;
+  for (auto _ : state) steps.push_back(*solver.step());
+  report(state, steps);
+}
+
+} // namespace
+
+BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+int main(int argc, char** argv) {
+  if (std::getenv("MORPHOTEX_MALLOPT")) {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
