@@ -118,8 +118,23 @@ void BM_Step(benchmark::State& state) {
   report(state, steps);
 }
 
+/// A later step with the distances of the first shape kept throughout (the
+/// option the tolerance gives when ARAP barely changes edge lengths).
+void BM_StepKeepingDistances(benchmark::State& state) {
+  core::set_thread_count(1);
+  const core::Problem& problem = lion_problem(static_cast<int>(state.range(0)));
+  core::SolverParams params;
+  params.geodesic_tolerance = 1e9;
+  core::Solver solver(problem, params);
+  (void)solver.step();
+  std::vector<core::Snapshot> steps;
+  for (auto _ : state) steps.push_back(*solver.step());
+  report(state, steps);
+}
+
 } // namespace
 
+BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 

@@ -1,3 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(io)
+if(MORPHOTEX_BUILD_VIEWER)
+  add_subdirectory(render)
+  add_subdirectory(app)
+endif()
 add_subdirectory(cli)

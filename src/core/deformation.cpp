@@ -72,9 +72,14 @@ struct Deformer::Impl {
   double gamma = 0;                      // rotation smoothness weight
   std::vector<Eigen::Matrix3d> rotations;
 
-  SparseCholesky global_solver; // image axes: detail + photo + anchor
-  SparseCholesky depth_solver;  // viewing direction: detail + anchor only
+  // The depth axis has detail + anchor only (A); the image axes add the
+  // photo term, a rank-#P update alpha S^T W S solved by Woodbury's identity
+  // on A's factor, so that one factorisation serves all three axes.
+  SparseCholesky global_solver;
   bool global_analyzed = false;
+  Eigen::MatrixXd woodbury_Z;                    // A^-1 S^T (#V by #P)
+  Eigen::PartialPivLU<Eigen::MatrixXd> woodbury; // I + alpha W S Z
+  Eigen::VectorXd woodbury_scale;                // alpha W
   Eigen::VectorXd global_weights; // the feature weights the global factor was built for
   SparseCholesky local_solver;
   bool local_analyzed = false;
@@ -243,25 +248,20 @@ Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCa
 
   if (!d.global_analyzed || d.global_weights.size() != feature_weight.size() ||
       (d.global_weights - feature_weight).norm() > 1e-12 * feature_weight.norm()) {
-    // Same sparsity for both: the photo term's entries are explicit zeros in depth.
-    const SpMat photo = S.transpose() * feature_weight.asDiagonal() * S;
-    SpMat A = (1 - alpha) * d.detail + alpha * photo;
-    SpMat Az = (1 - alpha) * d.detail + 0.0 * photo;
-    for (Eigen::Index i = 0; i < d.n(); ++i) {
-      A.coeffRef(i, i) += settings_.anchor * d.mass(i);
-      Az.coeffRef(i, i) += settings_.anchor * d.mass(i);
-    }
-    fix_rows(A, d.movable, 1);
-    fix_rows(Az, d.movable, 1);
     if (!d.global_analyzed) {
+      SpMat A = (1 - alpha) * d.detail;
+      for (Eigen::Index i = 0; i < d.n(); ++i) A.coeffRef(i, i) += settings_.anchor * d.mass(i);
+      fix_rows(A, d.movable, 1);
       d.global_solver.analyzePattern(A);
-      d.depth_solver.analyzePattern(Az);
+      d.global_solver.factorize(A);
+      if (d.global_solver.info() != Eigen::Success)
+        throw SolverError("deformation: the system matrix is not positive definite");
+      d.woodbury_Z = d.global_solver.solve(Eigen::MatrixXd(S.transpose()));
+      d.global_analyzed = true;
     }
-    d.global_solver.factorize(A);
-    d.depth_solver.factorize(Az);
-    if (d.global_solver.info() != Eigen::Success || d.depth_solver.info() != Eigen::Success)
-      throw SolverError("deformation: the system matrix is not positive definite");
-    d.global_analyzed = true;
+    d.woodbury_scale = alpha * feature_weight;
+    const Eigen::MatrixXd SZ = S * d.woodbury_Z;
+    d.woodbury.compute(Eigen::MatrixXd::Identity(SZ.rows(), SZ.cols()) + d.woodbury_scale.asDiagonal() * SZ);
     d.global_weights = feature_weight;
   }
 
@@ -282,9 +282,11 @@ Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCa
     rhs.leftCols<2>() += alpha * photo_rhs;
     for (Eigen::Index i = 0; i < d.n(); ++i)
       if (!d.movable[i]) rhs.row(i) = current_frame.row(i);
-    Eigen::MatrixXd solved(d.n(), 3);
-    solved.leftCols<2>() = d.global_solver.solve(rhs.leftCols<2>().eval());
-    solved.col(2) = d.depth_solver.solve(rhs.col(2).eval());
+    Eigen::MatrixXd solved = d.global_solver.solve(rhs);
+    if (alpha > 0) {
+      const Eigen::MatrixXd Sy = S * solved.leftCols<2>();
+      solved.leftCols<2>() -= d.woodbury_Z * d.woodbury.solve(d.woodbury_scale.asDiagonal() * Sy);
+    }
     current = solved * frame;
   }
   return current;

@@ -290,8 +290,8 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   double detail = 0;
   if (s.deformer) {
     if (!local_mode) {
-      // Fixed after the first distances so that the system is factored once per solve.
-      if (s.omega.size() == 0) s.omega = s.W.transpose() * s.mass_fraction;
+      // Follows the distances; a change only refactors the #P x #P Woodbury matrix.
+      if (s.omega.size() == 0 || snap.geodesics_recomputed) s.omega = s.W.transpose() * s.mass_fraction;
       V_next = s.deformer->deform_global(s.V, global, s.pixels, s.omega);
     } else {
       // Q_j = sum_i w'_ij M_i^T M_i, r_j = sum_i w'_ij M_i^T (p_j - c_i) with w' = m_i w_ij / s0^2.

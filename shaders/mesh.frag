@@ -1,0 +1,44 @@
+#version 330 core
+// Blinn-Phong with the photo as albedo where the face is textured.
+in vec3 v_normal;
+in vec3 v_view_position;
+in vec2 v_uv;
+
+uniform sampler2D u_photo;
+uniform usamplerBuffer u_face_textured; // 1 per face: gets the photo
+uniform samplerBuffer u_face_stretch;   // log2 area stretch per face
+uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass)
+uniform vec3 u_untextured_colour;
+uniform vec3 u_flat_colour;
+
+out vec4 frag_colour;
+
+vec3 heat(float t) { // blue (compressed) - white - red (stretched)
+  t = clamp(t, -1.0, 1.0);
+  return t < 0.0 ? mix(vec3(1.0), vec3(0.15, 0.35, 0.95), -t) : mix(vec3(1.0), vec3(0.9, 0.15, 0.1), t);
+}
+
+void main() {
+  if (u_mode == 2) {
+    frag_colour = vec4(u_flat_colour, 1.0);
+    return;
+  }
+  vec3 n = normalize(v_normal);
+  vec3 to_eye = normalize(-v_view_position);
+  if (!gl_FrontFacing) n = -n;
+  bool textured = texelFetch(u_face_textured, gl_PrimitiveID).r != 0u;
+  vec3 albedo = u_untextured_colour;
+  if (u_mode == 1) {
+    albedo = heat(texelFetch(u_face_stretch, gl_PrimitiveID).r);
+  } else if (textured && gl_FrontFacing) {
+    albedo = texture(u_photo, v_uv).rgb;
+  } else if (!gl_FrontFacing) {
+    albedo = vec3(0.35, 0.30, 0.40);
+  }
+  vec3 light = normalize(vec3(0.3, 0.5, 1.0));
+  vec3 half_vector = normalize(light + to_eye);
+  float diffuse = max(dot(n, light), 0.0);
+  float specular = pow(max(dot(n, half_vector), 0.0), 48.0) * 0.15;
+  vec3 colour = albedo * (0.28 + 0.72 * diffuse) + vec3(specular);
+  frag_colour = vec4(colour, 1.0);
+}

@@ -1,0 +1,25 @@
+#version 330 core
+// Per-vertex affine cameras: the photo coordinate of each vertex is
+// M_i v_i + c_i, evaluated here so that a new snapshot is only an upload.
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_camera_row0; // m00 m01 m02 c0
+layout(location = 3) in vec4 a_camera_row1; // m10 m11 m12 c1
+
+uniform mat4 u_model_view;
+uniform mat4 u_projection;
+uniform vec2 u_photo_size; // pixels
+
+out vec3 v_normal;
+out vec3 v_view_position;
+out vec2 v_uv;
+
+void main() {
+  vec4 view_position = u_model_view * vec4(a_position, 1.0);
+  v_view_position = view_position.xyz;
+  v_normal = mat3(u_model_view) * a_normal;
+  vec2 pixel = vec2(dot(a_camera_row0.xyz, a_position) + a_camera_row0.w,
+                    dot(a_camera_row1.xyz, a_position) + a_camera_row1.w);
+  v_uv = pixel / u_photo_size; // rows are uploaded top first, so t = y / H
+  gl_Position = u_projection * view_position;
+}

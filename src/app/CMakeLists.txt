@@ -1,0 +1,11 @@
+add_library(morphotex_app
+  camera_controller.cpp
+  feature_editor.cpp
+  picking.cpp
+  solver_worker.cpp
+  viewer.cpp
+)
+target_include_directories(morphotex_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(morphotex_app
+  PUBLIC morphotex::core morphotex::io morphotex::cli11 morphotex::threads
+  PRIVATE morphotex::render morphotex::imgui morphotex::gl morphotex::stb)

@@ -1,0 +1,157 @@
+#include "app/solver_worker.h"
+
+#include "core/error.h"
+
+namespace morphotex::app {
+
+SolverWorker::SolverWorker() : thread_([this](std::stop_token stop) { loop(stop); }) {}
+
+SolverWorker::~SolverWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    cancel_step_locked();
+  }
+  thread_.request_stop();
+  wake_.notify_all();
+}
+
+void SolverWorker::cancel_step_locked() {
+  step_stop_.request_stop();
+  step_stop_ = std::stop_source();
+}
+
+void SolverWorker::set_problem(core::Problem problem, const core::SolverParams& params, bool from_original) {
+  std::lock_guard lock(mutex_);
+  pending_problem_ = std::move(problem);
+  params_ = params;
+  rebuild_ = true;
+  from_original_ = from_original;
+  cancel_step_locked();
+  wake_.notify_all();
+}
+
+void SolverWorker::set_params(const core::SolverParams& params) {
+  std::lock_guard lock(mutex_);
+  params_ = params;
+  rebuild_ = true;
+  cancel_step_locked();
+  wake_.notify_all();
+}
+
+void SolverWorker::run() {
+  std::lock_guard lock(mutex_);
+  running_ = true;
+  wake_.notify_all();
+}
+
+void SolverWorker::pause() {
+  std::lock_guard lock(mutex_);
+  running_ = false;
+  steps_requested_ = 0;
+}
+
+void SolverWorker::step() {
+  std::lock_guard lock(mutex_);
+  running_ = false;
+  ++steps_requested_;
+  wake_.notify_all();
+}
+
+void SolverWorker::reset() {
+  std::lock_guard lock(mutex_);
+  running_ = false;
+  steps_requested_ = 0;
+  rebuild_ = true;
+  from_original_ = true;
+  cancel_step_locked();
+  wake_.notify_all();
+}
+
+std::shared_ptr<const core::Snapshot> SolverWorker::latest() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+SolverWorker::Status SolverWorker::status() const {
+  std::lock_guard lock(mutex_);
+  Status s = status_;
+  s.running = running_;
+  return s;
+}
+
+void SolverWorker::loop(std::stop_token stop) {
+  std::unique_ptr<core::Solver> solver;
+  core::Problem problem;
+  while (!stop.stop_requested()) {
+    std::stop_token step_token;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, stop, [&] {
+        const bool can_step = solver && !solver->converged() && solver->iteration() < params_.iterations;
+        return rebuild_ || ((running_ || steps_requested_ > 0) && (can_step || !solver));
+      });
+      if (stop.stop_requested()) return;
+      if (rebuild_) {
+        // Rebuild outside of the step: cheap (factorisations happen in the first step).
+        const bool original = from_original_ || !solver;
+        Eigen::MatrixXd current;
+        if (!original && solver) current = solver->positions();
+        if (pending_problem_) {
+          problem = std::move(*pending_problem_);
+          pending_problem_.reset();
+        }
+        rebuild_ = false;
+        from_original_ = false;
+        const core::SolverParams params = params_;
+        ++generation_;
+        const std::uint64_t generation = generation_;
+        lock.unlock();
+        std::unique_ptr<core::Solver> fresh;
+        std::string error;
+        try {
+          fresh = std::make_unique<core::Solver>(problem, params, generation);
+          if (current.rows() == problem.mesh.V.rows()) fresh->restart_from(current);
+        } catch (const Error& e) {
+          error = e.what();
+        }
+        lock.lock();
+        solver = std::move(fresh);
+        status_.error = error;
+        status_.generation = generation;
+        status_.iteration = 0;
+        status_.converged = false;
+        if (!solver) running_ = false;
+        continue;
+      }
+      if (!solver) {
+        running_ = false;
+        steps_requested_ = 0;
+        continue;
+      }
+      if (steps_requested_ > 0) --steps_requested_;
+      step_token = step_stop_.get_token();
+      status_.busy = true;
+    }
+    std::optional<core::Snapshot> snap;
+    std::string error;
+    try {
+      snap = solver->step(step_token);
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    std::lock_guard lock(mutex_);
+    status_.busy = false;
+    if (!error.empty()) {
+      status_.error = error;
+      running_ = false;
+    }
+    if (snap && snap->generation == generation_) {
+      status_.iteration = snap->iteration;
+      status_.converged = snap->converged;
+      latest_ = std::make_shared<const core::Snapshot>(std::move(*snap));
+      if (solver->converged() || solver->iteration() >= params_.iterations) running_ = false;
+    }
+  }
+}
+
+} // namespace morphotex::app

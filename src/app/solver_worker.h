@@ -1,0 +1,69 @@
+#pragma once
+
+#include "core/solver.h"
+
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <thread>
+
+namespace morphotex::app {
+
+/// Runs the alternation on a background thread and publishes every step.
+/// The UI thread posts commands (never blocks on a step) and picks up the
+/// newest snapshot with latest(). A new problem or new parameters cancel the
+/// step in flight and restart from the current shape.
+class SolverWorker {
+public:
+  SolverWorker();
+  ~SolverWorker(); ///< cancels and joins
+  SolverWorker(const SolverWorker&) = delete;
+  SolverWorker& operator=(const SolverWorker&) = delete;
+
+  /// New features or parameters: restart from the current shape (or the
+  /// original when `from_original`). Does not start running by itself.
+  void set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
+  void set_params(const core::SolverParams& params);
+  void run();   ///< step until converged or the iteration limit
+  void pause();
+  void step();  ///< one step, then pause
+  void reset(); ///< back to the original shape, paused
+
+  /// The newest snapshot, or null before the first step. Cheap: a shared pointer copy.
+  [[nodiscard]] std::shared_ptr<const core::Snapshot> latest() const;
+
+  struct Status {
+    bool running = false;
+    bool busy = false; ///< a step is in flight
+    bool converged = false;
+    int iteration = 0;
+    std::uint64_t generation = 0;
+    std::string error; ///< the last failure (bad features, ...), empty if none
+  };
+  [[nodiscard]] Status status() const;
+
+private:
+  void loop(std::stop_token stop);
+  void cancel_step_locked();
+
+  mutable std::mutex mutex_;
+  std::condition_variable_any wake_;
+  // Inbox, under mutex_.
+  std::optional<core::Problem> pending_problem_;
+  core::SolverParams params_;
+  bool rebuild_ = false, from_original_ = false;
+  bool running_ = false;
+  int steps_requested_ = 0;
+  std::stop_source step_stop_;
+  // Published, under mutex_.
+  std::shared_ptr<const core::Snapshot> latest_;
+  Status status_;
+  std::uint64_t generation_ = 0;
+  std::jthread thread_; // last: starts after everything above exists
+};
+
+} // namespace morphotex::app

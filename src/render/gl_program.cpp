@@ -1,0 +1,63 @@
+#include "render/gl_program.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <stdexcept>
+
+namespace morphotex::render {
+
+namespace {
+
+GLuint compile(GLenum kind, std::string_view source) {
+  const GLuint shader = glCreateShader(kind);
+  const char* text = source.data();
+  const GLint length = static_cast<GLint>(source.size());
+  glShaderSource(shader, 1, &text, &length);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string("shader does not compile: ") + log);
+  }
+  return shader;
+}
+
+} // namespace
+
+GlProgram::GlProgram(std::string_view vertex_source, std::string_view fragment_source) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex_source);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_source);
+  id_ = glCreateProgram();
+  glAttachShader(id_, vs);
+  glAttachShader(id_, fs);
+  glLinkProgram(id_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(id_, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("program does not link: ") + log);
+  }
+}
+
+GlProgram::~GlProgram() {
+  if (id_) glDeleteProgram(id_);
+}
+
+void GlProgram::set(const char* name, const glm::mat4& value) const {
+  glUniformMatrix4fv(glGetUniformLocation(id_, name), 1, GL_FALSE, glm::value_ptr(value));
+}
+void GlProgram::set(const char* name, const glm::vec2& value) const {
+  glUniform2fv(glGetUniformLocation(id_, name), 1, glm::value_ptr(value));
+}
+void GlProgram::set(const char* name, const glm::vec3& value) const {
+  glUniform3fv(glGetUniformLocation(id_, name), 1, glm::value_ptr(value));
+}
+void GlProgram::set(const char* name, int value) const { glUniform1i(glGetUniformLocation(id_, name), value); }
+
+} // namespace morphotex::render

@@ -1,0 +1,136 @@
+#include "render/mesh_view.h"
+
+#include "render/embedded_shaders.h"
+
+namespace morphotex::render {
+
+namespace {
+
+template <typename T>
+void upload(GLenum target, unsigned buffer, const std::vector<T>& data) {
+  glBindBuffer(target, buffer);
+  glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), GL_DYNAMIC_DRAW);
+}
+
+} // namespace
+
+MeshView::MeshView() : program_(std::make_unique<GlProgram>(shaders::mesh_vert, shaders::mesh_frag)) {
+  glGenVertexArrays(1, &vao_);
+  unsigned buffers[7];
+  glGenBuffers(7, buffers);
+  positions_ = buffers[0];
+  normals_ = buffers[1];
+  cameras_ = buffers[2];
+  indices_ = buffers[3];
+  textured_buffer_ = buffers[4];
+  stretch_buffer_ = buffers[5];
+  glDeleteBuffers(1, &buffers[6]);
+  unsigned textures[3];
+  glGenTextures(3, textures);
+  textured_texture_ = textures[0];
+  stretch_texture_ = textures[1];
+  photo_ = textures[2];
+
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, positions_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, normals_);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, cameras_);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), reinterpret_cast<void*>(4 * sizeof(float)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
+  glBindVertexArray(0);
+}
+
+MeshView::~MeshView() {
+  unsigned buffers[] = {positions_, normals_, cameras_, indices_, textured_buffer_, stretch_buffer_};
+  glDeleteBuffers(6, buffers);
+  unsigned textures[] = {textured_texture_, stretch_texture_, photo_};
+  glDeleteTextures(3, textures);
+  glDeleteVertexArrays(1, &vao_);
+}
+
+void MeshView::set_faces(const Eigen::MatrixXi& F) {
+  std::vector<unsigned> indices(F.size());
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<unsigned>(F(f, k));
+  glBindVertexArray(vao_);
+  upload(GL_ELEMENT_ARRAY_BUFFER, indices_, indices);
+  glBindVertexArray(0);
+  index_count_ = static_cast<int>(indices.size());
+}
+
+void MeshView::set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
+                         const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch) {
+  auto as_floats = [](const Eigen::MatrixXd& M) {
+    std::vector<float> out(M.size());
+    for (Eigen::Index r = 0; r < M.rows(); ++r)
+      for (Eigen::Index c = 0; c < M.cols(); ++c) out[r * M.cols() + c] = static_cast<float>(M(r, c));
+    return out;
+  };
+  upload(GL_ARRAY_BUFFER, positions_, as_floats(V));
+  upload(GL_ARRAY_BUFFER, normals_, as_floats(N));
+  upload(GL_ARRAY_BUFFER, cameras_, as_floats(cameras));
+  upload(GL_TEXTURE_BUFFER, textured_buffer_, textured);
+  glBindTexture(GL_TEXTURE_BUFFER, textured_texture_);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, textured_buffer_);
+  upload(GL_TEXTURE_BUFFER, stretch_buffer_, stretch);
+  glBindTexture(GL_TEXTURE_BUFFER, stretch_texture_);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, stretch_buffer_);
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+}
+
+void MeshView::set_photo(int width, int height, const std::vector<std::uint8_t>& rgba) {
+  glBindTexture(GL_TEXTURE_2D, photo_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  photo_size_ = glm::vec2(width, height);
+}
+
+void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const {
+  if (index_count_ == 0) return;
+  program_->use();
+  program_->set("u_model_view", model_view);
+  program_->set("u_projection", projection);
+  program_->set("u_photo_size", photo_size_);
+  program_->set("u_untextured_colour", options.untextured_colour);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, photo_);
+  program_->set("u_photo", 0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_BUFFER, textured_texture_);
+  program_->set("u_face_textured", 1);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_BUFFER, stretch_texture_);
+  program_->set("u_face_stretch", 2);
+  glActiveTexture(GL_TEXTURE0);
+
+  glBindVertexArray(vao_);
+  glEnable(GL_DEPTH_TEST);
+  program_->set("u_mode", options.stretch ? 1 : 0);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (options.wireframe) {
+    program_->set("u_mode", 2);
+    program_->set("u_flat_colour", glm::vec3(0.08f, 0.08f, 0.1f));
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  }
+  glBindVertexArray(0);
+}
+
+} // namespace morphotex::render

@@ -1,0 +1,49 @@
+#pragma once
+
+#include "render/gl_program.h"
+
+#include <Eigen/Core>
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace morphotex::render {
+
+struct DrawOptions {
+  bool wireframe = false;
+  bool stretch = false; ///< heat map of texture stretch instead of the photo
+  glm::vec3 untextured_colour{0.62f, 0.62f, 0.66f};
+};
+
+/// GPU copy of one mesh: faces once, then shapes, cameras and visibility per
+/// snapshot; the photo as a texture. Only uploads and draws.
+class MeshView {
+public:
+  MeshView();
+  ~MeshView();
+  MeshView(const MeshView&) = delete;
+  MeshView& operator=(const MeshView&) = delete;
+
+  /// #F by 3 faces.
+  void set_faces(const Eigen::MatrixXi& F);
+  /// #V by 3 positions, #V by 3 normals, #V by 8 packed cameras, #F flags and log2 stretch.
+  void set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
+                 const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch);
+  /// RGBA rows top to bottom.
+  void set_photo(int width, int height, const std::vector<std::uint8_t>& rgba);
+  [[nodiscard]] unsigned photo_texture() const { return photo_; }
+
+  void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
+
+private:
+  std::unique_ptr<GlProgram> program_;
+  unsigned vao_ = 0, positions_ = 0, normals_ = 0, cameras_ = 0, indices_ = 0;
+  unsigned textured_buffer_ = 0, textured_texture_ = 0, stretch_buffer_ = 0, stretch_texture_ = 0;
+  unsigned photo_ = 0;
+  int index_count_ = 0;
+  glm::vec2 photo_size_{1, 1};
+};
+
+} // namespace morphotex::render
