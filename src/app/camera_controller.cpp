@@ -1,5 +1,6 @@
 #include "app/camera_controller.h"
 
+#include <Eigen/Dense>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>

@@ -2,9 +2,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
-#include "core/synthetic_scene.h"
-#include "io/atomic_output.h"
-#include "io/mesh_io.h"
+#include "io/default_scene.h"
 #include "io/preview.h"
 #include "io/result_writer.h"
 #include "io/scene.h"
@@ -74,28 +72,6 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   return 0;
 }
 
-void write_demo_scene(const std::string& dir) {
-  const core::SyntheticScene synthetic = core::make_bent_tube_scene();
-  io::write_folder_atomically(dir, [&](const std::string& tmp) {
-    const std::filesystem::path folder(tmp);
-    io::save_mesh((folder / "mesh.off").string(), synthetic.problem.mesh);
-    io::Image photo;
-    photo.width = synthetic.problem.image_width;
-    photo.height = synthetic.problem.image_height;
-    photo.rgba = synthetic.rgba;
-    photo.has_alpha = true;
-    io::save_png((folder / "photo.png").string(), photo);
-    io::Scene scene;
-    scene.mesh_entry = "mesh.off";
-    scene.image_entry = "photo.png";
-    for (const auto& f : synthetic.problem.features) {
-      io::FeatureSpec spec;
-      spec.vertex = f.point.vertices(0);
-      spec.pixel = f.pixel;
-      scene.features.push_back(spec);
-    }
-    io::save_scene((folder / "scene.json").string(), scene);
-  });
-}
+void write_demo_scene(const std::string& dir) { io::write_default_scene(dir); }
 
 } // namespace morphotex::cli

@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
       return 0;
     }
 #ifdef MORPHOTEX_HAS_VIEWER
-    return app::run_view(view, *view_cmd);
+    (void)view_cmd; // `morphotex` alone opens the viewer on the default scene
+    return app::run_view(view);
 #else
     std::cerr << "morphotex: this build has no viewer; use 'morphotex solve SCENE.json --out DIR'" << std::endl;
     return 2;

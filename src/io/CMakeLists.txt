@@ -1,5 +1,6 @@
 add_library(morphotex_io
   atomic_output.cpp
+  default_scene.cpp
   image.cpp
   mesh_io.cpp
   preview.cpp

@@ -1,0 +1,906 @@
+#include "app/viewer.h"
+
+#include "app/camera_controller.h"
+#include "app/feature_editor.h"
+#include "app/picking.h"
+#include "app/solver_worker.h"
+#include "core/error.h"
+#include "core/operators.h"
+#include "io/default_scene.h"
+#include "io/image.h"
+#include "io/preview.h"
+#include "io/result_writer.h"
+#include "io/scene.h"
+#include "render/mesh_view.h"
+#include "render/offscreen.h"
+
+#include <epoxy/gl.h>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <Eigen/Dense>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
+  auto* view = app.add_subcommand("view", "Open the interactive viewer (the default with no arguments)");
+  view->add_option("scene", options.scene, "SCENE.json (default: the generated default scene)");
+  view->add_flag("--solve", options.solve, "Solve to convergence before the screenshot");
+  view->add_option("--screenshot", options.screenshot, "Save the 3D view as this PNG and exit (scripted capture)");
+  view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
+  view->add_option("--view", options.view, "Screenshot view: global, front or side")
+      ->check(CLI::IsMember({"global", "front", "side"}));
+  view->add_option("--turntable", options.turntable, "Save N screenshots around the model (name_000.png ...)");
+  view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
+  return view;
+}
+
+namespace {
+
+std::string default_scene_path() {
+  const fs::path dir = fs::temp_directory_path() / "morphotex-default-scene";
+  if (!fs::exists(dir / "scene.json")) io::write_default_scene(dir.string());
+  return (dir / "scene.json").string();
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return text;
+}
+
+/// log2 of each face's photo area over its 3D area, relative to the global
+/// camera's scale: 0 where the photo is neither stretched nor compressed.
+std::vector<float> stretch_per_face(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
+                                    double scale) {
+  std::vector<float> stretch(F.rows(), 0.0f);
+  const Eigen::VectorXd area = core::face_areas(V, F);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector2d a = uv.row(F(f, 1)) - uv.row(F(f, 0)), b = uv.row(F(f, 2)) - uv.row(F(f, 0));
+    const double photo_area = 0.5 * std::abs(a.x() * b.y() - a.y() * b.x());
+    const double ratio = photo_area / std::max(1e-30, area(f) * scale * scale);
+    stretch[f] = static_cast<float>(0.5 * std::log2(std::max(ratio, 1e-6)));
+  }
+  return stretch;
+}
+
+/// Everything the viewer shows and edits.
+class Viewer {
+public:
+  Viewer(GLFWwindow* window, const std::string& scene_path) : window_(window) { load(scene_path); }
+
+  void load(const std::string& path) {
+    io::Scene scene = io::load_scene(path);
+    scene_ = std::move(scene);
+    editor_.reset(scene_.features);
+    io::apply_scene_params(scene_.params, params_);
+    view_ = std::make_unique<render::MeshView>();
+    view_->set_faces(scene_.mesh.F);
+    view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
+    edges_ = core::unique_edges(scene_.mesh.F);
+    camera_.reset(scene_.mesh.V);
+    snapshot_.reset();
+    shown_.reset();
+    history_.clear();
+    upload_original();
+    restart(true);
+    message_ = "loaded " + path;
+  }
+
+  /// Sends the current features and parameters to the worker.
+  void restart(bool from_original) {
+    scene_.features = editor_.features();
+    try {
+      worker_.set_problem(io::to_problem(scene_), params_, from_original);
+      if (auto_run_) worker_.run();
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+    history_.clear();
+  }
+
+  /// Picks up the newest snapshot without waiting for the solver.
+  void poll_solver() {
+    auto latest = worker_.latest();
+    if (latest && latest != snapshot_) {
+      snapshot_ = latest;
+      if (history_.empty() || snapshot_->iteration <= history_.size()) history_.clear();
+      history_.push_back(static_cast<float>(snapshot_->energy));
+      upload();
+    }
+    const auto status = worker_.status();
+    if (!status.error.empty()) message_ = status.error;
+  }
+
+  void upload_original() {
+    const Eigen::MatrixXd& V = scene_.mesh.V;
+    Eigen::MatrixXd cameras(V.rows(), 8);
+    cameras.setZero();
+    view_->set_shape(V, core::vertex_normals(V, scene_.mesh.F), cameras,
+                     std::vector<std::uint8_t>(scene_.mesh.F.rows(), 0), std::vector<float>(scene_.mesh.F.rows(), 0));
+  }
+
+  void upload() {
+    if (!snapshot_) return upload_original();
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::MatrixXd& V = show_original_ ? scene_.mesh.V : snapshot_->V;
+    view_->set_shape(V, core::vertex_normals(V, scene_.mesh.F), snapshot_->cameras, snapshot_->textured,
+                     stretch_per_face(V, scene_.mesh.F, snapshot_->uv, snapshot_->global_camera.scale()));
+    upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    shown_ = snapshot_;
+  }
+
+  [[nodiscard]] const Eigen::MatrixXd& shape() const {
+    return (snapshot_ && !show_original_) ? snapshot_->V : scene_.mesh.V;
+  }
+
+  void matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
+    if (global_view_ && snapshot_) {
+      // Letterbox the photo's frame into the viewport.
+      const double photo_aspect = double(scene_.image.width) / scene_.image.height;
+      const double aspect = double(width) / height;
+      core::AffineCamera cam = snapshot_->global_camera;
+      int w = scene_.image.width, h = scene_.image.height;
+      if (aspect > photo_aspect) {
+        const double extra = (aspect / photo_aspect - 1) * w;
+        cam.c.x() += extra / 2;
+        w = static_cast<int>(w + extra);
+      } else {
+        const double extra = (photo_aspect / aspect - 1) * h;
+        cam.c.y() += extra / 2;
+        h = static_cast<int>(h + extra);
+      }
+      CameraController::photo_matrices(cam, w, h, shape(), mv, proj);
+    } else {
+      mv = camera_.model_view();
+      proj = camera_.projection(float(width) / std::max(1, height));
+    }
+  }
+
+  /// Where a 3D point lands in the 3D view (screen pixels), or nothing if behind.
+  [[nodiscard]] std::optional<ImVec2> to_screen(const Eigen::Vector3d& p) const {
+    glm::mat4 mv, proj;
+    matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+    const glm::vec4 clip = proj * mv * glm::vec4(p.x(), p.y(), p.z(), 1.0);
+    if (clip.w <= 0) return std::nullopt;
+    const float x = (clip.x / clip.w * 0.5f + 0.5f) * view_rect_.z + view_rect_.x;
+    const float y = (0.5f - clip.y / clip.w * 0.5f) * view_rect_.w + view_rect_.y;
+    return ImVec2(x, y);
+  }
+
+  [[nodiscard]] std::optional<Pick> pick_at(ImVec2 mouse) const {
+    glm::mat4 mv, proj;
+    matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+    const float nx = (mouse.x - view_rect_.x) / view_rect_.z * 2 - 1;
+    const float ny = 1 - (mouse.y - view_rect_.y) / view_rect_.w * 2;
+    const glm::mat4 inv = glm::inverse(proj * mv);
+    glm::vec4 a = inv * glm::vec4(nx, ny, -1, 1), b = inv * glm::vec4(nx, ny, 1, 1);
+    a /= a.w;
+    b /= b.w;
+    const Eigen::Vector3d origin(a.x, a.y, a.z), far_point(b.x, b.y, b.z);
+    return pick_face(shape(), scene_.mesh.F, origin, (far_point - origin).normalized());
+  }
+
+  [[nodiscard]] Eigen::Vector3d feature_position(const io::FeatureSpec& f) const {
+    const Eigen::MatrixXd& V = shape();
+    if (f.vertex) return V.row(*f.vertex).transpose();
+    const auto face = scene_.mesh.F.row(*f.face);
+    return f.bary(0) * V.row(face(0)).transpose() + f.bary(1) * V.row(face(1)).transpose() +
+           f.bary(2) * V.row(face(2)).transpose();
+  }
+
+  /// The feature's photo coordinate under the current cameras.
+  [[nodiscard]] std::optional<Eigen::Vector2d> feature_uv(const io::FeatureSpec& f) const {
+    if (!snapshot_ || snapshot_->uv.rows() != scene_.mesh.V.rows()) return std::nullopt;
+    if (f.vertex) return Eigen::Vector2d(snapshot_->uv.row(*f.vertex).transpose());
+    const auto face = scene_.mesh.F.row(*f.face);
+    return Eigen::Vector2d(f.bary(0) * snapshot_->uv.row(face(0)).transpose() +
+                           f.bary(1) * snapshot_->uv.row(face(1)).transpose() +
+                           f.bary(2) * snapshot_->uv.row(face(2)).transpose());
+  }
+
+  void draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) {
+    glViewport(int(view_rect_.x * scale_x), int(fb_height - (view_rect_.y + view_rect_.w) * scale_y),
+               int(view_rect_.z * scale_x), int(view_rect_.w * scale_y));
+    glm::mat4 mv, proj;
+    matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+    view_->draw(mv, proj, draw_options_);
+  }
+
+  void render_to(render::OffscreenTarget& target, bool transparent) const {
+    target.bind();
+    glClearColor(0.16f, 0.17f, 0.19f, transparent ? 0.0f : 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glm::mat4 mv, proj;
+    matrices(target.width(), target.height(), mv, proj);
+    view_->draw(mv, proj, draw_options_);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  void save_screenshot(const std::string& path, int width, int height, bool transparent) {
+    render::OffscreenTarget target(width, height);
+    render_to(target, transparent);
+    io::Image image{width, height, target.read_rgba(), transparent};
+    io::save_png(path, image);
+  }
+
+  void screenshot() {
+    fs::create_directories("screenshots");
+    const std::string path = "screenshots/morphotex-" + timestamp() + ".png";
+    try {
+      save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
+                      screenshot_transparent_);
+      message_ = "saved " + path;
+    } catch (const std::exception& e) {
+      message_ = std::string("screenshot failed: ") + e.what();
+    }
+  }
+
+  void save_scene() {
+    scene_.features = editor_.features();
+    try {
+      io::save_scene(scene_.path, scene_);
+      editor_.mark_saved();
+      message_ = "saved " + scene_.path;
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+  }
+
+  void export_obj() {
+    if (!snapshot_) {
+      message_ = "nothing to export yet: run the solver";
+      return;
+    }
+    const std::string dir = (fs::path(scene_.path).parent_path() / "morphotex-result").string();
+    try {
+      io::SolveRecord record;
+      record.scene_path = scene_.path;
+      record.params = params_;
+      record.vertex_count = scene_.mesh.vertex_count();
+      record.feature_count = static_cast<int>(editor_.features().size());
+      record.converged = snapshot_->converged;
+      record.steps.push_back(*snapshot_);
+      io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
+                       io::make_report(record, *snapshot_), nullptr);
+      message_ = "exported " + dir + "/result.obj";
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+  }
+
+  void handle_shortcuts() {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z)) {
+      if (shift ? editor_.redo() : editor_.undo()) restart(false);
+    }
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y) && editor_.redo()) restart(false);
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S)) save_scene();
+    if (ImGui::IsKeyPressed(GLFW_KEY_F12)) screenshot();
+    if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_R)) {
+      camera_.reset(shape());
+      global_view_ = false;
+    }
+    if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G)) global_view_ = !global_view_;
+    if ((ImGui::IsKeyPressed(GLFW_KEY_DELETE) || ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE)) && selected_ >= 0) {
+      editor_.remove(selected_);
+      selected_ = -1;
+      restart(false);
+    }
+  }
+
+  void build_ui() {
+    ImGuiIO& io = ImGui::GetIO();
+    const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+    const float menu_h = ImGui::GetFrameHeight(), status_h = ImGui::GetFrameHeight() + 6;
+    const float panel_w = 330, photo_w = std::max(200.0f, (W - panel_w) * 0.42f);
+
+    if (ImGui::BeginMainMenuBar()) {
+      if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("Save scene", "Ctrl+S")) save_scene();
+        if (ImGui::MenuItem("Export OBJ + MTL + PNG")) export_obj();
+        if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
+        ImGui::Separator();
+        if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        ImGui::EndMenu();
+      }
+      if (ImGui::BeginMenu("Edit")) {
+        if (ImGui::MenuItem("Undo", "Ctrl+Z", false, editor_.can_undo()) && editor_.undo()) restart(false);
+        if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo()) && editor_.redo()) restart(false);
+        ImGui::EndMenu();
+      }
+      if (ImGui::BeginMenu("View")) {
+        if (ImGui::MenuItem("Reset view", "R")) {
+          camera_.reset(shape());
+          global_view_ = false;
+        }
+        ImGui::MenuItem("View from the global camera", "G", &global_view_);
+        ImGui::EndMenu();
+      }
+      ImGui::EndMainMenuBar();
+    }
+
+    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+    ImGui::SetNextWindowPos(ImVec2(0, menu_h));
+    ImGui::SetNextWindowSize(ImVec2(panel_w, H - menu_h - status_h));
+    ImGui::Begin("Controls", nullptr, fixed);
+    build_solver_panel();
+    build_display_panel();
+    build_feature_list();
+    ImGui::End();
+
+    view_rect_ = ImVec4(panel_w, menu_h, W - panel_w - photo_w, H - menu_h - status_h);
+
+    ImGui::SetNextWindowPos(ImVec2(W - photo_w, menu_h));
+    ImGui::SetNextWindowSize(ImVec2(photo_w, H - menu_h - status_h));
+    ImGui::Begin("Photo", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+    build_photo_panel();
+    ImGui::End();
+
+    ImGui::SetNextWindowPos(ImVec2(0, H - status_h));
+    ImGui::SetNextWindowSize(ImVec2(W, status_h));
+    ImGui::Begin("Status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+    const auto status = worker_.status();
+    char text[512];
+    std::snprintf(text, sizeof text, "%s | iteration %d%s | E %.4e | step %.1f ms | %.0f fps | %s%s",
+                  status.busy ? "solving" : (status.running ? "running" : "paused"), status.iteration,
+                  status.converged ? " (converged)" : "", snapshot_ ? snapshot_->energy : 0.0,
+                  snapshot_ ? snapshot_->ms.total : 0.0, io.Framerate, editor_.dirty() ? "unsaved edits | " : "",
+                  message_.c_str());
+    ImGui::TextUnformatted(text);
+    ImGui::End();
+
+    handle_view_input();
+    draw_overlays();
+    build_quit_dialog();
+  }
+
+  void build_solver_panel() {
+    if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    bool changed = false;
+    float alpha = float(params_.alpha), beta = float(params_.beta), epsilon = float(params_.epsilon);
+    changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
+    changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
+    changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
+    changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
+    int mode = static_cast<int>(params_.deform_mode);
+    const char* modes[] = {"laplacian", "arap", "sr-arap"};
+    changed |= ImGui::Combo("deform", &mode, modes, 3);
+    changed |= ImGui::Checkbox("deform the shape", &params_.deform);
+    if (changed) {
+      params_.alpha = alpha;
+      params_.beta = beta;
+      params_.epsilon = epsilon;
+      params_.deform_mode = static_cast<core::DeformMode>(mode);
+      history_.clear();
+      worker_.set_params(params_);
+      if (auto_run_) worker_.run();
+    }
+    if (ImGui::Button("Run")) {
+      auto_run_ = true;
+      worker_.run();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Pause")) {
+      auto_run_ = false;
+      worker_.pause();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) {
+      auto_run_ = false;
+      worker_.step();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) {
+      auto_run_ = false;
+      history_.clear();
+      worker_.reset();
+      snapshot_.reset();
+      upload_original();
+    }
+    if (!history_.empty())
+      ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                       ImVec2(0, 60));
+    if (snapshot_)
+      ImGui::Text("last step %.1f ms: geodesic %.1f, cameras %.1f,\ndeform %.1f, visibility %.1f; upload %.1f ms",
+                  snapshot_->ms.total, snapshot_->ms.geodesic, snapshot_->ms.cameras, snapshot_->ms.deform,
+                  snapshot_->ms.visibility, upload_ms_);
+  }
+
+  void build_display_panel() {
+    if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    ImGui::Checkbox("wireframe", &draw_options_.wireframe);
+    if (ImGui::Checkbox("original shape", &show_original_)) upload();
+    ImGui::Checkbox("feature markers", &show_markers_);
+    ImGui::Checkbox("texture stretch heat map", &draw_options_.stretch);
+    ImGui::Checkbox("outline on the photo", &show_outline_);
+    ImGui::Checkbox("view from the global camera", &global_view_);
+    ImGui::SliderFloat("onion skin", &onion_opacity_, 0.0f, 1.0f, "%.2f");
+    ImGui::Checkbox("global camera frustum", &show_frustum_);
+    ImGui::SliderInt("screenshot scale", &screenshot_scale_, 1, 4);
+    ImGui::Checkbox("transparent screenshots", &screenshot_transparent_);
+  }
+
+  void build_feature_list() {
+    if (!ImGui::CollapsingHeader("Features", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
+                                            : "Click the mesh, then the photo, to add a pair. Drag a marker "
+                                              "to move it; Delete removes the selected one.");
+    if (pending_ && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) pending_.reset();
+    const auto& features = editor_.features();
+    int worst = -1;
+    double worst_error = -1;
+    std::vector<double> errors(features.size(), -1);
+    for (std::size_t j = 0; j < features.size(); ++j)
+      if (auto uv = feature_uv(features[j])) {
+        errors[j] = (*uv - features[j].pixel).norm();
+        if (errors[j] > worst_error) {
+          worst_error = errors[j];
+          worst = static_cast<int>(j);
+        }
+      }
+    ImGui::BeginChild("feature list", ImVec2(0, 0), true);
+    for (std::size_t j = 0; j < features.size(); ++j) {
+      char label[96];
+      if (errors[j] >= 0)
+        std::snprintf(label, sizeof label, "%2zu  %6.2f px  (%.0f, %.0f)", j, errors[j], features[j].pixel.x(),
+                      features[j].pixel.y());
+      else
+        std::snprintf(label, sizeof label, "%2zu  (%.0f, %.0f)", j, features[j].pixel.x(), features[j].pixel.y());
+      if (static_cast<int>(j) == worst) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+      if (ImGui::Selectable(label, selected_ == static_cast<int>(j))) selected_ = static_cast<int>(j);
+      if (static_cast<int>(j) == worst) ImGui::PopStyleColor();
+    }
+    ImGui::EndChild();
+  }
+
+  void build_photo_panel() {
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const float fit = std::min(avail.x / scene_.image.width, avail.y / scene_.image.height);
+    const float zoom = fit * photo_zoom_;
+    photo_origin_ = ImVec2(origin.x + photo_pan_.x + (avail.x - scene_.image.width * zoom) / 2,
+                           origin.y + photo_pan_.y + (avail.y - scene_.image.height * zoom) / 2);
+    photo_scale_ = zoom;
+    ImGui::InvisibleButton("photo canvas", avail, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                                                       ImGuiButtonFlags_MouseButtonMiddle);
+    const bool hovered = ImGui::IsItemHovered();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->PushClipRect(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), true);
+    draw->AddRectFilled(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), IM_COL32(40, 42, 46, 255));
+    const ImVec2 end(photo_origin_.x + scene_.image.width * zoom, photo_origin_.y + scene_.image.height * zoom);
+    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), photo_origin_, end);
+    auto to_panel = [&](const Eigen::Vector2d& p) {
+      return ImVec2(photo_origin_.x + float(p.x()) * zoom, photo_origin_.y + float(p.y()) * zoom);
+    };
+    if (show_outline_ && snapshot_) draw_outline(draw, to_panel);
+    const auto& features = editor_.features();
+    for (std::size_t j = 0; j < features.size(); ++j) {
+      const ImVec2 p = to_panel(features[j].pixel);
+      if (auto uv = feature_uv(features[j])) draw->AddLine(p, to_panel(*uv), IM_COL32(255, 200, 60, 255), 1.5f);
+      const bool sel = static_cast<int>(j) == selected_;
+      draw->AddCircleFilled(p, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
+      char number[8];
+      std::snprintf(number, sizeof number, "%zu", j);
+      draw->AddText(ImVec2(p.x + 6, p.y - 8), IM_COL32(255, 255, 255, 230), number);
+    }
+    draw->PopClipRect();
+
+    // Zoom about the cursor, pan with the right or middle button.
+    ImGuiIO& io = ImGui::GetIO();
+    if (hovered && io.MouseWheel != 0) {
+      const float old = photo_zoom_;
+      photo_zoom_ = std::clamp(photo_zoom_ * std::pow(1.15f, io.MouseWheel), 0.2f, 40.0f);
+      const float k = photo_zoom_ / old;
+      const ImVec2 centre(origin.x + avail.x / 2 + photo_pan_.x, origin.y + avail.y / 2 + photo_pan_.y);
+      photo_pan_.x += (io.MousePos.x - centre.x) * (1 - k);
+      photo_pan_.y += (io.MousePos.y - centre.y) * (1 - k);
+    }
+    if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
+      photo_pan_.x += io.MouseDelta.x;
+      photo_pan_.y += io.MouseDelta.y;
+    }
+    const Eigen::Vector2d mouse_pixel((io.MousePos.x - photo_origin_.x) / zoom, (io.MousePos.y - photo_origin_.y) / zoom);
+    const bool inside = mouse_pixel.x() >= 0 && mouse_pixel.y() >= 0 && mouse_pixel.x() <= scene_.image.width &&
+                        mouse_pixel.y() <= scene_.image.height;
+    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+      // Grab a marker, or finish a pending pair.
+      photo_drag_ = -1;
+      for (std::size_t j = 0; j < features.size(); ++j) {
+        const ImVec2 p = to_panel(features[j].pixel);
+        if (std::hypot(p.x - io.MousePos.x, p.y - io.MousePos.y) < 7) photo_drag_ = static_cast<int>(j);
+      }
+      if (photo_drag_ >= 0 && !pending_) {
+        selected_ = photo_drag_;
+        drag_before_ = features;
+      } else if (pending_ && inside) {
+        io::FeatureSpec spec;
+        spec.face = pending_->face;
+        spec.bary = pending_->bary;
+        spec.pixel = mouse_pixel;
+        editor_.add(spec);
+        selected_ = static_cast<int>(editor_.features().size()) - 1;
+        pending_.reset();
+        photo_drag_ = -1;
+        restart(false);
+      }
+    }
+    if (photo_drag_ >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left) && inside) {
+      auto moved = editor_.features();
+      moved[photo_drag_].pixel = mouse_pixel;
+      editor_.preview(moved);
+    }
+    if (photo_drag_ >= 0 && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+      if (editor_.features()[photo_drag_].pixel != drag_before_[photo_drag_].pixel) {
+        editor_.commit_drag(drag_before_);
+        restart(false);
+      }
+      photo_drag_ = -1;
+    }
+  }
+
+  template <typename ToPanel>
+  void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
+    // Silhouette and boundary of the textured region, in photo coordinates.
+    const auto& T = snapshot_->textured;
+    std::vector<int> count(edges_.rows(), 0);
+    // Edges adjacent to exactly one textured face.
+    std::vector<std::pair<std::pair<int, int>, int>> list;
+    list.reserve(3 * scene_.mesh.F.rows());
+    for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
+      if (T[f])
+        for (int k = 0; k < 3; ++k)
+          list.push_back({std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3)), 1});
+    std::sort(list.begin(), list.end());
+    for (std::size_t i = 0; i < list.size();) {
+      std::size_t j = i + 1;
+      while (j < list.size() && list[j].first == list[i].first) ++j;
+      if (j - i == 1) {
+        const auto [a, b] = list[i].first;
+        draw->AddLine(to_panel(snapshot_->uv.row(a).transpose()), to_panel(snapshot_->uv.row(b).transpose()),
+                      IM_COL32(120, 255, 120, 220), 1.0f);
+      }
+      i = j;
+    }
+  }
+
+  void handle_view_input() {
+    ImGuiIO& io = ImGui::GetIO();
+    const bool over_view = io.MousePos.x >= view_rect_.x && io.MousePos.x < view_rect_.x + view_rect_.z &&
+                           io.MousePos.y >= view_rect_.y && io.MousePos.y < view_rect_.y + view_rect_.w;
+    if (io.WantCaptureMouse && !view_dragging_) return;
+    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+      press_ = io.MousePos;
+      view_dragging_ = true;
+      mesh_drag_ = -1;
+      if (show_markers_) {
+        const auto& features = editor_.features();
+        for (std::size_t j = 0; j < features.size(); ++j)
+          if (auto s = to_screen(feature_position(features[j])))
+            if (std::hypot(s->x - io.MousePos.x, s->y - io.MousePos.y) < 8) mesh_drag_ = static_cast<int>(j);
+        if (mesh_drag_ >= 0) {
+          selected_ = mesh_drag_;
+          drag_before_ = features;
+        }
+      }
+    }
+    if (over_view && (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsMouseClicked(ImGuiMouseButton_Middle)))
+      view_dragging_ = true;
+    if (view_dragging_) {
+      if (mesh_drag_ >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        if (auto hit = pick_at(io.MousePos)) {
+          auto moved = editor_.features();
+          moved[mesh_drag_].vertex.reset();
+          moved[mesh_drag_].face = hit->face;
+          moved[mesh_drag_].bary = hit->bary;
+          editor_.preview(moved);
+        }
+      } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
+          global_view_ = false;
+          camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
+        }
+      } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
+        global_view_ = false;
+        camera_.pan(io.MouseDelta.x, io.MouseDelta.y, view_rect_.w);
+      }
+    }
+    if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && view_dragging_) {
+      const bool click = std::hypot(io.MousePos.x - press_.x, io.MousePos.y - press_.y) < 3;
+      if (mesh_drag_ >= 0) {
+        if (!click) {
+          editor_.commit_drag(drag_before_);
+          restart(false);
+        }
+      } else if (click) {
+        if (auto hit = pick_at(io.MousePos)) {
+          pending_ = hit;
+          message_ = "picked face " + std::to_string(hit->face) + ": now click the photo";
+        }
+      }
+      mesh_drag_ = -1;
+    }
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ImGui::IsMouseDown(ImGuiMouseButton_Right) &&
+        !ImGui::IsMouseDown(ImGuiMouseButton_Middle))
+      view_dragging_ = false;
+    if (over_view && !io.WantCaptureMouse && io.MouseWheel != 0) {
+      global_view_ = false;
+      camera_.zoom(io.MouseWheel);
+    }
+  }
+
+  void draw_overlays() {
+    ImDrawList* draw = ImGui::GetForegroundDrawList();
+    draw->PushClipRect(ImVec2(view_rect_.x, view_rect_.y), ImVec2(view_rect_.x + view_rect_.z, view_rect_.y + view_rect_.w));
+    if (global_view_ && snapshot_ && onion_opacity_ > 0) {
+      // The photo over the view, in the same letterboxed frame as the 3D projection.
+      const float aspect = view_rect_.z / view_rect_.w;
+      const float photo_aspect = float(scene_.image.width) / scene_.image.height;
+      float w = view_rect_.z, h = view_rect_.w;
+      if (aspect > photo_aspect) w = h * photo_aspect; else h = w / photo_aspect;
+      const ImVec2 a(view_rect_.x + (view_rect_.z - w) / 2, view_rect_.y + (view_rect_.w - h) / 2);
+      draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), a,
+                     ImVec2(a.x + w, a.y + h), ImVec2(0, 0), ImVec2(1, 1),
+                     IM_COL32(255, 255, 255, int(onion_opacity_ * 255)));
+    }
+    if (show_markers_) {
+      const auto& features = editor_.features();
+      for (std::size_t j = 0; j < features.size(); ++j)
+        if (auto s = to_screen(feature_position(features[j]))) {
+          const bool sel = static_cast<int>(j) == selected_;
+          draw->AddCircleFilled(*s, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
+          char number[8];
+          std::snprintf(number, sizeof number, "%zu", j);
+          draw->AddText(ImVec2(s->x + 6, s->y - 8), IM_COL32(255, 255, 255, 230), number);
+        }
+      if (pending_) {
+        const auto face = scene_.mesh.F.row(pending_->face);
+        const Eigen::MatrixXd& V = shape();
+        const Eigen::Vector3d p = pending_->bary(0) * V.row(face(0)).transpose() +
+                                  pending_->bary(1) * V.row(face(1)).transpose() +
+                                  pending_->bary(2) * V.row(face(2)).transpose();
+        if (auto s = to_screen(p)) draw->AddCircle(*s, 8.0f, IM_COL32(255, 255, 0, 255), 0, 2.5f);
+      }
+    }
+    if (show_frustum_ && snapshot_ && !global_view_) draw_frustum(draw);
+    draw->PopClipRect();
+  }
+
+  void draw_frustum(ImDrawList* draw) {
+    // An affine camera's frustum is a box: the photo's rectangle swept along the viewing direction.
+    const core::AffineCamera& cam = snapshot_->global_camera;
+    const Eigen::Vector3d d = cam.view_direction();
+    const Eigen::MatrixXd& V = shape();
+    const Eigen::VectorXd depth = V * d;
+    const Eigen::Vector3d centre = V.colwise().mean().transpose();
+    Eigen::Matrix3d A;
+    A.row(0) = cam.M.row(0);
+    A.row(1) = cam.M.row(1);
+    A.row(2) = d.transpose();
+    const Eigen::Matrix3d inv = A.inverse();
+    auto corner = [&](double x, double y, double z) {
+      return Eigen::Vector3d(inv * Eigen::Vector3d(x - cam.c(0), y - cam.c(1), z));
+    };
+    const double lo = depth.minCoeff() - 0.2 * (depth.maxCoeff() - depth.minCoeff()), hi = depth.maxCoeff();
+    (void)centre;
+    const double W = scene_.image.width, H = scene_.image.height;
+    const Eigen::Vector3d c[8] = {corner(0, 0, lo), corner(W, 0, lo), corner(W, H, lo), corner(0, H, lo),
+                                  corner(0, 0, hi), corner(W, 0, hi), corner(W, H, hi), corner(0, H, hi)};
+    const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+    for (const auto& e : edges) {
+      auto a = to_screen(c[e[0]]), b = to_screen(c[e[1]]);
+      if (a && b) draw->AddLine(*a, *b, IM_COL32(255, 210, 80, 200), e[0] < 4 && e[1] < 4 ? 2.0f : 1.0f);
+    }
+  }
+
+  void build_quit_dialog() {
+    if (glfwWindowShouldClose(window_) && editor_.dirty() && !quit_confirmed_) {
+      glfwSetWindowShouldClose(window_, GLFW_FALSE);
+      ImGui::OpenPopup("Unsaved edits");
+    }
+    if (ImGui::BeginPopupModal("Unsaved edits", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::Text("The features were edited since the scene was saved.");
+      if (ImGui::Button("Save and quit")) {
+        save_scene();
+        if (!editor_.dirty()) {
+          quit_confirmed_ = true;
+          glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        }
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Quit without saving")) {
+        quit_confirmed_ = true;
+        glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    }
+  }
+
+  void drop(const std::string& path) {
+    const std::string ext = fs::path(path).extension().string();
+    try {
+      if (ext == ".json") {
+        load(path);
+      } else {
+        message_ = "drop a SCENE.json (meshes and photos are set in the scene file)";
+      }
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+  }
+
+  // Scripted capture.
+  void solve_now(int max_iterations) {
+    core::Solver solver(io::to_problem(scene_), params_);
+    while (!solver.converged() && solver.iteration() < max_iterations) {
+      auto snap = solver.step();
+      std::printf("iteration %2d  E %.6e  %.1f ms%s\n", snap->iteration, snap->energy, snap->ms.total,
+                  snap->converged ? "  converged" : "");
+      snapshot_ = std::make_shared<const core::Snapshot>(std::move(*snap));
+    }
+    std::fflush(stdout);
+    upload();
+  }
+
+  void set_scripted_view(const std::string& view) {
+    camera_.reset(shape());
+    global_view_ = view == "global" && snapshot_;
+    if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
+  }
+
+  CameraController& camera() { return camera_; }
+  bool global_view() const { return global_view_; }
+  void set_global_view(bool on) { global_view_ = on; }
+  const core::SolverParams& params() const { return params_; }
+  ImVec4& view_rect() { return view_rect_; }
+
+private:
+  GLFWwindow* window_;
+  io::Scene scene_;
+  FeatureEditor editor_;
+  core::SolverParams params_;
+  SolverWorker worker_;
+  std::unique_ptr<render::MeshView> view_;
+  std::shared_ptr<const core::Snapshot> snapshot_, shown_;
+  std::vector<float> history_;
+  CameraController camera_;
+  Eigen::MatrixXi edges_;
+  render::DrawOptions draw_options_;
+  ImVec4 view_rect_{0, 0, 1, 1};
+  ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
+  float photo_zoom_ = 1.0f, photo_scale_ = 1.0f, onion_opacity_ = 0.0f;
+  bool auto_run_ = true, show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
+  bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
+  int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
+  FeatureEditor::Features drag_before_;
+  std::optional<Pick> pending_;
+  std::string message_;
+  double upload_ms_ = 0;
+
+public:
+  friend int run_view(const ViewerOptions& options);
+};
+
+Viewer* dropped_target = nullptr;
+
+void on_drop(GLFWwindow*, int count, const char** paths) {
+  if (dropped_target && count > 0) dropped_target->drop(paths[0]);
+}
+
+bool parse_size(const std::string& text, int& w, int& h) {
+  return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 && w <= 16384 && h <= 16384;
+}
+
+} // namespace
+
+int run_view(const ViewerOptions& options) {
+  const bool scripted = !options.screenshot.empty();
+  int shot_w = 1280, shot_h = 800;
+  if (!parse_size(options.size, shot_w, shot_h)) throw InputError("--size must be WIDTHxHEIGHT, got " + options.size);
+  const std::string scene_path = options.scene.empty() ? default_scene_path() : options.scene;
+  // Check the scene before any window appears, for a clear error.
+  (void)io::load_scene(scene_path);
+
+  glfwSetErrorCallback([](int, const char* text) { std::fprintf(stderr, "morphotex: GLFW: %s\n", text); });
+  if (!glfwInit())
+    throw IoError("cannot open a window (no display?); run under Xvfb, e.g. xvfb-run -a morphotex view ... "
+                  "--screenshot out.png");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  if (scripted) glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  GLFWwindow* window = glfwCreateWindow(1600, 900, "morphotex", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    throw IoError("cannot create an OpenGL 3.3 window");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int code = 0;
+  {
+    Viewer viewer(window, scene_path);
+    if (scripted) {
+      if (options.solve) viewer.solve_now(viewer.params().iterations);
+      viewer.set_scripted_view(options.view);
+      const int frames = std::max(1, options.turntable);
+      for (int k = 0; k < frames; ++k) {
+        std::string path = options.screenshot;
+        if (options.turntable > 0) {
+          const fs::path p(options.screenshot);
+          char suffix[16];
+          std::snprintf(suffix, sizeof suffix, "_%03d", k);
+          path = (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+          viewer.set_global_view(false);
+          viewer.camera().set_yaw_pitch(float(2 * std::numbers::pi * k / frames), 0.25f);
+        }
+        viewer.save_screenshot(path, shot_w, shot_h, options.transparent);
+        std::printf("wrote %s\n", path.c_str());
+      }
+    } else {
+      dropped_target = &viewer;
+      glfwSetDropCallback(window, on_drop);
+      while (!glfwWindowShouldClose(window)) { // the quit dialog clears the flag while edits are unsaved
+        glfwPollEvents();
+        if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
+          glfwWaitEventsTimeout(0.1);
+          continue;
+        }
+        viewer.poll_solver();
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        viewer.handle_shortcuts();
+        viewer.build_ui();
+        ImGui::Render();
+        int fb_w = 0, fb_h = 0, win_w = 1, win_h = 1;
+        glfwGetFramebufferSize(window, &fb_w, &fb_h);
+        glfwGetWindowSize(window, &win_w, &win_h);
+        glViewport(0, 0, fb_w, fb_h);
+        glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        viewer.draw_3d(fb_w, fb_h, float(fb_w) / win_w, float(fb_h) / win_h);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        glfwSwapBuffers(window);
+      }
+      dropped_target = nullptr;
+    }
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return code;
+}
+
+} // namespace morphotex::app

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace morphotex::app {
+
+struct ViewerOptions {
+  std::string scene;           ///< empty: the generated default scene
+  bool solve = false;          ///< scripted capture: solve to convergence first
+  std::string screenshot;      ///< scripted capture: save this PNG and exit
+  std::string size = "1280x800";
+  std::string view = "global"; ///< global | front | side
+  int turntable = 0;           ///< scripted capture: this many frames around the model
+  bool transparent = false;
+};
+
+/// Adds `morphotex view [SCENE.json] [--solve --screenshot out.png ...]`.
+CLI::App* add_view_command(CLI::App& app, ViewerOptions& options);
+
+/// Opens the viewer, or runs the scripted capture when a screenshot is asked
+/// for. Returns the process exit code.
+int run_view(const ViewerOptions& options);
+
+} // namespace morphotex::app
