@@ -23,3 +23,27 @@ morphotex_test(cli_tests
   cli/solve_command_test.cpp
 )
 add_dependencies(cli_tests morphotex)
+
+if(MORPHOTEX_BUILD_VIEWER)
+  morphotex_test(app_tests
+    app/feature_editor_test.cpp
+    app/solver_worker_test.cpp
+  )
+  target_link_libraries(app_tests PRIVATE morphotex_app)
+  morphotex_test(viewer_tests app/viewer_capture_test.cpp)
+  add_dependencies(viewer_tests morphotex)
+
+  # The worker test again under ThreadSanitizer, with the core compiled the same way.
+  option(MORPHOTEX_TSAN_TEST "Build the ThreadSanitizer worker test" ON)
+  if(MORPHOTEX_TSAN_TEST)
+    get_target_property(core_sources morphotex_core SOURCES)
+    list(TRANSFORM core_sources PREPEND ${PROJECT_SOURCE_DIR}/src/core/)
+    add_executable(worker_tsan_test app/solver_worker_test.cpp ${PROJECT_SOURCE_DIR}/src/app/solver_worker.cpp ${core_sources})
+    target_include_directories(worker_tsan_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_compile_options(worker_tsan_test PRIVATE -fsanitize=thread -O1 -g)
+    target_link_options(worker_tsan_test PRIVATE -fsanitize=thread)
+    target_link_libraries(worker_tsan_test PRIVATE morphotex::eigen morphotex::cholmod morphotex::threads morphotex::gtest ${CMAKE_DL_LIBS})
+    add_test(NAME SolverWorker.ThreadSanitizer COMMAND worker_tsan_test)
+    set_tests_properties(SolverWorker.ThreadSanitizer PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/app/tsan.supp")
+  endif()
+endif()

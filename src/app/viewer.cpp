@@ -42,8 +42,8 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
   view->add_flag("--solve", options.solve, "Solve to convergence before the screenshot");
   view->add_option("--screenshot", options.screenshot, "Save the 3D view as this PNG and exit (scripted capture)");
   view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
-  view->add_option("--view", options.view, "Screenshot view: global, front or side")
-      ->check(CLI::IsMember({"global", "front", "side"}));
+  view->add_option("--view", options.view, "Screenshot view: global, front, side or back")
+      ->check(CLI::IsMember({"global", "front", "side", "back"}));
   view->add_option("--turntable", options.turntable, "Save N screenshots around the model (name_000.png ...)");
   view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
   return view;
@@ -284,25 +284,37 @@ public:
     }
   }
 
+  /// Key presses arrive through GLFW's callback (queued), so that a press and
+  /// release between two frames still counts.
+  void key_pressed(int key, int mods) { keys_.emplace_back(key, mods); }
+
   void handle_shortcuts() {
     ImGuiIO& io = ImGui::GetIO();
+    auto keys = std::move(keys_);
+    keys_.clear();
     if (io.WantTextInput) return;
-    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z)) {
-      if (shift ? editor_.redo() : editor_.undo()) restart(false);
-    }
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y) && editor_.redo()) restart(false);
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S)) save_scene();
-    if (ImGui::IsKeyPressed(GLFW_KEY_F12)) screenshot();
-    if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_R)) {
-      camera_.reset(shape());
-      global_view_ = false;
-    }
-    if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G)) global_view_ = !global_view_;
-    if ((ImGui::IsKeyPressed(GLFW_KEY_DELETE) || ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE)) && selected_ >= 0) {
-      editor_.remove(selected_);
-      selected_ = -1;
-      restart(false);
+    for (const auto& [key, mods] : keys) {
+      const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+      if (ctrl && key == GLFW_KEY_Z) {
+        if (shift ? editor_.redo() : editor_.undo()) restart(false);
+      } else if (ctrl && key == GLFW_KEY_Y) {
+        if (editor_.redo()) restart(false);
+      } else if (ctrl && key == GLFW_KEY_S) {
+        save_scene();
+      } else if (key == GLFW_KEY_F12) {
+        screenshot();
+      } else if (!ctrl && key == GLFW_KEY_R) {
+        camera_.reset(shape());
+        global_view_ = false;
+      } else if (!ctrl && key == GLFW_KEY_G) {
+        global_view_ = !global_view_;
+      } else if (key == GLFW_KEY_ESCAPE) {
+        pending_.reset();
+      } else if ((key == GLFW_KEY_DELETE || key == GLFW_KEY_BACKSPACE) && selected_ >= 0) {
+        editor_.remove(selected_);
+        selected_ = -1;
+        restart(false);
+      }
     }
   }
 
@@ -443,7 +455,6 @@ public:
     ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
                                             : "Click the mesh, then the photo, to add a pair. Drag a marker "
                                               "to move it; Delete removes the selected one.");
-    if (pending_ && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) pending_.reset();
     const auto& features = editor_.features();
     int worst = -1;
     double worst_error = -1;
@@ -537,6 +548,7 @@ public:
         spec.pixel = mouse_pixel;
         editor_.add(spec);
         selected_ = static_cast<int>(editor_.features().size()) - 1;
+        message_ = "added feature " + std::to_string(selected_);
         pending_.reset();
         photo_drag_ = -1;
         restart(false);
@@ -767,6 +779,7 @@ public:
     camera_.reset(shape());
     global_view_ = view == "global" && snapshot_;
     if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
+    if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
   }
 
   CameraController& camera() { return camera_; }
@@ -795,6 +808,7 @@ private:
   int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
+  std::vector<std::pair<int, int>> keys_;
   std::string message_;
   double upload_ms_ = 0;
 
@@ -806,6 +820,10 @@ Viewer* dropped_target = nullptr;
 
 void on_drop(GLFWwindow*, int count, const char** paths) {
   if (dropped_target && count > 0) dropped_target->drop(paths[0]);
+}
+
+void on_key(GLFWwindow*, int key, int, int action, int mods) {
+  if (dropped_target && action == GLFW_PRESS) dropped_target->key_pressed(key, mods);
 }
 
 bool parse_size(const std::string& text, int& w, int& h) {
@@ -839,6 +857,7 @@ int run_view(const ViewerOptions& options) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
 
+  glfwSetKeyCallback(window, on_key); // before ImGui's backend, which chains it
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;

@@ -11,7 +11,7 @@ struct ViewerOptions {
   bool solve = false;          ///< scripted capture: solve to convergence first
   std::string screenshot;      ///< scripted capture: save this PNG and exit
   std::string size = "1280x800";
-  std::string view = "global"; ///< global | front | side
+  std::string view = "global"; ///< global | front | side | back
   int turntable = 0;           ///< scripted capture: this many frames around the model
   bool transparent = false;
 };

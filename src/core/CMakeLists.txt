@@ -12,5 +12,5 @@ add_library(morphotex_core
   visibility.cpp
 )
 target_include_directories(morphotex_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::threads)
+target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::threads ${CMAKE_DL_LIBS})
 add_library(morphotex::core ALIAS morphotex_core)

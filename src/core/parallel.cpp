@@ -5,20 +5,31 @@
 #include <thread>
 #include <vector>
 
-// Present when the BLAS is OpenBLAS; null otherwise.
-extern "C" void openblas_set_num_threads(int) __attribute__((weak));
-// Present when a library brought in OpenMP (CHOLMOD does); null otherwise.
-extern "C" void omp_set_num_threads(int) __attribute__((weak));
+#include <dlfcn.h>
 
 namespace morphotex::core {
 
+namespace {
+using SetThreads = void (*)(int);
+// Looked up at run time: present when the BLAS is OpenBLAS and when CHOLMOD
+// brought in OpenMP, absent otherwise.
+SetThreads find_setter(const char* name) { return reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, name)); }
+} // namespace
+
 void limit_blas_threads() {
-  static const bool done = [] {
-    if (openblas_set_num_threads) openblas_set_num_threads(1);
-    if (omp_set_num_threads) omp_set_num_threads(1);
+  static const SetThreads openblas = find_setter("openblas_set_num_threads");
+  static const SetThreads omp = find_setter("omp_set_num_threads");
+  static const bool blas_done = [] {
+    if (openblas) openblas(1);
     return true;
   }();
-  (void)done;
+  (void)blas_done;
+  // OpenMP's thread count is per calling thread: set it on each one.
+  thread_local const bool omp_done = [] {
+    if (omp) omp(1);
+    return true;
+  }();
+  (void)omp_done;
 }
 
 namespace {

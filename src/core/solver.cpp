@@ -234,6 +234,7 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
 Solver::~Solver() = default;
 
 std::optional<Snapshot> Solver::step(std::stop_token stop) {
+  limit_blas_threads(); // the step may run on another thread than the constructor
   auto& s = *state_;
   const auto start = Clock::now();
   const Mesh& mesh = s.problem.mesh;

@@ -1,0 +1,130 @@
+// The real viewer under Xvfb with Mesa's software OpenGL: scripted capture,
+// and real input events (xdotool) that pick a point on the mesh and on the photo.
+#include "io/image.h"
+#include "io/scene.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace morphotex;
+
+namespace {
+
+std::string binary() { return std::getenv("MORPHOTEX_BIN") ? std::getenv("MORPHOTEX_BIN") : "morphotex"; }
+
+int sh(const std::string& command) { return WEXITSTATUS(std::system(command.c_str())); }
+
+fs::path fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("morphotex_viewer_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// Fraction of pixels close to a colour of the photo's subject (orange, gold, dark stripes).
+struct Coverage {
+  double photo = 0, untextured = 0, background = 0;
+};
+
+Coverage measure(const io::Image& shot) {
+  Coverage c;
+  const std::size_t n = static_cast<std::size_t>(shot.width) * shot.height;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int r = shot.rgba[4 * k], g = shot.rgba[4 * k + 1], b = shot.rgba[4 * k + 2];
+    if (std::abs(r - 41) < 6 && std::abs(g - 43) < 6 && std::abs(b - 48) < 6) c.background += 1;
+    else if (r > g + 25 && g > b + 15) c.photo += 1; // warm photo colours
+    else if (std::abs(r - g) < 12 && std::abs(g - b) < 14 && r > 60) c.untextured += 1; // neutral grey
+  }
+  c.photo /= n;
+  c.untextured /= n;
+  c.background /= n;
+  return c;
+}
+
+} // namespace
+
+TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
+  const fs::path dir = fresh("capture");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const std::string scene = (dir / "scene" / "scene.json").string();
+  const std::string run = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " + scene + " --solve --size 640x400";
+  ASSERT_EQ(sh(run + " --view global --screenshot " + (dir / "global.png").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(run + " --view back --screenshot " + (dir / "side.png").string() + " >/dev/null"), 0);
+  const io::Image global = io::load_image((dir / "global.png").string());
+  const io::Image side = io::load_image((dir / "side.png").string());
+  ASSERT_EQ(global.width, 640);
+  ASSERT_EQ(global.height, 400);
+  const Coverage g = measure(global), s = measure(side);
+  // Seen as the photo sees it, the photo covers most of the model...
+  EXPECT_GT(g.photo, 0.05) << "photo colours " << g.photo;
+  EXPECT_GT(g.background, 0.3);
+  // ...and from behind, the far half shows the untextured colour, not a mirrored photo.
+  EXPECT_GT(s.untextured, 0.03) << "untextured " << s.untextured;
+  EXPECT_LT(s.photo, 0.5 * g.photo) << "photo colours from behind " << s.photo;
+  ASSERT_EQ(sh(run + " --turntable 3 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
+  for (const char* name : {"turn_000.png", "turn_001.png", "turn_002.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  fs::remove_all(dir);
+}
+
+TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
+  const fs::path dir = fresh("input");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  const auto count = [&] {
+    std::ifstream in(scene);
+    return nlohmann::json::parse(in)["features"].size();
+  };
+  ASSERT_EQ(count(), 12u);
+  // One X server for the viewer and xdotool; the window opens at 1600x900 at the origin.
+  const std::string script = R"(
+    set -e
+    Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
+    trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
+    sleep 1
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 698 447 click 1     # the mesh, in the middle of the 3D view
+    sleep 1
+    xdotool mousemove 1333 447 click 1    # the photo panel
+    sleep 1
+    xdotool key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/after_add.json
+    xdotool key ctrl+z
+    sleep 1
+    xdotool key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/after_undo.json
+  )";
+  const std::string command = "D=$((90 + RANDOM % 100)) BIN=" + binary() + " SCENE=" + scene.string() +
+                              " LOG=" + (dir / "viewer.log").string() + " OUT=" + dir.string() + " bash -c '" +
+                              [&] {
+                                std::string s = script;
+                                std::string out;
+                                for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+                                return out;
+                              }() + "'";
+  ASSERT_EQ(sh(command), 0);
+  std::ifstream added(dir / "after_add.json"), undone(dir / "after_undo.json");
+  const auto a = nlohmann::json::parse(added), u = nlohmann::json::parse(undone);
+  ASSERT_EQ(a["features"].size(), 13u) << "viewer log: " << [&] {
+    std::ifstream log(dir / "viewer.log");
+    std::stringstream ss;
+    ss << log.rdbuf();
+    return ss.str();
+  }();
+  const auto& f = a["features"][12];
+  EXPECT_TRUE(f.contains("face") && f.contains("bary")) << f.dump();
+  EXPECT_NEAR(f["bary"][0].get<double>() + f["bary"][1].get<double>() + f["bary"][2].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(u["features"].size(), 12u);
+  fs::remove_all(dir);
+}
