@@ -6,3 +6,7 @@ target_link_libraries(morphotex_evaluate PRIVATE morphotex::core)
 add_executable(morphotex_bench solver_bench.cpp)
 target_link_libraries(morphotex_bench PRIVATE morphotex::core morphotex::io morphotex::benchmark)
 target_compile_definitions(morphotex_bench PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A lion scene for the viewer's frame-time measurement (scripts/bench-viewer.sh).
+add_executable(morphotex_make_lion_scene make_lion_scene.cpp)
+target_link_libraries(morphotex_make_lion_scene PRIVATE morphotex::core morphotex::io)

@@ -2,6 +2,9 @@
 
 #include "core/error.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 namespace morphotex::app {
 
 SolverWorker::SolverWorker() : thread_([this](std::stop_token stop) { loop(stop); }) {}
@@ -80,6 +83,8 @@ SolverWorker::Status SolverWorker::status() const {
 }
 
 void SolverWorker::loop(std::stop_token stop) {
+  // Below the render loop: a frame must never wait for a step.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
   std::unique_ptr<core::Solver> solver;
   core::Problem problem;
   while (!stop.stop_requested()) {

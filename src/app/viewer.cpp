@@ -6,7 +6,10 @@
 #include "app/solver_worker.h"
 #include "core/error.h"
 #include "core/operators.h"
+#include "core/parallel.h"
 #include "io/default_scene.h"
+#include "io/gltf_writer.h"
+#include "io/mesh_io.h"
 #include "io/image.h"
 #include "io/preview.h"
 #include "io/result_writer.h"
@@ -24,6 +27,8 @@
 #include <Eigen/Dense>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +36,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -46,6 +52,8 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
       ->check(CLI::IsMember({"global", "front", "side", "back"}));
   view->add_option("--turntable", options.turntable, "Save N screenshots around the model (name_000.png ...)");
   view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
+  view->add_option("--benchmark-frames", options.benchmark_frames,
+                   "Measure N frames while the solver runs and N idle, print median and 99th percentile");
   return view;
 }
 
@@ -118,6 +126,7 @@ public:
   void poll_solver() {
     auto latest = worker_.latest();
     if (latest && latest != snapshot_) {
+      if (!snapshot_ && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
       snapshot_ = latest;
       if (history_.empty() || snapshot_->iteration <= history_.size()) history_.clear();
       history_.push_back(static_cast<float>(snapshot_->energy));
@@ -284,6 +293,20 @@ public:
     }
   }
 
+  void export_glb() {
+    if (!snapshot_) {
+      message_ = "nothing to export yet: run the solver";
+      return;
+    }
+    const std::string path = (fs::path(scene_.path).parent_path() / "morphotex-result.glb").string();
+    try {
+      io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
+      message_ = "exported " + path;
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+  }
+
   /// Key presses arrive through GLFW's callback (queued), so that a press and
   /// release between two frames still counts.
   void key_pressed(int key, int mods) { keys_.emplace_back(key, mods); }
@@ -328,6 +351,7 @@ public:
       if (ImGui::BeginMenu("File")) {
         if (ImGui::MenuItem("Save scene", "Ctrl+S")) save_scene();
         if (ImGui::MenuItem("Export OBJ + MTL + PNG")) export_obj();
+        if (ImGui::MenuItem("Export binary glTF (.glb)")) export_glb();
         if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
         ImGui::Separator();
         if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
@@ -627,6 +651,7 @@ public:
       } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
         if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
           global_view_ = false;
+          user_moved_view_ = true;
           camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
         }
       } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
@@ -752,10 +777,45 @@ public:
   void drop(const std::string& path) {
     const std::string ext = fs::path(path).extension().string();
     try {
-      if (ext == ".json") {
+      std::string lower = ext;
+      for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (lower == ".json") {
         load(path);
+      } else if (lower == ".png" || lower == ".jpg" || lower == ".jpeg" || lower == ".bmp" || lower == ".tga") {
+        // A new photo for the same mesh: features whose pixel falls outside it are dropped.
+        scene_.image = io::load_image(path);
+        scene_.image_path = path;
+        scene_.image_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
+        auto kept = editor_.features();
+        std::erase_if(kept, [&](const io::FeatureSpec& f) {
+          return f.pixel.x() > scene_.image.width || f.pixel.y() > scene_.image.height;
+        });
+        const auto before = editor_.features();
+        editor_.preview(kept);
+        editor_.commit_drag(before);
+        view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
+        restart(true);
+        message_ = "photo " + path;
       } else {
-        message_ = "drop a SCENE.json (meshes and photos are set in the scene file)";
+        // A new mesh with the same photo: features on vertices or faces it lacks are dropped.
+        core::Mesh mesh = io::load_mesh(path);
+        scene_.mesh = std::move(mesh);
+        scene_.mesh_path = path;
+        scene_.mesh_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
+        auto kept = editor_.features();
+        std::erase_if(kept, [&](const io::FeatureSpec& f) {
+          return (f.vertex && *f.vertex >= scene_.mesh.vertex_count()) || (f.face && *f.face >= scene_.mesh.face_count());
+        });
+        const auto before = editor_.features();
+        editor_.preview(kept);
+        editor_.commit_drag(before);
+        view_->set_faces(scene_.mesh.F);
+        edges_ = core::unique_edges(scene_.mesh.F);
+        camera_.reset(scene_.mesh.V);
+        snapshot_.reset();
+        upload_original();
+        restart(true);
+        message_ = "mesh " + path;
       }
     } catch (const Error& e) {
       message_ = e.what();
@@ -782,6 +842,9 @@ public:
     if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
   }
 
+  SolverWorker& worker() { return worker_; }
+  core::SolverParams& mutable_params() { return params_; }
+  double upload_ms() const { return upload_ms_; }
   CameraController& camera() { return camera_; }
   bool global_view() const { return global_view_; }
   void set_global_view(bool on) { global_view_ = on; }
@@ -804,6 +867,7 @@ private:
   ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
   float photo_zoom_ = 1.0f, photo_scale_ = 1.0f, onion_opacity_ = 0.0f;
   bool auto_run_ = true, show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
+  bool user_moved_view_ = false;
   bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
   int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
   FeatureEditor::Features drag_before_;
@@ -866,6 +930,8 @@ int run_view(const ViewerOptions& options) {
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
   int code = 0;
+  // Leave a core to the render loop (Mesa's software renderer uses threads too).
+  core::set_thread_count(std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1));
   {
     Viewer viewer(window, scene_path);
     if (scripted) {
@@ -888,6 +954,18 @@ int run_view(const ViewerOptions& options) {
     } else {
       dropped_target = &viewer;
       glfwSetDropCallback(window, on_drop);
+      // --benchmark-frames: first N frames while the solver runs without end, then N idle.
+      const int bench = options.benchmark_frames;
+      std::vector<double> busy_ms, idle_ms, upload_ms;
+      if (bench > 0) {
+        glfwSwapInterval(0);
+        viewer.mutable_params().tolerance = 0;
+        viewer.mutable_params().iterations = 1000000;
+        viewer.worker().set_params(viewer.mutable_params());
+        viewer.worker().run();
+      }
+      auto frame_start = std::chrono::steady_clock::now();
+      int frame = 0;
       while (!glfwWindowShouldClose(window)) { // the quit dialog clears the flag while edits are unsaved
         glfwPollEvents();
         if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
@@ -910,6 +988,30 @@ int run_view(const ViewerOptions& options) {
         viewer.draw_3d(fb_w, fb_h, float(fb_w) / win_w, float(fb_h) / win_h);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         glfwSwapBuffers(window);
+        if (bench > 0) {
+          glFinish();
+          const auto now = std::chrono::steady_clock::now();
+          const double ms = std::chrono::duration<double, std::milli>(now - frame_start).count();
+          frame_start = now;
+          ++frame;
+          if (frame > 10 && frame <= 10 + bench) {
+            busy_ms.push_back(ms);
+            upload_ms.push_back(viewer.upload_ms());
+          }
+          if (frame == 10 + bench) viewer.worker().pause();
+          if (frame > 20 + bench && frame <= 20 + 2 * bench) idle_ms.push_back(ms);
+          if (frame == 20 + 2 * bench) break;
+        }
+      }
+      if (bench > 0) {
+        auto quantile = [](std::vector<double> v, double q) {
+          std::sort(v.begin(), v.end());
+          return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+        };
+        std::printf("{\"frames\": %d, \"solving_median_ms\": %.2f, \"solving_p99_ms\": %.2f, "
+                    "\"idle_median_ms\": %.2f, \"idle_p99_ms\": %.2f, \"upload_ms\": %.2f, \"steps\": %d}\n",
+                    bench, quantile(busy_ms, 0.5), quantile(busy_ms, 0.99), quantile(idle_ms, 0.5),
+                    quantile(idle_ms, 0.99), quantile(upload_ms, 0.5), viewer.worker().status().iteration);
       }
       dropped_target = nullptr;
     }

@@ -14,6 +14,7 @@ struct ViewerOptions {
   std::string view = "global"; ///< global | front | side | back
   int turntable = 0;           ///< scripted capture: this many frames around the model
   bool transparent = false;
+  int benchmark_frames = 0;    ///< measure frame times while solving and idle, then exit
 };
 
 /// Adds `morphotex view [SCENE.json] [--solve --screenshot out.png ...]`.

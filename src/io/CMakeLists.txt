@@ -1,6 +1,7 @@
 add_library(morphotex_io
   atomic_output.cpp
   default_scene.cpp
+  gltf_writer.cpp
   image.cpp
   mesh_io.cpp
   preview.cpp
@@ -8,5 +9,5 @@ add_library(morphotex_io
   scene.cpp
 )
 target_include_directories(morphotex_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(morphotex_io PUBLIC morphotex::core morphotex::json PRIVATE morphotex::openmesh morphotex::stb)
+target_link_libraries(morphotex_io PUBLIC morphotex::core morphotex::json PRIVATE morphotex::openmesh morphotex::stb morphotex::tinygltf)
 add_library(morphotex::io ALIAS morphotex_io)

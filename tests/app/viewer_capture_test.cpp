@@ -92,7 +92,9 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
     DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
     sleep 8
     export DISPLAY=:$D
-    xdotool mousemove 698 447 click 1     # the mesh, in the middle of the 3D view
+    xdotool mousemove 698 447 key r       # reset to the front view: the tube crosses the middle
+    sleep 1
+    xdotool click 1                       # the mesh, in the middle of the 3D view
     sleep 1
     xdotool mousemove 1333 447 click 1    # the photo panel
     sleep 1

@@ -41,3 +41,34 @@ TEST(AtomicOutput, FailedFillLeavesNothing) {
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().filename().string().rfind("morphotex_atomic.tmp", 0), std::string::npos);
 }
+
+#include "core/synthetic_scene.h"
+#include "io/gltf_writer.h"
+
+#include <tiny_gltf.h>
+
+TEST(GltfWriter, BinaryGltfHasTheEmbeddedPhotoAndBothMaterials) {
+  const auto scene = core::make_bent_tube_scene({.segments = 16, .rings = 12, .width = 160, .height = 120});
+  core::Solver solver(scene.problem, core::SolverParams{});
+  const core::Snapshot snap = *solver.step();
+  io::Image photo{160, 120, scene.rgba, true};
+  const fs::path path = fs::temp_directory_path() / "morphotex_test.glb";
+  io::write_glb(path.string(), scene.problem.mesh.F, snap, photo);
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, path.string())) << err;
+  ASSERT_EQ(model.images.size(), 1u);
+  EXPECT_EQ(model.images[0].mimeType, "image/png");
+  EXPECT_EQ(model.images[0].width, 160);
+  ASSERT_EQ(model.meshes.size(), 1u);
+  ASSERT_EQ(model.meshes[0].primitives.size(), 2u);
+  const auto& textured = model.meshes[0].primitives[0];
+  EXPECT_EQ(model.materials[textured.material].pbrMetallicRoughness.baseColorTexture.index, 0);
+  EXPECT_EQ(model.accessors[textured.attributes.at("POSITION")].count,
+            static_cast<std::size_t>(scene.problem.mesh.vertex_count()));
+  std::size_t faces = 0;
+  for (const auto& p : model.meshes[0].primitives) faces += model.accessors[p.indices].count / 3;
+  EXPECT_EQ(faces, static_cast<std::size_t>(scene.problem.mesh.face_count()));
+  fs::remove(path);
+}

@@ -1,0 +1,147 @@
+#include "io/gltf_writer.h"
+
+#include "core/error.h"
+#include "core/operators.h"
+#include "io/atomic_output.h"
+
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <stb_image.h>
+#include <stb_image_write.h>
+#include <tiny_gltf.h>
+
+#include <cstring>
+#include <filesystem>
+
+namespace morphotex::io {
+
+namespace {
+
+template <typename T>
+int add_view(tinygltf::Model& model, const std::vector<T>& data, int target) {
+  auto& buffer = model.buffers[0].data;
+  while (buffer.size() % 4) buffer.push_back(0);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = buffer.size();
+  view.byteLength = data.size() * sizeof(T);
+  view.target = target;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  buffer.insert(buffer.end(), bytes, bytes + view.byteLength);
+  model.bufferViews.push_back(view);
+  return static_cast<int>(model.bufferViews.size()) - 1;
+}
+
+int add_accessor(tinygltf::Model& model, int view, int component, int type, std::size_t count,
+                 std::vector<double> min = {}, std::vector<double> max = {}) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.componentType = component;
+  a.type = type;
+  a.count = count;
+  a.minValues = std::move(min);
+  a.maxValues = std::move(max);
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+} // namespace
+
+void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result, const Image& photo) {
+  const Eigen::MatrixXd& V = result.V;
+  const Eigen::MatrixXd N = core::vertex_normals(V, F);
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "morphotex";
+  model.buffers.resize(1);
+
+  std::vector<float> positions, normals, uvs;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      positions.push_back(static_cast<float>(V(v, k)));
+      normals.push_back(static_cast<float>(N(v, k)));
+    }
+    uvs.push_back(static_cast<float>(result.uv(v, 0) / photo.width));
+    uvs.push_back(static_cast<float>(result.uv(v, 1) / photo.height));
+  }
+  const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+  const int pos = add_accessor(model, add_view(model, positions, TINYGLTF_TARGET_ARRAY_BUFFER),
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V.rows(),
+                               {lo(0), lo(1), lo(2)}, {hi(0), hi(1), hi(2)});
+  const int nor = add_accessor(model, add_view(model, normals, TINYGLTF_TARGET_ARRAY_BUFFER),
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V.rows());
+  const int tex = add_accessor(model, add_view(model, uvs, TINYGLTF_TARGET_ARRAY_BUFFER),
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, V.rows());
+
+  // The photo, embedded as PNG bytes.
+  std::vector<unsigned char> png;
+  stbi_write_png_to_func(
+      [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<unsigned char>*>(context);
+        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+      },
+      &png, photo.width, photo.height, 4, photo.rgba.data(), photo.width * 4);
+  if (png.empty()) throw IoError(path + ": cannot encode the photo");
+  tinygltf::Image image;
+  image.mimeType = "image/png";
+  image.bufferView = add_view(model, png, 0);
+  model.bufferViews.back().target = 0;
+  model.images.push_back(image);
+  tinygltf::Sampler sampler;
+  sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+  sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+  sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  model.samplers.push_back(sampler);
+  tinygltf::Texture texture;
+  texture.source = 0;
+  texture.sampler = 0;
+  model.textures.push_back(texture);
+
+  tinygltf::Material photo_material;
+  photo_material.name = "photo";
+  photo_material.pbrMetallicRoughness.baseColorTexture.index = 0;
+  photo_material.pbrMetallicRoughness.metallicFactor = 0.0;
+  photo_material.pbrMetallicRoughness.roughnessFactor = 0.9;
+  photo_material.doubleSided = false;
+  tinygltf::Material grey;
+  grey.name = "untextured";
+  grey.pbrMetallicRoughness.baseColorFactor = {0.55, 0.55, 0.58, 1.0};
+  grey.pbrMetallicRoughness.metallicFactor = 0.0;
+  grey.pbrMetallicRoughness.roughnessFactor = 0.9;
+  model.materials = {photo_material, grey};
+
+  tinygltf::Mesh mesh;
+  mesh.name = "morphotex result";
+  for (int material = 0; material < 2; ++material) {
+    std::vector<unsigned> indices;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      if ((result.textured[f] != 0) == (material == 0))
+        for (int k = 0; k < 3; ++k) indices.push_back(static_cast<unsigned>(F(f, k)));
+    if (indices.empty()) continue;
+    tinygltf::Primitive primitive;
+    primitive.attributes = {{"POSITION", pos}, {"NORMAL", nor}, {"TEXCOORD_0", tex}};
+    primitive.indices = add_accessor(model, add_view(model, indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
+    primitive.material = material;
+    primitive.mode = TINYGLTF_MODE_TRIANGLES;
+    mesh.primitives.push_back(primitive);
+  }
+  model.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  write_atomically(path, [&](const std::string& temporary) {
+    tinygltf::TinyGLTF writer;
+    if (!writer.WriteGltfSceneToFile(&model, temporary, true, true, false, true))
+      throw IoError(path + ": cannot write the glTF file");
+  });
+}
+
+} // namespace morphotex::io

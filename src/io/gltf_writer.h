@@ -1,0 +1,18 @@
+#pragma once
+
+#include "core/solver.h"
+#include "io/image.h"
+
+#include <string>
+
+namespace morphotex::io {
+
+/// Writes a binary glTF (.glb) of a result: the deformed vertices with
+/// normals and one texture coordinate each (u = x / W, v = y / H: glTF's
+/// origin is the image's top-left), the textured faces as one primitive whose
+/// base-colour texture is the photo (embedded as PNG), the untextured faces as
+/// a second, grey primitive. Atomic (temporary name, then renamed).
+/// \throw IoError naming the file
+void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result, const Image& photo);
+
+} // namespace morphotex::io
