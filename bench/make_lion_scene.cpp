@@ -54,22 +54,11 @@ int main(int argc, char** argv) {
   std::vector<int> front;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     if (N(v, 2) > 0.2) front.push_back(static_cast<int>(v));
-  std::vector<double> nearest(front.size(), 1e300);
-  std::size_t pick = 0;
-  for (int j = 0; j < 86; ++j) {
-    const int v = front[pick];
+  for (int v : core::farthest_point_samples(mesh.V, front, 86)) {
     io::FeatureSpec f;
     f.vertex = v;
     f.pixel = cam.project(moved.row(v).transpose());
     scene.features.push_back(f);
-    double far = -1;
-    for (std::size_t k = 0; k < front.size(); ++k) {
-      nearest[k] = std::min(nearest[k], (mesh.V.row(front[k]) - mesh.V.row(v)).squaredNorm());
-      if (nearest[k] > far) {
-        far = nearest[k];
-        pick = k;
-      }
-    }
   }
   io::save_scene((dir / "scene.json").string(), scene);
   std::printf("%s: %d vertices, 86 features\n", (dir / "scene.json").c_str(), mesh.vertex_count());

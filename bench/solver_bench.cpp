@@ -50,22 +50,11 @@ const core::Problem& lion_problem(int levels) {
   std::vector<int> front;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     if (N(v, 2) > 0.2) front.push_back(static_cast<int>(v));
-  std::vector<double> nearest(front.size(), 1e300);
-  std::size_t pick = 0;
   const double diag = (hi - lo).norm();
-  for (int j = 0; j < 86; ++j) {
-    const int v = front[pick];
+  for (int v : core::farthest_point_samples(mesh.V, front, 86)) {
     const Eigen::Vector3d p = mesh.V.row(v);
     const Eigen::Vector3d moved = p + 0.03 * diag * Eigen::Vector3d(std::sin(6 * p.y() / diag), std::cos(5 * p.x() / diag), 0);
     problem.features.push_back({core::SurfacePoint::at_vertex(v), cam.project(moved)});
-    double far = -1;
-    for (std::size_t k = 0; k < front.size(); ++k) {
-      nearest[k] = std::min(nearest[k], (mesh.V.row(front[k]) - mesh.V.row(v)).squaredNorm());
-      if (nearest[k] > far) {
-        far = nearest[k];
-        pick = k;
-      }
-    }
   }
   return cache[levels] = std::move(problem);
 }

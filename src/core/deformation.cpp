@@ -107,6 +107,19 @@ struct Deformer::Impl {
     return b;
   }
 
+  /// Local/global rounds per call: one for the Laplacian mode, which has no rotations.
+  [[nodiscard]] int rounds(const DeformSettings& s) const {
+    return s.mode == DeformMode::Laplacian ? 1 : std::max(1, s.arap_iterations);
+  }
+
+  /// The detail term's right-hand side at `current`: the local step (rotations
+  /// fitted to it) for the ARAP modes, the rest Laplacian coordinates otherwise.
+  Eigen::MatrixXd detail_rhs(const Eigen::MatrixXd& current, DeformMode mode) {
+    if (mode == DeformMode::Laplacian) return rest_laplacian;
+    fit_rotations(current);
+    return arap_rhs();
+  }
+
   void fit_rotations(const Eigen::MatrixXd& V) {
     Eigen::MatrixXd normals;
     if (lambda > 0) normals = inv_mass.asDiagonal() * (cotan * V);
@@ -267,15 +280,8 @@ Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCa
 
   const Eigen::MatrixXd photo_rhs = S.transpose() * (feature_weight.asDiagonal() * target);
   Eigen::MatrixXd current = V;
-  const int rounds = settings_.mode != DeformMode::Laplacian ? std::max(1, settings_.arap_iterations) : 1;
-  for (int round = 0; round < rounds; ++round) {
-    Eigen::MatrixXd detail_rhs;
-    if (settings_.mode != DeformMode::Laplacian) {
-      d.fit_rotations(current);
-      detail_rhs = d.arap_rhs();
-    } else {
-      detail_rhs = d.rest_laplacian;
-    }
+  for (int round = 0; round < d.rounds(settings_); ++round) {
+    const Eigen::MatrixXd detail_rhs = d.detail_rhs(current, settings_.mode);
     const Eigen::MatrixXd current_frame = current * frame.transpose();
     Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs * frame.transpose() +
                           settings_.anchor * (d.mass.asDiagonal() * current_frame);
@@ -326,15 +332,8 @@ Eigen::MatrixXd Deformer::deform_local(const Eigen::MatrixXd& V, const std::vect
     throw SolverError("deformation (local cameras): the system matrix is not positive definite");
 
   Eigen::MatrixXd current = V;
-  const int rounds = settings_.mode != DeformMode::Laplacian ? std::max(1, settings_.arap_iterations) : 1;
-  for (int round = 0; round < rounds; ++round) {
-    Eigen::MatrixXd detail_rhs;
-    if (settings_.mode != DeformMode::Laplacian) {
-      d.fit_rotations(current);
-      detail_rhs = d.arap_rhs();
-    } else {
-      detail_rhs = d.rest_laplacian;
-    }
+  for (int round = 0; round < d.rounds(settings_); ++round) {
+    const Eigen::MatrixXd detail_rhs = d.detail_rhs(current, settings_.mode);
     Eigen::VectorXd rhs(3 * nv);
     for (Eigen::Index i = 0; i < nv; ++i) {
       if (!d.movable[i]) {

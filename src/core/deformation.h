@@ -27,7 +27,7 @@ struct DeformSettings {
   /// sum_ij w_ij ||R_i - R_j||^2.
   double bending = 0.01;
   double anchor = 1e-2;      ///< weak pull of every vertex to where it is (makes every alpha solvable)
-  int arap_iterations = 3;   ///< local/global rounds per call
+  int arap_iterations = 2;   ///< local/global rounds per call
 };
 
 /// Detail-preserving deformation with a projection constraint (Huang et al.

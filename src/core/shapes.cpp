@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <vector>
@@ -139,6 +141,27 @@ Eigen::MatrixXd bend_about_z(const Eigen::MatrixXd& V, double angle, double join
     out(v, 2) = V(v, 2);
   }
   return out;
+}
+
+std::vector<int> farthest_point_samples(const Eigen::MatrixXd& V, const std::vector<int>& candidates, int count,
+                                        std::size_t first) {
+  std::vector<int> picked;
+  if (candidates.empty()) return picked;
+  std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
+  std::size_t pick = std::min(first, candidates.size() - 1);
+  for (int j = 0; j < count; ++j) {
+    const int v = candidates[pick];
+    picked.push_back(v);
+    double farthest = -1;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      nearest[k] = std::min(nearest[k], (V.row(candidates[k]) - V.row(v)).squaredNorm());
+      if (nearest[k] > farthest) {
+        farthest = nearest[k];
+        pick = k;
+      }
+    }
+  }
+  return picked;
 }
 
 Mesh loop_subdivide(const Mesh& mesh) {

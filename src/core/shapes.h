@@ -2,6 +2,8 @@
 
 #include "core/mesh.h"
 
+#include <vector>
+
 namespace morphotex::core {
 
 /// Unit sphere by repeated 4-to-1 subdivision of an icosahedron (10 * 4^n + 2 vertices).
@@ -19,6 +21,11 @@ namespace morphotex::core {
 /// turns by `angle` radians, smoothly over x in [joint - half_width, joint + half_width],
 /// and every cross-section moves rigidly with it (an isometry of the centre line).
 [[nodiscard]] Eigen::MatrixXd bend_about_z(const Eigen::MatrixXd& V, double angle, double joint, double half_width);
+
+/// `count` of the candidate vertices spread by farthest-point sampling
+/// (Euclidean distance on V), starting from candidates[first].
+[[nodiscard]] std::vector<int> farthest_point_samples(const Eigen::MatrixXd& V, const std::vector<int>& candidates,
+                                                      int count, std::size_t first = 0);
 
 /// Loop subdivision of a closed manifold triangle mesh (each face into four).
 [[nodiscard]] Mesh loop_subdivide(const Mesh& mesh);

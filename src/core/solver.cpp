@@ -128,8 +128,11 @@ struct Solver::State {
     D = fresh;
     W.resize(D.rows(), D.cols());
     const double beta = params.beta, eps = params.epsilon;
-    for (Eigen::Index k = 0; k < D.size(); ++k)
-      W(k) = std::isfinite(D(k)) ? 1.0 / (eps + std::pow(D(k), beta)) : 0.0;
+    const bool square = beta == 2.0; // the default: skip pow
+    for (Eigen::Index k = 0; k < D.size(); ++k) {
+      const double d = D(k);
+      W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
+    }
     lengths_at_D = face_edge_lengths(V, problem.mesh.F);
     double best = std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < D.rows(); ++i) {

@@ -54,7 +54,7 @@ struct SolverParams {
   DeformCamera deform_camera = DeformCamera::Global;
   GlobalCameraChoice global_camera = GlobalCameraChoice::Robust;
   double bending = 0.01;           ///< bending stiffness (see DeformSettings::bending)
-  int arap_iterations = 3;         ///< local/global rounds per alternation step
+  int arap_iterations = 2;         ///< local/global rounds per alternation step
   double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
   double geodesic_tolerance = 0.02; ///< recompute distances when mean relative edge-length change exceeds this
   double grazing_angle_degrees = 80.0;

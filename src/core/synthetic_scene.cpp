@@ -96,26 +96,16 @@ SyntheticScene make_bent_tube_scene(const SyntheticSceneOptions& o) {
   std::vector<int> candidates;
   for (Eigen::Index v = 0; v < nv; ++v)
     if (scene.seen[v]) candidates.push_back(static_cast<int>(v));
-  std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
-  int pick = 0;
+  std::size_t first = 0;
   for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (mesh.V(candidates[k], 0) < mesh.V(candidates[pick], 0)) pick = static_cast<int>(k);
+    if (mesh.V(candidates[k], 0) < mesh.V(candidates[first], 0)) first = k; // start at the left tip
   scene.problem.features.clear();
-  for (int j = 0; j < o.features && !candidates.empty(); ++j) {
-    const int v = candidates[pick];
+  for (int v : farthest_point_samples(mesh.V, candidates, o.features, first)) {
     Feature feature;
     feature.point = SurfacePoint::at_vertex(v);
     feature.pixel = scene.true_uv.row(v).transpose() + Eigen::Vector2d(noise(rng), noise(rng));
     feature.pixel = feature.pixel.cwiseMax(Eigen::Vector2d(0, 0)).cwiseMin(Eigen::Vector2d(W, H));
     scene.problem.features.push_back(feature);
-    double farthest = -1;
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      nearest[k] = std::min(nearest[k], (mesh.V.row(candidates[k]) - mesh.V.row(v)).norm());
-      if (nearest[k] > farthest) {
-        farthest = nearest[k];
-        pick = static_cast<int>(k);
-      }
-    }
   }
   scene.problem.mesh = std::move(mesh);
   scene.problem.image_width = W;
