@@ -152,6 +152,7 @@ public:
                      stretch_per_face(V, scene_.mesh.F, snapshot_->uv, snapshot_->global_camera.scale()));
     upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     shown_ = snapshot_;
+    rebuild_outline();
   }
 
   [[nodiscard]] const Eigen::MatrixXd& shape() const {
@@ -183,9 +184,7 @@ public:
 
   /// Where a 3D point lands in the 3D view (screen pixels), or nothing if behind.
   [[nodiscard]] std::optional<ImVec2> to_screen(const Eigen::Vector3d& p) const {
-    glm::mat4 mv, proj;
-    matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
-    const glm::vec4 clip = proj * mv * glm::vec4(p.x(), p.y(), p.z(), 1.0);
+    const glm::vec4 clip = frame_view_projection_ * glm::vec4(p.x(), p.y(), p.z(), 1.0);
     if (clip.w <= 0) return std::nullopt;
     const float x = (clip.x / clip.w * 0.5f + 0.5f) * view_rect_.z + view_rect_.x;
     const float y = (0.5f - clip.y / clip.w * 0.5f) * view_rect_.w + view_rect_.y;
@@ -383,6 +382,12 @@ public:
     ImGui::End();
 
     view_rect_ = ImVec4(panel_w, menu_h, W - panel_w - photo_w, H - menu_h - status_h);
+    {
+      // Once per frame: the markers and picks below all use it.
+      glm::mat4 mv, proj;
+      matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+      frame_view_projection_ = proj * mv;
+    }
 
     ImGui::SetNextWindowPos(ImVec2(W - photo_w, menu_h));
     ImGui::SetNextWindowSize(ImVec2(photo_w, H - menu_h - status_h));
@@ -592,29 +597,30 @@ public:
     }
   }
 
-  template <typename ToPanel>
-  void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
-    // Silhouette and boundary of the textured region, in photo coordinates.
+  /// The boundary of the textured region in photo coordinates: edges with
+  /// exactly one textured face. Rebuilt per snapshot, not per frame.
+  void rebuild_outline() {
+    outline_.clear();
+    if (!snapshot_) return;
     const auto& T = snapshot_->textured;
-    std::vector<int> count(edges_.rows(), 0);
-    // Edges adjacent to exactly one textured face.
-    std::vector<std::pair<std::pair<int, int>, int>> list;
-    list.reserve(3 * scene_.mesh.F.rows());
+    std::vector<std::pair<int, int>> edges;
+    edges.reserve(3 * scene_.mesh.F.rows());
     for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
       if (T[f])
-        for (int k = 0; k < 3; ++k)
-          list.push_back({std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3)), 1});
-    std::sort(list.begin(), list.end());
-    for (std::size_t i = 0; i < list.size();) {
+        for (int k = 0; k < 3; ++k) edges.push_back(std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3)));
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i + 1;
-      while (j < list.size() && list[j].first == list[i].first) ++j;
-      if (j - i == 1) {
-        const auto [a, b] = list[i].first;
-        draw->AddLine(to_panel(snapshot_->uv.row(a).transpose()), to_panel(snapshot_->uv.row(b).transpose()),
-                      IM_COL32(120, 255, 120, 220), 1.0f);
-      }
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1)
+        outline_.emplace_back(snapshot_->uv.row(edges[i].first).transpose(), snapshot_->uv.row(edges[i].second).transpose());
       i = j;
     }
+  }
+
+  template <typename ToPanel>
+  void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
+    for (const auto& [a, b] : outline_) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
   }
 
   void handle_view_input() {
@@ -873,6 +879,8 @@ private:
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
   std::vector<std::pair<int, int>> keys_;
+  glm::mat4 frame_view_projection_{1.0f};
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;
   std::string message_;
   double upload_ms_ = 0;
 
