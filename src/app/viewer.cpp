@@ -37,6 +37,7 @@
 #include <iostream>
 #include <numbers>
 #include <thread>
+#include <unordered_map>
 
 namespace fs = std::filesystem;
 
@@ -72,21 +73,6 @@ std::string timestamp() {
   return text;
 }
 
-/// log2 of each face's photo area over its 3D area, relative to the global
-/// camera's scale: 0 where the photo is neither stretched nor compressed.
-std::vector<float> stretch_per_face(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
-                                    double scale) {
-  std::vector<float> stretch(F.rows(), 0.0f);
-  const Eigen::VectorXd area = core::face_areas(V, F);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector2d a = uv.row(F(f, 1)) - uv.row(F(f, 0)), b = uv.row(F(f, 2)) - uv.row(F(f, 0));
-    const double photo_area = 0.5 * std::abs(a.x() * b.y() - a.y() * b.x());
-    const double ratio = photo_area / std::max(1e-30, area(f) * scale * scale);
-    stretch[f] = static_cast<float>(0.5 * std::log2(std::max(ratio, 1e-6)));
-  }
-  return stretch;
-}
-
 /// Everything the viewer shows and edits.
 class Viewer {
 public:
@@ -100,7 +86,7 @@ public:
     view_ = std::make_unique<render::MeshView>();
     view_->set_faces(scene_.mesh.F);
     view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
-    edges_ = core::unique_edges(scene_.mesh.F);
+    build_edge_faces();
     camera_.reset(scene_.mesh.V);
     snapshot_.reset();
     shown_.reset();
@@ -147,9 +133,12 @@ public:
   void upload() {
     if (!snapshot_) return upload_original();
     const auto start = std::chrono::steady_clock::now();
-    const Eigen::MatrixXd& V = show_original_ ? scene_.mesh.V : snapshot_->V;
-    view_->set_shape(V, core::vertex_normals(V, scene_.mesh.F), snapshot_->cameras, snapshot_->textured,
-                     stretch_per_face(V, scene_.mesh.F, snapshot_->uv, snapshot_->global_camera.scale()));
+    // Normals and stretch come with the snapshot, computed on the solver's thread.
+    if (show_original_)
+      view_->set_shape(scene_.mesh.V, core::vertex_normals(scene_.mesh.V, scene_.mesh.F), snapshot_->cameras,
+                       snapshot_->textured, snapshot_->stretch);
+    else
+      view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
     upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     shown_ = snapshot_;
     rebuild_outline();
@@ -603,19 +592,28 @@ public:
     outline_.clear();
     if (!snapshot_) return;
     const auto& T = snapshot_->textured;
-    std::vector<std::pair<int, int>> edges;
-    edges.reserve(3 * scene_.mesh.F.rows());
-    for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
-      if (T[f])
-        for (int k = 0; k < 3; ++k) edges.push_back(std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3)));
-    std::sort(edges.begin(), edges.end());
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i + 1;
-      while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i == 1)
-        outline_.emplace_back(snapshot_->uv.row(edges[i].first).transpose(), snapshot_->uv.row(edges[i].second).transpose());
-      i = j;
+    for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+      const int f0 = edge_faces_(e, 0), f1 = edge_faces_(e, 1);
+      const bool t0 = f0 >= 0 && T[f0], t1 = f1 >= 0 && T[f1];
+      if (t0 != t1)
+        outline_.emplace_back(snapshot_->uv.row(edges_(e, 0)).transpose(), snapshot_->uv.row(edges_(e, 1)).transpose());
     }
+  }
+
+  /// Each edge's one or two faces (-1 where there is none), for the outline.
+  void build_edge_faces() {
+    edges_ = core::unique_edges(scene_.mesh.F);
+    std::unordered_map<std::uint64_t, int> index;
+    index.reserve(edges_.rows() * 2);
+    for (Eigen::Index e = 0; e < edges_.rows(); ++e)
+      index[(std::uint64_t(edges_(e, 0)) << 32) | std::uint32_t(edges_(e, 1))] = static_cast<int>(e);
+    edge_faces_ = Eigen::MatrixXi::Constant(edges_.rows(), 2, -1);
+    for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto [a, b] = std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3));
+        const int e = index[(std::uint64_t(a) << 32) | std::uint32_t(b)];
+        edge_faces_(e, edge_faces_(e, 0) < 0 ? 0 : 1) = static_cast<int>(f);
+      }
   }
 
   template <typename ToPanel>
@@ -816,7 +814,7 @@ public:
         editor_.preview(kept);
         editor_.commit_drag(before);
         view_->set_faces(scene_.mesh.F);
-        edges_ = core::unique_edges(scene_.mesh.F);
+        build_edge_faces();
         camera_.reset(scene_.mesh.V);
         snapshot_.reset();
         upload_original();
@@ -867,7 +865,7 @@ private:
   std::shared_ptr<const core::Snapshot> snapshot_, shown_;
   std::vector<float> history_;
   CameraController camera_;
-  Eigen::MatrixXi edges_;
+  Eigen::MatrixXi edges_, edge_faces_;
   render::DrawOptions draw_options_;
   ImVec4 view_rect_{0, 0, 1, 1};
   ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};

@@ -345,6 +345,18 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
   snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
                                  s.problem.image_height, vis, s.problem.alpha, s.movable);
+  snap.normals = vertex_normals(snap.V, mesh.F);
+  {
+    const Eigen::VectorXd area = face_areas(snap.V, mesh.F);
+    const double scale = snap.global_camera.scale();
+    snap.stretch.resize(mesh.F.rows());
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+      const Eigen::Vector2d a = snap.uv.row(mesh.F(f, 1)) - snap.uv.row(mesh.F(f, 0));
+      const Eigen::Vector2d b = snap.uv.row(mesh.F(f, 2)) - snap.uv.row(mesh.F(f, 0));
+      const double ratio = 0.5 * std::abs(a.x() * b.y() - a.y() * b.x()) / std::max(1e-30, area(f) * scale * scale);
+      snap.stretch[f] = static_cast<float>(0.5 * std::log2(std::max(ratio, 1e-6)));
+    }
+  }
   snap.ms.visibility = ms_since(phase);
   if (stop.stop_requested()) {
     restore();

@@ -71,6 +71,8 @@ struct Snapshot {
   Eigen::MatrixXd V;           ///< #V by 3 positions in the mesh's own units
   Eigen::MatrixXd cameras;     ///< #V by 8 packed per-vertex cameras, mesh units to pixels
   Eigen::MatrixXd uv;          ///< #V by 2 photo coordinates in pixels: M_i v_i + c_i
+  Eigen::MatrixXd normals;     ///< #V by 3 unit vertex normals of V (area-weighted)
+  std::vector<float> stretch;  ///< #F: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch
   std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets the photo
   AffineCamera global_camera;  ///< mesh units to pixels
   double energy = 0, detail_term = 0, photo_term = 0;
