@@ -36,4 +36,35 @@ if [[ $need == 1 ]]; then
   for m in "${cgal_meshes[@]}"; do mv "$tmp/data/meshes/$m.off" "$dest/cgal/$m.off"; done
   rm -rf "$tmp"
 fi
+# Photographic cut-outs with an alpha silhouette (tuxpaint-stamps-default).
+stamps=(elephant.png bovines/bull.png bovines/cow.png camel/camel.png camel/dromedary.png cats/tiger_sumatran.png cats/lion-2.png)
+need=0
+for f in "${stamps[@]}"; do [[ -f "$dest/tuxpaint/$(basename "$f")" ]] || need=1; done
+if [[ $need == 1 ]]; then
+  echo "fetch-assets: tuxpaint-stamps-default (animal photos)"
+  deb=$(fetch_deb tuxpaint-stamps-default)
+  tmp=$(mktemp -d)
+  members=()
+  for f in "${stamps[@]}"; do members+=("./usr/share/tuxpaint/stamps/animals/mammals/$f"); done
+  dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$tmp" "${members[@]}"
+  mkdir -p "$dest/tuxpaint"
+  for f in "${stamps[@]}"; do mv "$tmp/usr/share/tuxpaint/stamps/animals/mammals/$f" "$dest/tuxpaint/"; done
+  rm -rf "$tmp"
+fi
+
+# Photos (python3-skimage's data folder).
+photos=(coffee.png astronaut.png)
+need=0
+for f in "${photos[@]}"; do [[ -f "$dest/skimage/$f" ]] || need=1; done
+if [[ $need == 1 ]]; then
+  echo "fetch-assets: python3-skimage (photos)"
+  deb=$(fetch_deb python3-skimage)
+  tmp=$(mktemp -d)
+  members=()
+  for f in "${photos[@]}"; do members+=("./usr/lib/python3/dist-packages/skimage/data/$f"); done
+  dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$tmp" "${members[@]}"
+  mkdir -p "$dest/skimage"
+  for f in "${photos[@]}"; do mv "$tmp/usr/lib/python3/dist-packages/skimage/data/$f" "$dest/skimage/"; done
+  rm -rf "$tmp"
+fi
 echo "fetch-assets: ready in $dest"
