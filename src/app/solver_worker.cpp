@@ -116,6 +116,8 @@ void SolverWorker::loop(std::stop_token stop) {
         try {
           fresh = std::make_unique<core::Solver>(problem, params, generation);
           if (current.rows() == problem.mesh.V.rows()) fresh->restart_from(current);
+          // A slider move keeps mesh and features: the distances carry over.
+          if (solver) (void)fresh->reuse_distances_from(*solver);
         } catch (const Error& e) {
           error = e.what();
         }

@@ -126,6 +126,13 @@ struct Solver::State {
       snap.distance_error = err;
     }
     D = fresh;
+    update_weights();
+    lengths_at_D = face_edge_lengths(V, problem.mesh.F);
+    snap.geodesics_recomputed = true;
+  }
+
+  /// Camera weights from the distances, and the vertex nearest all features.
+  void update_weights() {
     W.resize(D.rows(), D.cols());
     const double beta = params.beta, eps = params.epsilon;
     const bool square = beta == 2.0; // the default: skip pow
@@ -133,7 +140,6 @@ struct Solver::State {
       const double d = D(k);
       W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
     }
-    lengths_at_D = face_edge_lengths(V, problem.mesh.F);
     double best = std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < D.rows(); ++i) {
       if (!movable[i]) continue;
@@ -144,7 +150,6 @@ struct Solver::State {
         paper_vertex = i;
       }
     }
-    snap.geodesics_recomputed = true;
   }
 
   double edge_length_change() const {
@@ -379,6 +384,20 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   snap.converged = s.converged;
   snap.ms.total = ms_since(start);
   return snap;
+}
+
+bool Solver::reuse_distances_from(const Solver& other) {
+  auto& s = *state_;
+  const auto& o = *other.state_;
+  if (o.D.size() == 0 || o.problem.mesh.F.rows() != s.problem.mesh.F.rows() || o.V.rows() != s.V.rows() ||
+      o.points.size() != s.points.size() || o.problem.mesh.F != s.problem.mesh.F)
+    return false;
+  for (std::size_t j = 0; j < s.points.size(); ++j)
+    if (o.points[j].vertices != s.points[j].vertices || o.points[j].bary != s.points[j].bary) return false;
+  s.D = o.D;
+  s.lengths_at_D = o.lengths_at_D;
+  s.update_weights();
+  return true;
 }
 
 bool Solver::converged() const { return state_->converged; }

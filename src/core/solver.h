@@ -110,6 +110,12 @@ public:
   /// Restarts from `V` (mesh units, same vertex count), keeping the features and parameters.
   void restart_from(const Eigen::MatrixXd& V);
 
+  /// Takes over the geodesic distances of another solver of the same mesh and
+  /// features (a parameter change in the viewer), so that the first step need
+  /// not recompute them; the edge-length tolerance still decides when they are
+  /// refreshed. Returns false (and takes nothing) when the meshes or features differ.
+  bool reuse_distances_from(const Solver& other);
+
 private:
   struct State;
   std::unique_ptr<State> state_;

@@ -143,3 +143,25 @@ TEST(CheckFeatures, NamesTheBadFeature) {
   p.features[0].pixel.y() = std::nan("");
   EXPECT_NE(message(p).find("feature 0: NaN"), std::string::npos);
 }
+
+TEST(Solver, ParameterChangeReusesDistances) {
+  const Problem& problem = bent_tube().problem;
+  Solver first(problem, SolverParams{});
+  const auto a = first.step();
+  ASSERT_TRUE(a && a->geodesics_recomputed);
+  SolverParams other;
+  other.alpha = 0.7;
+  other.beta = 1.5;
+  Solver second(problem, other);
+  second.restart_from(first.positions());
+  ASSERT_TRUE(second.reuse_distances_from(first));
+  const auto b = second.step();
+  ASSERT_TRUE(b.has_value());
+  EXPECT_FALSE(b->geodesics_recomputed);
+  EXPECT_TRUE(b->V.allFinite());
+  // Other features: nothing to take over.
+  Problem moved = problem;
+  moved.features[0].point = SurfacePoint::at_vertex(moved.features[0].point.vertices(0) + 1);
+  Solver third(moved, SolverParams{});
+  EXPECT_FALSE(third.reuse_distances_from(first));
+}
