@@ -152,8 +152,7 @@ TEST(Solver, ParameterChangeReusesDistances) {
   SolverParams other;
   other.alpha = 0.7;
   other.beta = 1.5;
-  Solver second(problem, other);
-  second.restart_from(first.positions());
+  Solver second(problem, other); // starts from the shape the distances were computed on
   ASSERT_TRUE(second.reuse_distances_from(first));
   const auto b = second.step();
   ASSERT_TRUE(b.has_value());
