@@ -114,7 +114,7 @@ public:
     if (latest && latest != snapshot_) {
       if (!snapshot_ && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
       snapshot_ = latest;
-      if (history_.empty() || snapshot_->iteration <= history_.size()) history_.clear();
+      if (history_.empty() || snapshot_->iteration <= static_cast<int>(history_.size())) history_.clear();
       history_.push_back(static_cast<float>(snapshot_->energy));
       upload();
     }
@@ -526,7 +526,7 @@ public:
       if (auto uv = feature_uv(features[j])) draw->AddLine(p, to_panel(*uv), IM_COL32(255, 200, 60, 255), 1.5f);
       const bool sel = static_cast<int>(j) == selected_;
       draw->AddCircleFilled(p, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
-      char number[8];
+      char number[24];
       std::snprintf(number, sizeof number, "%zu", j);
       draw->AddText(ImVec2(p.x + 6, p.y - 8), IM_COL32(255, 255, 255, 230), number);
     }
@@ -707,7 +707,7 @@ public:
         if (auto s = to_screen(feature_position(features[j]))) {
           const bool sel = static_cast<int>(j) == selected_;
           draw->AddCircleFilled(*s, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
-          char number[8];
+          char number[24];
           std::snprintf(number, sizeof number, "%zu", j);
           draw->AddText(ImVec2(s->x + 6, s->y - 8), IM_COL32(255, 255, 255, 230), number);
         }

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "io/atomic_output.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -104,8 +105,21 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
   }
 }
 
+void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs) {
+  const fs::path target = fs::weakly_canonical(fs::absolute(dir));
+  for (const auto& input : inputs) {
+    const fs::path in = fs::weakly_canonical(fs::absolute(input));
+    const auto mismatch = std::mismatch(target.begin(), target.end(), in.begin(), in.end());
+    if (mismatch.first == target.end())
+      throw IoError(dir + ": holds the input " + input + "; choose another output folder");
+  }
+  if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "report.json"))
+    throw IoError(dir + ": exists and is not an earlier result (no report.json); refusing to replace it");
+}
+
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const json& report, const Image* preview) {
+  check_result_folder(dir, {photo_path});
   const std::string photo_name = fs::path(photo_path).filename().string();
   write_folder_atomically(dir, [&](const std::string& tmp) {
     const fs::path folder(tmp);

@@ -32,6 +32,12 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
                   const std::string& photo_path, const Image& photo, const nlohmann::json& report,
                   const Image* preview);
 
+/// Refuses an output folder that would lose something when replaced: one that
+/// contains any of the inputs, or an existing non-empty folder that is not an
+/// earlier result (it has no report.json).
+/// \throw IoError naming the folder
+void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs);
+
 /// Writes the OBJ text of a result (texture coordinates u = x / W, v = 1 - y / H).
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib);

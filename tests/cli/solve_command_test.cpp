@@ -227,3 +227,19 @@ TEST_F(SolveCommand, RefusesFeaturesOnOneLineOfTheMesh) {
     doc["features"].push_back({{"vertex", 1 + ring * 48}, {"pixel", {100.0 + 10 * ring, 100.0 + (ring % 3) * 15}}});
   expect_refused(write_scene(doc), "all features lie on one line on the mesh");
 }
+
+TEST_F(SolveCommand, RefusesAnOutputFolderThatWouldLoseFiles) {
+  // The scene's own folder holds the inputs: replacing it would delete them.
+  const Outcome in_place =
+      run("solve " + (work_ / "scene" / "scene.json").string() + " --out " + (work_ / "scene").string(), work_);
+  EXPECT_NE(in_place.code, 0);
+  EXPECT_NE(in_place.err.find("choose another output folder"), std::string::npos) << in_place.err;
+  EXPECT_TRUE(fs::exists(work_ / "scene" / "mesh.off"));
+  const fs::path mine = work_ / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep me";
+  const Outcome r = run("solve " + (work_ / "scene" / "scene.json").string() + " --out " + mine.string(), work_);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("is not an earlier result"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(mine / "notes.txt"));
+}
