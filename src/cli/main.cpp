@@ -1,6 +1,7 @@
 // morphotex: texture and deform a triangle mesh from one casual photo.
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/parallel.h"
 
 #include <CLI/CLI.hpp>
 
@@ -14,6 +15,7 @@
 using namespace morphotex;
 
 int main(int argc, char** argv) {
+  core::keep_freed_memory();
   CLI::App app{"morphotex: texture and deform a triangle mesh from one casual photo"};
   app.require_subcommand(0, 1);
 

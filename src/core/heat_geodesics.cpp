@@ -16,7 +16,7 @@ namespace morphotex::core {
 struct HeatGeodesics::Factors {
   SparseCholesky heat;    // M + t K
   SparseCholesky poisson; // K + tiny I
-  Eigen::MatrixXd grad;   // #F by 9: gradients of the three hat functions of each face
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> grad; // #F by 9: gradients of the three hat functions
   Eigen::VectorXd area;   // #F
   bool analyzed = false;
 };
@@ -88,29 +88,41 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
     const Eigen::MatrixXd u = fac.heat.solve(delta);
 
     // Normalised negative gradient per face, integrated divergence per vertex.
-    Eigen::MatrixXd divergence = Eigen::MatrixXd::Zero(nv, cols);
+    // Faces outside, sources inside: each face's data is read once per chunk,
+    // and the sources of a vertex sit next to each other (row-major).
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const RowMajor heat = u;
+    RowMajor div_rows = RowMajor::Zero(nv, cols);
     parallel_for(
         cols,
         [&](std::size_t c0, std::size_t c1) {
-          for (std::size_t s = c0; s < c1; ++s) {
-            auto ucol = u.col(s);
-            auto dcol = divergence.col(s);
-            for (Eigen::Index f = 0; f < nf; ++f) {
-              const int i0 = F_(f, 0), i1 = F_(f, 1), i2 = F_(f, 2);
-              Eigen::Vector3d grad(ucol(i0) * fac.grad(f, 0) + ucol(i1) * fac.grad(f, 3) + ucol(i2) * fac.grad(f, 6),
-                                   ucol(i0) * fac.grad(f, 1) + ucol(i1) * fac.grad(f, 4) + ucol(i2) * fac.grad(f, 7),
-                                   ucol(i0) * fac.grad(f, 2) + ucol(i1) * fac.grad(f, 5) + ucol(i2) * fac.grad(f, 8));
-              const double len = grad.norm();
-              if (len <= 0) continue;
-              const Eigen::Vector3d X = -grad / len;
-              const double a = fac.area(f);
-              dcol(i0) += a * (X(0) * fac.grad(f, 0) + X(1) * fac.grad(f, 1) + X(2) * fac.grad(f, 2));
-              dcol(i1) += a * (X(0) * fac.grad(f, 3) + X(1) * fac.grad(f, 4) + X(2) * fac.grad(f, 5));
-              dcol(i2) += a * (X(0) * fac.grad(f, 6) + X(1) * fac.grad(f, 7) + X(2) * fac.grad(f, 8));
+          const Eigen::Index width = static_cast<Eigen::Index>(c1 - c0);
+          for (Eigen::Index f = 0; f < nf; ++f) {
+            const double a = fac.area(f);
+            if (a <= 0) continue;
+            const double* g = fac.grad.row(f).data();
+            const double* u0 = &heat(F_(f, 0), c0);
+            const double* u1 = &heat(F_(f, 1), c0);
+            const double* u2 = &heat(F_(f, 2), c0);
+            double* d0 = &div_rows(F_(f, 0), c0);
+            double* d1 = &div_rows(F_(f, 1), c0);
+            double* d2 = &div_rows(F_(f, 2), c0);
+            for (Eigen::Index s = 0; s < width; ++s) {
+              const double gx = u0[s] * g[0] + u1[s] * g[3] + u2[s] * g[6];
+              const double gy = u0[s] * g[1] + u1[s] * g[4] + u2[s] * g[7];
+              const double gz = u0[s] * g[2] + u1[s] * g[5] + u2[s] * g[8];
+              const double len2 = gx * gx + gy * gy + gz * gz;
+              if (len2 <= 0) continue;
+              const double k = -a / std::sqrt(len2); // X = -grad / |grad|, times the area
+              const double X0 = k * gx, X1 = k * gy, X2 = k * gz;
+              d0[s] += X0 * g[0] + X1 * g[1] + X2 * g[2];
+              d1[s] += X0 * g[3] + X1 * g[4] + X2 * g[5];
+              d2[s] += X0 * g[6] + X1 * g[7] + X2 * g[8];
             }
           }
         },
-        1);
+        8);
+    const Eigen::MatrixXd divergence = div_rows;
     const Eigen::MatrixXd phi = fac.poisson.solve(divergence);
 
     parallel_for(

@@ -6,8 +6,15 @@
 #include <vector>
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 namespace morphotex::core {
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+}
 
 namespace {
 using SetThreads = void (*)(int);

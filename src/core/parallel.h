@@ -16,6 +16,13 @@ void set_thread_count(int threads);
 /// the dense blocks of these factors are too small to gain from them.
 void limit_blas_threads();
 
+/// Process-wide allocator tuning for programs that run many steps: every step
+/// frees and reallocates large temporaries, which glibc would hand back to the
+/// system and fault in again page by page (about half the time of a distance
+/// update on a virtual machine). Keeps freed memory for reuse instead. Call
+/// once, early in main; the library never calls it itself.
+void keep_freed_memory();
+
 /// Calls body(begin, end) on disjoint chunks covering [0, n), in parallel.
 /// Small ranges run on the calling thread.
 void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
