@@ -74,6 +74,11 @@ int main(int argc, char** argv) {
   }
   {
     SolverParams p = base;
+    p.known_camera = scene.camera;
+    configs.push_back({"arap, the true camera (for reference)", p});
+  }
+  {
+    SolverParams p = base;
     p.bending = 0;
     configs.push_back({"plain arap (bending 0)", p});
   }

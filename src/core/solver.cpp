@@ -284,9 +284,16 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   phase = Clock::now();
   const Eigen::MatrixXd X = s.feature_positions(s.V);
   const Eigen::MatrixXd cameras = fit_local_cameras(s.W, X, s.pixels, s.prior, s.params.tikhonov);
-  AffineCamera global = s.params.global_camera == GlobalCameraChoice::Paper
-                            ? AffineCamera::unpack(cameras.row(s.paper_vertex))
-                            : fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
+  AffineCamera global;
+  if (s.params.known_camera) {
+    // Mesh units to the solver's normalised units: x = centre + diag * x_n.
+    global.M = s.params.known_camera->M * s.diag;
+    global.c = s.params.known_camera->c + s.params.known_camera->M * s.centre;
+  } else if (s.params.global_camera == GlobalCameraChoice::Paper) {
+    global = AffineCamera::unpack(cameras.row(s.paper_vertex));
+  } else {
+    global = fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
+  }
   snap.ms.cameras = ms_since(phase);
   if (stop.stop_requested()) {
     restore();

@@ -58,6 +58,9 @@ struct SolverParams {
   double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
   double geodesic_tolerance = 0.02; ///< recompute distances when mean relative edge-length change exceeds this
   double grazing_angle_degrees = 80.0;
+  /// A known global camera (mesh units to pixels), for instance from a
+  /// calibration; when set it replaces the fitted one.
+  std::optional<AffineCamera> known_camera;
 };
 
 struct PhaseTimes {

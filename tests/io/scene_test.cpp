@@ -33,7 +33,9 @@ TEST(MeshIo, RoundTripKeepsVertexOrder) {
     ASSERT_EQ(back.vertex_count(), scene.problem.mesh.vertex_count()) << ext;
     ASSERT_EQ(back.face_count(), scene.problem.mesh.face_count()) << ext;
     // STL is a triangle soup: its vertices are numbered in order of first use.
-    if (std::string(ext) != ".stl") EXPECT_LT((back.V - scene.problem.mesh.V).cwiseAbs().maxCoeff(), 1e-5) << ext;
+    if (std::string(ext) != ".stl") {
+      EXPECT_LT((back.V - scene.problem.mesh.V).cwiseAbs().maxCoeff(), 1e-5) << ext;
+    }
   }
   fs::remove_all(dir);
 }
