@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
-#include <map>
 
 #ifdef MORPHOTEX_HAS_VIEWER
 #include "app/viewer.h"
@@ -18,6 +17,10 @@ int main(int argc, char** argv) {
   core::keep_freed_memory();
   CLI::App app{"morphotex: texture and deform a triangle mesh from one casual photo"};
   app.require_subcommand(0, 1);
+  // One line for a bad command line too.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "morphotex: " + std::string(e.what()) + " (see --help)\n";
+  });
 
   cli::SolveOptions solve;
   auto* solve_cmd = app.add_subcommand("solve", "Solve a scene and write DIR/result.obj and DIR/report.json");
@@ -28,24 +31,21 @@ int main(int argc, char** argv) {
   auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights");
   auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
   auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at");
-  const std::map<std::string, core::DeformMode> modes{{"arap", core::DeformMode::Arap},
-                                                      {"laplacian", core::DeformMode::Laplacian},
-                                                      {"sr-arap", core::DeformMode::SrArap}};
-  solve_cmd->add_option("--deform", solve.params.deform_mode, "Deformation: arap (with bending stiffness), sr-arap (smoothed rotations) or laplacian")
-      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case));
-  const std::map<std::string, core::DeformCamera> deform_cameras{{"global", core::DeformCamera::Global},
-                                                                 {"local", core::DeformCamera::Local}};
-  solve_cmd->add_option("--deform-camera", solve.params.deform_camera, "Projection term camera: global or local")
-      ->transform(CLI::CheckedTransformer(deform_cameras, CLI::ignore_case));
+  std::string deform_mode = "arap", deform_camera = "global", global_camera = "robust";
+  solve_cmd->add_option("--deform", deform_mode, "arap (default, with bending stiffness), laplacian, or sr-arap")
+      ->check(CLI::IsMember({"arap", "laplacian", "sr-arap"}));
+  solve_cmd->add_option("--deform-camera", deform_camera, "Camera of the projection term: global (default) or local")
+      ->check(CLI::IsMember({"global", "local"}));
   bool no_deform = false;
   solve_cmd->add_flag("--no-deform", no_deform, "Texture only: keep the shape (the FlexiStickers baseline)");
   solve_cmd->add_option("--threads", solve.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  const std::map<std::string, core::GlobalCameraChoice> globals{{"robust", core::GlobalCameraChoice::Robust},
-                                                                {"paper", core::GlobalCameraChoice::Paper}};
-  solve_cmd->add_option("--global-camera", solve.params.global_camera,
-                        "Global camera: robust (IRLS scaled-orthographic fit) or paper (best vertex's local camera)")
-      ->transform(CLI::CheckedTransformer(globals, CLI::ignore_case));
-  solve_cmd->add_option("--bending", solve.params.bending, "SR-ARAP rotation smoothness (bending stiffness)");
+  solve_cmd->add_option("--global-camera", global_camera,
+                        "robust (default: IRLS scaled-orthographic fit to all features) or paper (the local camera "
+                        "of the vertex nearest all features)")
+      ->check(CLI::IsMember({"robust", "paper"}));
+  solve_cmd->add_option("--bending", solve.params.bending,
+                        "Bending stiffness, times the surface area (arap: turned curvature normals; sr-arap: rotation "
+                        "smoothness)");
   solve_cmd->add_option("--grazing-angle", solve.params.grazing_angle_degrees,
                         "Faces seen more obliquely than this many degrees stay untextured");
   bool no_preview = false;
@@ -69,6 +69,12 @@ int main(int argc, char** argv) {
   try {
     if (*solve_cmd) {
       solve.params.deform = !no_deform;
+      solve.params.deform_mode = deform_mode == "laplacian" ? core::DeformMode::Laplacian
+                                 : deform_mode == "sr-arap" ? core::DeformMode::SrArap
+                                                            : core::DeformMode::Arap;
+      solve.params.deform_camera = deform_camera == "local" ? core::DeformCamera::Local : core::DeformCamera::Global;
+      solve.params.global_camera =
+          global_camera == "paper" ? core::GlobalCameraChoice::Paper : core::GlobalCameraChoice::Robust;
       solve.preview = !no_preview;
       solve.alpha_set = alpha->count() > 0;
       solve.beta_set = beta->count() > 0;
