@@ -176,6 +176,11 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   if (!(params.beta > 0)) throw InputError("beta must be positive");
   if (!(params.epsilon > 0)) throw InputError("epsilon must be positive");
   if (params.iterations < 1) throw InputError("iterations must be at least 1");
+  if (!(params.tolerance >= 0) || !std::isfinite(params.tolerance)) throw InputError("tolerance must be a number >= 0");
+  if (!(params.bending >= 0) || !std::isfinite(params.bending)) throw InputError("bending must be a number >= 0");
+  if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
+    throw InputError("the grazing angle must be in (0, 90] degrees");
+  if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
   s.problem = std::move(problem);
   s.params = params;
   s.generation = generation;

@@ -218,6 +218,15 @@ TEST_F(SolveCommand, RefusesBadFeatures) {
   expect_refused(work_ / "scene" / "nan.json", "not valid JSON");
 }
 
+TEST_F(SolveCommand, RefusesBadParameters) {
+  const fs::path scene = work_ / "scene" / "scene.json";
+  expect_refused(scene, "alpha must be in [0, 1]", "--alpha nan");
+  expect_refused(scene, "alpha must be in [0, 1]", "--alpha 1.5");
+  expect_refused(scene, "epsilon must be positive", "--epsilon 0");
+  expect_refused(scene, "tolerance must be a number", "--tolerance nan");
+  expect_refused(scene, "--deform: bogus not in", "--deform bogus");
+}
+
 TEST_F(SolveCommand, RefusesFeaturesOnOneLineOfTheMesh) {
   // Vertices of one generator line of the tube's cylinder (segment 0 of
   // consecutive rings): capsule(1, 0.25, 48, 64) numbers rings after 12 cap rings.
