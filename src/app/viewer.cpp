@@ -92,13 +92,51 @@ public:
     shown_.reset();
     history_.clear();
     upload_original();
-    restart(true);
     message_ = "loaded " + path;
+    (void)restore_autosave(); // replaces the message when it restores
+    restart(true);
   }
 
   /// Sends the current features and parameters to the worker.
+  /// Edits not yet saved also go to SCENE.autosave.json after every change, so
+  /// that a crash or a killed session loses nothing; a successful save removes it.
+  [[nodiscard]] std::string autosave_path() const {
+    const fs::path p(scene_.path);
+    return (p.parent_path() / (p.stem().string() + ".autosave.json")).string();
+  }
+
+  void write_autosave() {
+    if (!editor_.dirty()) return;
+    try {
+      io::Scene copy = scene_;
+      copy.features = editor_.features();
+      io::save_scene(autosave_path(), copy);
+    } catch (const Error& e) {
+      message_ = std::string("autosave failed: ") + e.what();
+    }
+  }
+
+  bool restore_autosave() {
+    const std::string path = autosave_path();
+    std::error_code ec;
+    if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
+    try {
+      // The autosave sits beside the scene and names the same mesh and photo.
+      const io::Scene saved = io::load_scene(path);
+      const auto before = editor_.features();
+      editor_.preview(saved.features);
+      editor_.commit_drag(before); // one undoable step, and unsaved
+      message_ = "restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)";
+      return true;
+    } catch (const std::exception& e) {
+      message_ = "could not read " + path + ": " + e.what();
+      return false;
+    }
+  }
+
   void restart(bool from_original) {
     scene_.features = editor_.features();
+    write_autosave();
     try {
       worker_.set_problem(io::to_problem(scene_), params_, from_original);
       if (auto_run_) worker_.run();
@@ -253,6 +291,8 @@ public:
     try {
       io::save_scene(scene_.path, scene_);
       editor_.mark_saved();
+      std::error_code ec;
+      fs::remove(autosave_path(), ec);
       message_ = "saved " + scene_.path;
     } catch (const Error& e) {
       message_ = e.what();

@@ -98,6 +98,7 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
     sleep 1
     xdotool mousemove 1333 447 click 1    # the photo panel
     sleep 1
+    cp $(dirname $SCENE)/scene.autosave.json $OUT/autosave.json   # written on every edit
     xdotool key ctrl+s
     sleep 1
     cp $SCENE $OUT/after_add.json
@@ -128,5 +129,8 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
   EXPECT_TRUE(f.contains("face") && f.contains("bary")) << f.dump();
   EXPECT_NEAR(f["bary"][0].get<double>() + f["bary"][1].get<double>() + f["bary"][2].get<double>(), 1.0, 1e-9);
   EXPECT_EQ(u["features"].size(), 12u);
+  std::ifstream autosave(dir / "autosave.json");
+  EXPECT_EQ(nlohmann::json::parse(autosave)["features"].size(), 13u);
+  EXPECT_FALSE(fs::exists(dir / "scene" / "scene.autosave.json")) << "a save removes the autosave";
   fs::remove_all(dir);
 }
