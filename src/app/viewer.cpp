@@ -79,7 +79,7 @@ public:
   Viewer(GLFWwindow* window, const std::string& scene_path) : window_(window) { load(scene_path); }
 
   void load(const std::string& path) {
-    io::Scene scene = io::load_scene(path);
+    io::Scene scene = io::load_scene(path, false); // fewer than 4 features is a scene being authored
     scene_ = std::move(scene);
     editor_.reset(scene_.features);
     io::apply_scene_params(scene_.params, params_);
@@ -122,7 +122,7 @@ public:
     if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
     try {
       // The autosave sits beside the scene and names the same mesh and photo.
-      const io::Scene saved = io::load_scene(path);
+      const io::Scene saved = io::load_scene(path, false);
       const auto before = editor_.features();
       editor_.preview(saved.features);
       editor_.commit_drag(before); // one undoable step, and unsaved
@@ -948,7 +948,7 @@ int run_view(const ViewerOptions& options) {
   if (!parse_size(options.size, shot_w, shot_h)) throw InputError("--size must be WIDTHxHEIGHT, got " + options.size);
   const std::string scene_path = options.scene.empty() ? default_scene_path() : options.scene;
   // Check the scene before any window appears, for a clear error.
-  (void)io::load_scene(scene_path);
+  (void)io::load_scene(scene_path, false);
 
   glfwSetErrorCallback([](int, const char* text) { std::fprintf(stderr, "morphotex: GLFW: %s\n", text); });
   if (!glfwInit())

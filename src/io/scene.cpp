@@ -45,7 +45,7 @@ std::string resolve(const std::string& scene_path, const std::string& entry) {
 
 } // namespace
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, bool solvable) {
   if (!fs::is_regular_file(path)) throw IoError(path + ": scene file not found");
   std::ifstream in(path);
   if (!in) throw IoError(path + ": cannot open the scene file");
@@ -110,10 +110,18 @@ Scene load_scene(const std::string& path) {
       throw InputError(where + ": face " + std::to_string(*spec.face) + " is out of range (the mesh has " +
                        std::to_string(nf) + " faces)");
   }
-  try {
-    core::check_features(to_problem(scene));
-  } catch (const InputError& e) {
-    throw InputError(name + e.what());
+  for (std::size_t j = 0; j < scene.features.size(); ++j) {
+    const FeatureSpec& f = scene.features[j];
+    if (f.face && std::abs(f.bary.sum() - 1.0) > 1e-6)
+      throw InputError(name + "feature " + std::to_string(j) + ": barycentric coordinates sum to " +
+                       std::to_string(f.bary.sum()) + ", not 1");
+  }
+  if (solvable) {
+    try {
+      core::check_features(to_problem(scene));
+    } catch (const InputError& e) {
+      throw InputError(name + e.what());
+    }
   }
   return scene;
 }

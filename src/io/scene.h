@@ -41,9 +41,12 @@ struct Scene {
 };
 
 /// Reads the scene, its mesh and its photo and checks the features against them.
+/// \param solvable also require a solvable feature set (at least 4, not on
+///        one line, no duplicates: core::check_features); the viewer opens
+///        scenes still being authored without it
 /// \throw IoError for files that are missing or unreadable
 /// \throw InputError naming the file and feature for bad content
-[[nodiscard]] Scene load_scene(const std::string& path);
+[[nodiscard]] Scene load_scene(const std::string& path, bool solvable = true);
 
 /// Turns the scene into the solver's problem (features as surface points, the
 /// photo's alpha as silhouette).
