@@ -74,3 +74,18 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_EQ(problem.features[1].point.vertices, synthetic.problem.mesh.F.row(3).transpose());
   fs::remove_all(dir);
 }
+
+TEST(SceneIo, SceneBeingAuthoredLoadsWithoutASolvableFeatureSet) {
+  const fs::path dir = fresh_folder("authoring");
+  const auto synthetic = core::make_bent_tube_scene({.segments = 16, .rings = 8, .width = 200, .height = 150});
+  io::save_mesh((dir / "m.off").string(), synthetic.problem.mesh);
+  io::save_png((dir / "p.png").string(), io::Image{200, 150, synthetic.rgba, true});
+  std::ofstream(dir / "s.json") << R"({"mesh": "m.off", "image": "p.png", "features": [{"vertex": 3, "pixel": [10, 10]}]})";
+  EXPECT_THROW((void)io::load_scene((dir / "s.json").string()), InputError);
+  const io::Scene scene = io::load_scene((dir / "s.json").string(), false);
+  EXPECT_EQ(scene.features.size(), 1u);
+  // Index ranges are still checked.
+  std::ofstream(dir / "bad.json") << R"({"mesh": "m.off", "image": "p.png", "features": [{"vertex": 99999, "pixel": [10, 10]}]})";
+  EXPECT_THROW((void)io::load_scene((dir / "bad.json").string(), false), InputError);
+  fs::remove_all(dir);
+}
