@@ -86,6 +86,7 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
   // One X server for the viewer and xdotool; the window opens at 1600x900 at the origin.
   const std::string script = R"(
     set -e
+    while [ -e /tmp/.X$D-lock ] || [ -e /tmp/.X11-unix/X$D ]; do D=$((D + 1)); done
     Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
     trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
     sleep 1
