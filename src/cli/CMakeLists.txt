@@ -4,6 +4,7 @@ target_link_libraries(morphotex_commands PUBLIC morphotex::io morphotex::core)
 
 add_executable(morphotex main.cpp)
 target_link_libraries(morphotex PRIVATE morphotex_commands morphotex::cli11)
+target_compile_definitions(morphotex PRIVATE MORPHOTEX_VERSION="${PROJECT_VERSION}")
 if(TARGET morphotex_app)
   target_link_libraries(morphotex PRIVATE morphotex_app)
   target_compile_definitions(morphotex PRIVATE MORPHOTEX_HAS_VIEWER=1)

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   core::keep_freed_memory();
   CLI::App app{"morphotex: texture and deform a triangle mesh from one casual photo"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", "morphotex " MORPHOTEX_VERSION);
   // One line for a bad command line too.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return "morphotex: " + std::string(e.what()) + " (see --help)\n";
