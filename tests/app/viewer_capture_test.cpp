@@ -69,6 +69,15 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   // ...and from behind, the far half shows the untextured colour, not a mirrored photo.
   EXPECT_GT(s.untextured, 0.03) << "untextured " << s.untextured;
   EXPECT_LT(s.photo, 0.5 * g.photo) << "photo colours from behind " << s.photo;
+  // Transparent background: alpha 0 where nothing is drawn, opaque on the model.
+  ASSERT_EQ(sh(run + " --transparent --screenshot " + (dir / "clear.png").string() + " >/dev/null"), 0);
+  const io::Image clear = io::load_image((dir / "clear.png").string());
+  ASSERT_TRUE(clear.has_alpha);
+  std::size_t transparent = 0, opaque = 0;
+  for (std::size_t k = 0; k < clear.rgba.size() / 4; ++k) (clear.rgba[4 * k + 3] == 0 ? transparent : opaque) += 1;
+  EXPECT_EQ(clear.rgba[3], 0) << "top-left corner";
+  EXPECT_GT(opaque, clear.rgba.size() / 4 / 20);
+  EXPECT_GT(transparent, clear.rgba.size() / 4 / 3);
   ASSERT_EQ(sh(run + " --turntable 3 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
   for (const char* name : {"turn_000.png", "turn_001.png", "turn_002.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
   fs::remove_all(dir);
