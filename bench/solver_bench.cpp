@@ -122,8 +122,9 @@ void BM_StepKeepingDistances(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+// The first step runs first, in a fresh process, as a solve from the command line does.
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {

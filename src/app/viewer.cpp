@@ -89,7 +89,6 @@ public:
     build_edge_faces();
     camera_.reset(scene_.mesh.V);
     snapshot_.reset();
-    shown_.reset();
     history_.clear();
     upload_original();
     message_ = "loaded " + path;
@@ -178,7 +177,6 @@ public:
     else
       view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
     upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    shown_ = snapshot_;
     rebuild_outline();
   }
 
@@ -547,7 +545,6 @@ public:
     const float zoom = fit * photo_zoom_;
     photo_origin_ = ImVec2(origin.x + photo_pan_.x + (avail.x - scene_.image.width * zoom) / 2,
                            origin.y + photo_pan_.y + (avail.y - scene_.image.height * zoom) / 2);
-    photo_scale_ = zoom;
     ImGui::InvisibleButton("photo canvas", avail, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                                        ImGuiButtonFlags_MouseButtonMiddle);
     const bool hovered = ImGui::IsItemHovered();
@@ -902,14 +899,14 @@ private:
   core::SolverParams params_;
   SolverWorker worker_;
   std::unique_ptr<render::MeshView> view_;
-  std::shared_ptr<const core::Snapshot> snapshot_, shown_;
+  std::shared_ptr<const core::Snapshot> snapshot_;
   std::vector<float> history_;
   CameraController camera_;
   Eigen::MatrixXi edges_, edge_faces_;
   render::DrawOptions draw_options_;
   ImVec4 view_rect_{0, 0, 1, 1};
   ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
-  float photo_zoom_ = 1.0f, photo_scale_ = 1.0f, onion_opacity_ = 0.0f;
+  float photo_zoom_ = 1.0f, onion_opacity_ = 0.0f;
   bool auto_run_ = true, show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
   bool user_moved_view_ = false;
   bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;

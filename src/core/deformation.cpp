@@ -373,8 +373,4 @@ double Deformer::detail_energy(const Eigen::MatrixXd& V) const {
   return energy;
 }
 
-void Deformer::fit_rotations(const Eigen::MatrixXd& V) {
-  if (settings_.mode != DeformMode::Laplacian) impl_->fit_rotations(V);
-}
-
 } // namespace morphotex::core

@@ -62,9 +62,6 @@ public:
   /// Laplacian coordinates (Laplacian mode). 0 at the rest shape.
   [[nodiscard]] double detail_energy(const Eigen::MatrixXd& V) const;
 
-  /// Refits the rotations to V (ARAP only); keeps detail_energy(V) a minimum over rotations.
-  void fit_rotations(const Eigen::MatrixXd& V);
-
   [[nodiscard]] const DeformSettings& settings() const { return settings_; }
 
 private:

@@ -27,7 +27,6 @@ HeatGeodesics::~HeatGeodesics() = default;
 void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                            const std::vector<int>& vertex_component) {
   limit_blas_threads();
-  V_ = V;
   F_ = F;
   vertex_component_ = vertex_component;
   const Eigen::SparseMatrix<double> K = cotan_stiffness(V, F);
@@ -75,7 +74,7 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
 
 Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& sources) const {
   assert(factored_);
-  const Eigen::Index nv = V_.rows(), nf = F_.rows();
+  const Eigen::Index nv = static_cast<Eigen::Index>(vertex_component_.size()), nf = F_.rows();
   const Eigen::Index ns = static_cast<Eigen::Index>(sources.size());
   Eigen::MatrixXd D(nv, ns);
   const auto& fac = *factors_;

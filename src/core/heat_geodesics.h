@@ -36,7 +36,6 @@ public:
 private:
   struct Factors;
   std::unique_ptr<Factors> factors_;
-  Eigen::MatrixXd V_;
   Eigen::MatrixXi F_;
   std::vector<int> vertex_component_;
   bool factored_ = false;

@@ -101,11 +101,16 @@ struct Solver::State {
   Eigen::VectorXd mass_fraction; // vertex area / total area
 
   HeatGeodesics heat;
-  Eigen::MatrixXd D, W;             // #V by #P distances (diagonals) and camera weights
-  Eigen::MatrixXd lengths_at_D;     // face edge lengths when D was computed
-  Eigen::Index paper_vertex = 0;    // least total distance to the features
-
-  Eigen::VectorXd omega; // per-feature photo weight of the global-camera deformation, fixed per solve
+  /// Distances and everything derived from them; replaced as a whole, so that
+  /// a cancelled step can drop a fresh one without copying the old.
+  struct DistanceField {
+    Eigen::MatrixXd D, W;          // #V by #P distances (diagonals) and camera weights
+    Eigen::MatrixXd lengths;       // face edge lengths of the shape D was computed on
+    Eigen::Index nearest = 0;      // least total distance to the features (the paper's camera)
+    Eigen::VectorXd omega;         // per-feature photo weight of the global-camera deformation
+    [[nodiscard]] bool empty() const { return D.size() == 0; }
+  };
+  DistanceField field;
   AffineCamera prior; // all features, equal weights, on the rest shape (normalised units)
   double prior_scale = 1;
   std::unique_ptr<Deformer> deformer;
@@ -116,29 +121,33 @@ struct Solver::State {
 
   Eigen::MatrixXd feature_positions(const Eigen::MatrixXd& shape) const { return selection * shape; }
 
-  void compute_distances(Snapshot& snap) {
+  /// Distances on the current shape, measured against the field in use.
+  DistanceField compute_distances(Snapshot& snap) {
     heat.factor(V, problem.mesh.F, components.vertex_component);
-    const Eigen::MatrixXd fresh = heat.distances(points);
-    if (D.size() == fresh.size()) {
+    DistanceField fresh;
+    fresh.D = heat.distances(points);
+    if (field.D.size() == fresh.D.size()) {
       double err = 0;
-      for (Eigen::Index k = 0; k < fresh.size(); ++k)
-        if (std::isfinite(fresh(k)) && std::isfinite(D(k))) err = std::max(err, std::abs(fresh(k) - D(k)));
+      for (Eigen::Index k = 0; k < fresh.D.size(); ++k)
+        if (std::isfinite(fresh.D(k)) && std::isfinite(field.D(k)))
+          err = std::max(err, std::abs(fresh.D(k) - field.D(k)));
       snap.distance_error = err;
     }
-    D = fresh;
-    update_weights();
-    lengths_at_D = face_edge_lengths(V, problem.mesh.F);
+    fresh.lengths = face_edge_lengths(V, problem.mesh.F);
+    derive_weights(fresh);
     snap.geodesics_recomputed = true;
+    return fresh;
   }
 
-  /// Camera weights from the distances, and the vertex nearest all features.
-  void update_weights() {
-    W.resize(D.rows(), D.cols());
+  /// Camera weights, the vertex nearest all features and the feature weights, from D.
+  void derive_weights(DistanceField& f) const {
+    const Eigen::MatrixXd& D = f.D;
+    f.W.resize(D.rows(), D.cols());
     const double beta = params.beta, eps = params.epsilon;
     const bool square = beta == 2.0; // the default: skip pow
     for (Eigen::Index k = 0; k < D.size(); ++k) {
       const double d = D(k);
-      W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
+      f.W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
     }
     double best = std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < D.rows(); ++i) {
@@ -147,19 +156,21 @@ struct Solver::State {
       for (Eigen::Index j = 0; j < D.cols(); ++j) sum += std::isfinite(D(i, j)) ? D(i, j) : 1e3;
       if (sum < best) {
         best = sum;
-        paper_vertex = i;
+        f.nearest = i;
       }
     }
+    f.omega = f.W.transpose() * mass_fraction;
   }
 
   double edge_length_change() const {
-    if (lengths_at_D.size() == 0) return 0;
+    const Eigen::MatrixXd& then = field.lengths;
+    if (then.size() == 0) return 0;
     const Eigen::MatrixXd now = face_edge_lengths(V, problem.mesh.F);
     double sum = 0;
     Eigen::Index count = 0;
     for (Eigen::Index k = 0; k < now.size(); ++k)
-      if (lengths_at_D(k) > 0) {
-        sum += std::abs(now(k) - lengths_at_D(k)) / lengths_at_D(k);
+      if (then(k) > 0) {
+        sum += std::abs(now(k) - then(k)) / then(k);
         ++count;
       }
     return count ? sum / count : 0;
@@ -260,50 +271,31 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   snap.edge_length_change = s.edge_length_change();
   // Local mode holds the weights fixed so that the alternation is an exact descent.
   const bool need_distances =
-      s.D.size() == 0 || (!local_mode && snap.edge_length_change > s.params.geodesic_tolerance);
-  // Work on copies so that a cancelled step leaves the state untouched.
-  Eigen::MatrixXd D_before, W_before, lengths_before;
-  Eigen::Index paper_before = s.paper_vertex;
-  const bool had_distances = s.D.size() > 0;
-  if (need_distances) {
-    D_before = s.D;
-    W_before = s.W;
-    lengths_before = s.lengths_at_D;
-    s.compute_distances(snap);
-  }
-  auto restore = [&] {
-    if (need_distances && had_distances) {
-      s.D = D_before;
-      s.W = W_before;
-      s.lengths_at_D = lengths_before;
-      s.paper_vertex = paper_before;
-    }
-  };
+      s.field.empty() || (!local_mode && snap.edge_length_change > s.params.geodesic_tolerance);
+  // A fresh field is committed only with the step: a cancelled step leaves the state untouched.
+  std::optional<State::DistanceField> fresh;
+  if (need_distances) fresh = s.compute_distances(snap);
+  const State::DistanceField& field = fresh ? *fresh : s.field;
+  const Eigen::MatrixXd& W = field.W;
   snap.ms.geodesic = ms_since(phase);
-  if (stop.stop_requested()) {
-    restore();
-    return std::nullopt;
-  }
+  if (stop.stop_requested()) return std::nullopt;
 
   // 2. Local cameras; 3. the global camera.
   phase = Clock::now();
   const Eigen::MatrixXd X = s.feature_positions(s.V);
-  const Eigen::MatrixXd cameras = fit_local_cameras(s.W, X, s.pixels, s.prior, s.params.tikhonov);
+  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov);
   AffineCamera global;
   if (s.params.known_camera) {
     // Mesh units to the solver's normalised units: x = centre + diag * x_n.
     global.M = s.params.known_camera->M * s.diag;
     global.c = s.params.known_camera->c + s.params.known_camera->M * s.centre;
   } else if (s.params.global_camera == GlobalCameraChoice::Paper) {
-    global = AffineCamera::unpack(cameras.row(s.paper_vertex));
+    global = AffineCamera::unpack(cameras.row(field.nearest));
   } else {
     global = fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
   }
   snap.ms.cameras = ms_since(phase);
-  if (stop.stop_requested()) {
-    restore();
-    return std::nullopt;
-  }
+  if (stop.stop_requested()) return std::nullopt;
 
   // 4. Deformation.
   phase = Clock::now();
@@ -312,11 +304,10 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   if (s.deformer) {
     if (!local_mode) {
       // Follows the distances; a change only refactors the #P x #P Woodbury matrix.
-      if (s.omega.size() == 0 || snap.geodesics_recomputed) s.omega = s.W.transpose() * s.mass_fraction;
-      V_next = s.deformer->deform_global(s.V, global, s.pixels, s.omega);
+      V_next = s.deformer->deform_global(s.V, global, s.pixels, field.omega);
     } else {
       // Q_j = sum_i w'_ij M_i^T M_i, r_j = sum_i w'_ij M_i^T (p_j - c_i) with w' = m_i w_ij / s0^2.
-      const Eigen::MatrixXd Wm = (s.mass_fraction.asDiagonal() * s.W) / (s.prior_scale * s.prior_scale);
+      const Eigen::MatrixXd Wm = (s.mass_fraction.asDiagonal() * W) / (s.prior_scale * s.prior_scale);
       Eigen::MatrixXd G(cameras.rows(), 18);
       for (Eigen::Index i = 0; i < cameras.rows(); ++i) {
         const AffineCamera cam = AffineCamera::unpack(cameras.row(i));
@@ -340,15 +331,12 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
     detail = s.deformer->detail_energy(V_next);
   }
   snap.ms.deform = ms_since(phase);
-  if (stop.stop_requested()) {
-    restore();
-    return std::nullopt;
-  }
+  if (stop.stop_requested()) return std::nullopt;
 
   // 5. Visibility, photo coordinates and Eq. 1 at the new shape.
   phase = Clock::now();
   const Eigen::VectorXd misfit =
-      local_camera_energies(s.W, s.feature_positions(V_next), s.pixels, cameras, s.prior, s.params.tikhonov);
+      local_camera_energies(W, s.feature_positions(V_next), s.pixels, cameras, s.prior, s.params.tikhonov);
   const double photo = s.mass_fraction.dot(misfit) / (s.prior_scale * s.prior_scale);
   snap.detail_term = detail;
   snap.photo_term = photo;
@@ -375,12 +363,10 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
     }
   }
   snap.ms.visibility = ms_since(phase);
-  if (stop.stop_requested()) {
-    restore();
-    return std::nullopt;
-  }
+  if (stop.stop_requested()) return std::nullopt;
 
   // Commit.
+  if (fresh) s.field = std::move(*fresh);
   s.V = V_next;
   ++s.iteration;
   snap.iteration = s.iteration;
@@ -401,14 +387,14 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
 bool Solver::reuse_distances_from(const Solver& other) {
   auto& s = *state_;
   const auto& o = *other.state_;
-  if (o.D.size() == 0 || o.problem.mesh.F.rows() != s.problem.mesh.F.rows() || o.V.rows() != s.V.rows() ||
+  if (o.field.empty() || o.problem.mesh.F.rows() != s.problem.mesh.F.rows() || o.V.rows() != s.V.rows() ||
       o.points.size() != s.points.size() || o.problem.mesh.F != s.problem.mesh.F)
     return false;
   for (std::size_t j = 0; j < s.points.size(); ++j)
     if (o.points[j].vertices != s.points[j].vertices || o.points[j].bary != s.points[j].bary) return false;
-  s.D = o.D;
-  s.lengths_at_D = o.lengths_at_D;
-  s.update_weights();
+  s.field.D = o.field.D;
+  s.field.lengths = o.field.lengths;
+  s.derive_weights(s.field); // this solver's beta and epsilon
   return true;
 }
 
