@@ -36,35 +36,29 @@ if [[ $need == 1 ]]; then
   for m in "${cgal_meshes[@]}"; do mv "$tmp/data/meshes/$m.off" "$dest/cgal/$m.off"; done
   rm -rf "$tmp"
 fi
-# Photographic cut-outs with an alpha silhouette (tuxpaint-stamps-default).
-stamps=(elephant.png bovines/bull.png bovines/cow.png camel/camel.png camel/dromedary.png cats/tiger_sumatran.png cats/lion-2.png)
-need=0
-for f in "${stamps[@]}"; do [[ -f "$dest/tuxpaint/$(basename "$f")" ]] || need=1; done
-if [[ $need == 1 ]]; then
-  echo "fetch-assets: tuxpaint-stamps-default (animal photos)"
-  deb=$(fetch_deb tuxpaint-stamps-default)
-  tmp=$(mktemp -d)
-  members=()
-  for f in "${stamps[@]}"; do members+=("./usr/share/tuxpaint/stamps/animals/mammals/$f"); done
-  dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$tmp" "${members[@]}"
-  mkdir -p "$dest/tuxpaint"
-  for f in "${stamps[@]}"; do mv "$tmp/usr/share/tuxpaint/stamps/animals/mammals/$f" "$dest/tuxpaint/"; done
-  rm -rf "$tmp"
-fi
 
-# Photos (python3-skimage's data folder).
-photos=(coffee.png astronaut.png)
-need=0
-for f in "${photos[@]}"; do [[ -f "$dest/skimage/$f" ]] || need=1; done
-if [[ $need == 1 ]]; then
-  echo "fetch-assets: python3-skimage (photos)"
-  deb=$(fetch_deb python3-skimage)
+# extract_files PACKAGE FOLDER_IN_PACKAGE DEST_SUBFOLDER FILE...: copies the
+# files (paths below the package's folder) into assets/fetched/DEST_SUBFOLDER,
+# downloading the package only when one of them is missing.
+extract_files() {
+  local pkg="$1" folder="$2" sub="$3"
+  shift 3
+  local f need=0
+  for f in "$@"; do [[ -f "$dest/$sub/$(basename "$f")" ]] || need=1; done
+  [[ $need == 1 ]] || return 0
+  echo "fetch-assets: $pkg"
+  local deb tmp members=()
+  deb=$(fetch_deb "$pkg")
   tmp=$(mktemp -d)
-  members=()
-  for f in "${photos[@]}"; do members+=("./usr/lib/python3/dist-packages/skimage/data/$f"); done
+  for f in "$@"; do members+=(".$folder/$f"); done
   dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$tmp" "${members[@]}"
-  mkdir -p "$dest/skimage"
-  for f in "${photos[@]}"; do mv "$tmp/usr/lib/python3/dist-packages/skimage/data/$f" "$dest/skimage/"; done
+  mkdir -p "$dest/$sub"
+  for f in "$@"; do mv "$tmp$folder/$f" "$dest/$sub/"; done
   rm -rf "$tmp"
-fi
+}
+
+# Photographic cut-outs with an alpha silhouette, and photos.
+extract_files tuxpaint-stamps-default /usr/share/tuxpaint/stamps/animals/mammals tuxpaint \
+  elephant.png bovines/bull.png bovines/cow.png camel/camel.png camel/dromedary.png cats/tiger_sumatran.png cats/lion-2.png
+extract_files python3-skimage /usr/lib/python3/dist-packages/skimage/data skimage coffee.png astronaut.png
 echo "fetch-assets: ready in $dest"
