@@ -17,6 +17,8 @@ add_subdirectory(third_party)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(src)
+# Authoring aids for the demo scenes in examples/.
+add_subdirectory(tools)
 
 if(MORPHOTEX_BUILD_TESTS)
   enable_testing()

@@ -311,6 +311,11 @@ public:
       record.feature_count = static_cast<int>(editor_.features().size());
       record.converged = snapshot_->converged;
       record.steps.push_back(*snapshot_);
+      io::Scene edited = scene_;
+      edited.features = editor_.features();
+      record.features = io::to_problem(edited).features;
+      for (const auto& f : edited.features) record.feature_names.push_back(f.name);
+      record.faces = scene_.mesh.F;
       io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                        io::make_report(record, *snapshot_), nullptr);
       message_ = "exported " + dir + "/result.obj";

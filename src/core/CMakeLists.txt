@@ -3,8 +3,10 @@ add_library(morphotex_core
   deformation.cpp
   heat_geodesics.cpp
   mesh.cpp
+  nearest_pixel.cpp
   operators.cpp
   parallel.cpp
+  quality.cpp
   raster.cpp
   shapes.cpp
   solver.cpp

@@ -1,7 +1,10 @@
 #include "core/solver.h"
 
+#include "core/nearest_pixel.h"
+
 #include "core/error.h"
 #include "core/heat_geodesics.h"
+#include "core/nearest_pixel.h"
 #include "core/operators.h"
 #include "core/parallel.h"
 
@@ -95,6 +98,7 @@ struct Solver::State {
   Eigen::MatrixXd V;       // normalised current shape
   Components components;
   std::vector<std::uint8_t> movable; // vertex lies in a component with a feature
+  std::vector<std::uint8_t> silhouette; // the photo's alpha grown by the margin; empty without alpha
   std::vector<SurfacePoint> points;
   Eigen::MatrixXd pixels;  // #P by 2
   Eigen::SparseMatrix<double> selection;
@@ -201,6 +205,11 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.diag = std::max(1e-300, bounding_box_diagonal(mesh.V));
   s.V0 = (mesh.V.rowwise() - s.centre.transpose()) / s.diag;
   s.V = s.V0;
+  if (!s.problem.alpha.empty()) {
+    const int w = s.problem.image_width, h = s.problem.image_height;
+    const double margin = params.silhouette_margin >= 0 ? params.silhouette_margin : 0.03 * std::hypot(w, h);
+    s.silhouette = grow_silhouette(s.problem.alpha, w, h, margin);
+  }
 
   int clamped = 0;
   (void)cotan_stiffness(s.V0, mesh.F, &clamped);
@@ -349,7 +358,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   VisibilitySettings vis;
   vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
   snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
-                                 s.problem.image_height, vis, s.problem.alpha, s.movable);
+                                 s.problem.image_height, vis, s.silhouette, s.movable);
   snap.normals = vertex_normals(snap.V, mesh.F);
   {
     const Eigen::VectorXd area = face_areas(snap.V, mesh.F);

@@ -58,6 +58,10 @@ struct SolverParams {
   double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
   double geodesic_tolerance = 0.02; ///< recompute distances when mean relative edge-length change exceeds this
   double grazing_angle_degrees = 80.0;
+  /// Pixels around the photo's subject (its alpha silhouette) that still give
+  /// texture, so that a shape slightly wider than the subject is not left grey
+  /// at its outline; negative: 3 % of the photo's diagonal.
+  double silhouette_margin = -1;
   /// A known global camera (mesh units to pixels), for instance from a
   /// calibration; when set it replaces the fitted one.
   std::optional<AffineCamera> known_camera;

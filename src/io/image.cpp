@@ -1,6 +1,7 @@
 #include "io/image.h"
 
 #include "core/error.h"
+#include "core/nearest_pixel.h"
 #include "io/atomic_output.h"
 
 #include <stb_image.h>
@@ -16,6 +17,18 @@ std::vector<std::uint8_t> Image::alpha() const {
   return a;
 }
 
+void bleed_subject_colours(Image& image) {
+  const std::vector<std::uint8_t> a = image.alpha();
+  std::vector<std::uint8_t> inside(a.size());
+  bool any = false;
+  for (std::size_t k = 0; k < a.size(); ++k) any |= (inside[k] = a[k] >= 128) != 0;
+  if (!any) return;
+  const core::NearestPixels nearest = core::nearest_inside_pixels(inside, image.width, image.height);
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!inside[k])
+      for (int c = 0; c < 3; ++c) image.rgba[4 * k + c] = image.rgba[4 * static_cast<std::size_t>(nearest.source[k]) + c];
+}
+
 Image load_image(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": photo not found");
   int w = 0, h = 0, channels = 0;
@@ -28,6 +41,7 @@ Image load_image(const std::string& path) {
   image.rgba.assign(data, data + static_cast<std::size_t>(w) * h * 4);
   stbi_image_free(data);
   if (w <= 0 || h <= 0) throw IoError(path + ": the photo is empty");
+  if (image.has_alpha) bleed_subject_colours(image);
   return image;
 }
 

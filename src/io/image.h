@@ -15,9 +15,15 @@ struct Image {
   [[nodiscard]] std::vector<std::uint8_t> alpha() const;
 };
 
-/// Reads PNG, JPEG, BMP or TGA through stb_image.
+/// Reads PNG, JPEG, BMP or TGA through stb_image. In a photo with an alpha
+/// channel the colours under the transparent background are replaced by the
+/// nearest subject colour (alpha kept), so that texture filtering and faces
+/// that overlap the outline take the subject's colour, not the background's.
 /// \throw IoError naming the file when it is missing or cannot be decoded
 [[nodiscard]] Image load_image(const std::string& path);
+
+/// The colour replacement that load_image does for photos with alpha.
+void bleed_subject_colours(Image& image);
 
 /// Writes a PNG through stb_image_write (to a temporary name, then renamed).
 /// \throw IoError naming the file

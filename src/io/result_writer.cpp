@@ -1,6 +1,7 @@
 #include "io/result_writer.h"
 
 #include "core/error.h"
+#include "core/quality.h"
 #include "io/atomic_output.h"
 
 #include <algorithm>
@@ -46,6 +47,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       {"global_camera", r.params.global_camera == core::GlobalCameraChoice::Paper ? "paper" : "robust"},
       {"bending", r.params.bending},
       {"grazing_angle", r.params.grazing_angle_degrees},
+      {"silhouette_margin", r.params.silhouette_margin},
   };
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;
@@ -75,6 +77,26 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   report["global_camera"] = {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
                              {"c", {cam.c(0), cam.c(1)}}};
   report["warnings"] = r.warnings;
+
+  // How well one camera explains the photo, and whether the texture folds.
+  const Eigen::VectorXd errors = core::reprojection_errors(r.features, last.V, last.global_camera);
+  if (errors.size() > 0) {
+    std::vector<double> sorted(errors.data(), errors.data() + errors.size());
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    report["reprojection_error"] = {{"mean", errors.mean()}, {"median", median}, {"max", sorted.back()}};
+    json per_feature = json::array();
+    for (Eigen::Index j = 0; j < errors.size(); ++j) {
+      json f = {{"index", j}, {"error", errors(j)}};
+      if (static_cast<std::size_t>(j) < r.feature_names.size() && !r.feature_names[j].empty())
+        f["name"] = r.feature_names[j];
+      per_feature.push_back(f);
+    }
+    report["feature_errors"] = per_feature;
+  }
+  report["flipped_textured_faces"] =
+      core::flipped_textured_faces(last.V, r.faces, last.uv, last.textured, last.global_camera);
   return report;
 }
 
@@ -120,7 +142,10 @@ void check_result_folder(const std::string& dir, const std::vector<std::string>&
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const json& report, const Image* preview) {
   check_result_folder(dir, {photo_path});
-  const std::string photo_name = fs::path(photo_path).filename().string();
+  // A photo with alpha is written as loaded (its background takes the subject's
+  // colours, see load_image), so that other tools show what the viewer shows.
+  const std::string photo_name = photo.has_alpha ? fs::path(photo_path).stem().string() + ".png"
+                                                 : fs::path(photo_path).filename().string();
   write_folder_atomically(dir, [&](const std::string& tmp) {
     const fs::path folder(tmp);
     {
@@ -134,9 +159,13 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
                    photo_name +
                    "\n\n"
                    "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n");
-    std::error_code ec;
-    fs::copy_file(photo_path, folder / photo_name, fs::copy_options::overwrite_existing, ec);
-    if (ec) throw IoError(photo_path + ": cannot copy the photo beside the result (" + ec.message() + ")");
+    if (photo.has_alpha) {
+      save_png((folder / photo_name).string(), photo);
+    } else {
+      std::error_code ec;
+      fs::copy_file(photo_path, folder / photo_name, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw IoError(photo_path + ": cannot copy the photo beside the result (" + ec.message() + ")");
+    }
     write_text(folder / "report.json", report.dump(2) + "\n");
     if (preview) save_png((folder / "preview.png").string(), *preview);
   });

@@ -18,6 +18,10 @@ struct SolveRecord {
   bool converged = false;
   std::vector<core::Snapshot> steps; ///< only energies and timings are read
   std::vector<std::string> warnings;
+  /// The features and their optional names, for the reprojection errors
+  std::vector<core::Feature> features;
+  std::vector<std::string> feature_names;
+  Eigen::MatrixXi faces; ///< for the folds in the texture
 };
 
 /// report.json's content.

@@ -84,6 +84,10 @@ Scene load_scene(const std::string& path, bool solvable) {
     }
     if (!f.contains("pixel")) throw InputError(where + " needs \"pixel\"");
     spec.pixel = vector_of<2>(f["pixel"], where + " pixel");
+    if (f.contains("name")) {
+      if (!f["name"].is_string()) throw InputError(where + " name must be a string");
+      spec.name = f["name"].get<std::string>();
+    }
     scene.features.push_back(spec);
   }
   if (doc.contains("params")) {
@@ -159,6 +163,7 @@ json scene_to_json(const Scene& scene) {
       f["bary"] = {spec.bary(0), spec.bary(1), spec.bary(2)};
     }
     f["pixel"] = {spec.pixel(0), spec.pixel(1)};
+    if (!spec.name.empty()) f["name"] = spec.name;
     doc["features"].push_back(f);
   }
   json params = json::object();

@@ -18,6 +18,7 @@ struct FeatureSpec {
   std::optional<int> face;
   Eigen::Vector3d bary = Eigen::Vector3d(1, 0, 0);
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  std::string name; ///< optional landmark name ("left eye"), kept through a save
 };
 
 /// The "params" object of a scene; every field optional.

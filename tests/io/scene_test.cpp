@@ -57,8 +57,8 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   io::Scene scene;
   scene.mesh_entry = "m.off";
   scene.image_entry = "p.png";
-  for (const auto& f : synthetic.problem.features) scene.features.push_back({f.point.vertices(0), {}, {1, 0, 0}, f.pixel});
-  scene.features[1] = {{}, 3, Eigen::Vector3d(0.25, 0.25, 0.5), Eigen::Vector2d(100.5, 120.25)};
+  for (const auto& f : synthetic.problem.features) scene.features.push_back({f.point.vertices(0), {}, {1, 0, 0}, f.pixel, ""});
+  scene.features[1] = {{}, 3, Eigen::Vector3d(0.25, 0.25, 0.5), Eigen::Vector2d(100.5, 120.25), "left eye"};
   scene.params.alpha = 0.7;
   io::save_scene((dir / "s.json").string(), scene);
   const io::Scene back = io::load_scene((dir / "s.json").string());
@@ -67,6 +67,8 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_EQ(*back.features[1].face, 3);
   EXPECT_EQ(back.features[1].bary, scene.features[1].bary);
   EXPECT_EQ(back.features[1].pixel, scene.features[1].pixel);
+  EXPECT_EQ(back.features[1].name, "left eye");
+  EXPECT_EQ(back.features[0].name, "");
   EXPECT_DOUBLE_EQ(*back.params.alpha, 0.7);
   EXPECT_TRUE(back.image.has_alpha);
   const core::Problem problem = io::to_problem(back);
