@@ -6,4 +6,5 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/setup.sh"
 "$root/scripts/fetch-assets.sh"
 cd "$root/build"
+export MORPHOTEX_REQUIRE_ASSETS=1 # the demo tests fail, not skip, without the assets
 ctest --output-on-failure -j "$(nproc)" --timeout 600

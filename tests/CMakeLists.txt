@@ -13,6 +13,7 @@ morphotex_test(core_tests
   core/cameras_test.cpp
   core/heat_geodesics_test.cpp
   core/mesh_test.cpp
+  core/quality_test.cpp
   core/solver_test.cpp
 )
 morphotex_test(io_tests
@@ -23,6 +24,11 @@ morphotex_test(cli_tests
   cli/solve_command_test.cpp
 )
 add_dependencies(cli_tests morphotex)
+
+# The demo scenes on the fetched assets (examples/).
+morphotex_test(demo_tests demos/demo_scenes_test.cpp)
+target_compile_definitions(demo_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(demo_tests morphotex)
 
 if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests

@@ -5,13 +5,12 @@
 set -euo pipefail
 spec=$1 out=$2 zoom=${3:-4}
 tool=${MORPHOTEX_LANDMARKS:-build/tools/morphotex_landmarks}
-"$tool" render "$spec" "$out" --zoom "$zoom"
-width=$(( ($(identify -format %w "$out") - 8) / 2 ))
 labels=()
 n=0
-while read -r name rx ry px py _; do
-  labels+=(-annotate "+$(awk "BEGIN{print int($px*$zoom+6)}")+$(awk "BEGIN{print int($py*$zoom-4)}")" "$n"
-           -annotate "+$(awk "BEGIN{print int($rx*$zoom+6+$width+8)}")+$(awk "BEGIN{print int($ry*$zoom-4)}")" "$n")
+while read -r px py rx ry; do
+  read -r lx ly mx my < <(awk -v a="$px" -v b="$py" -v c="$rx" -v d="$ry" \
+    'BEGIN { printf "%d %d %d %d\n", a + 6, b - 4, c + 6, d - 4 }')
+  labels+=(-annotate "+$lx+$ly" "$n" -annotate "+$mx+$my" "$n")
   n=$((n + 1))
-done < <(sed 's/#.*//' "$spec" | awk 'NF >= 5 && $1 != "mesh" && $1 != "image" && $1 != "view" && $1 != "up" && $1 != "frame" && $1 != "param"')
+done < <("$tool" render "$spec" "$out" --zoom "$zoom")
 convert "$out" -fill yellow -stroke black -strokewidth 0.6 -pointsize 15 "${labels[@]}" "$out"

@@ -3,8 +3,9 @@
 // (a pixel on that render, a pixel on the photo) into a scene file whose
 // features are the surface points under the render pixels.
 //
-//   morphotex_landmarks render LANDMARKS OUT.png [--zoom K]
+//   morphotex_landmarks render LANDMARKS OUT.png [--zoom K]   (prints where each mark went)
 //   morphotex_landmarks scene  LANDMARKS OUT.json
+//   morphotex_landmarks bottle OUT.off   (the bottle demo's generated mesh)
 //
 // LANDMARKS is a text file, paths relative to it:
 //   mesh  PATH
@@ -13,10 +14,13 @@
 //   up    X Y Z
 //   frame SCALE DX DY  optional: zoom and shift of the render frame
 //   param NAME VALUE   optional, copied into the scene's params
+//   camera frame       optional: the render frame's camera is the scene's known camera
 //   NAME  RX RY  PX PY one landmark: render pixel, photo pixel
+//   NAME  vI    PX PY  one landmark on mesh vertex I (for generated meshes)
 #include "core/mesh.h"
 #include "core/operators.h"
 #include "core/raster.h"
+#include "core/shapes.h"
 #include "io/image.h"
 #include "io/image.h"
 #include "io/mesh_io.h"
@@ -40,7 +44,8 @@ namespace {
 
 struct Landmark {
   std::string name;
-  Eigen::Vector2d render, photo;
+  Eigen::Vector2d render = Eigen::Vector2d::Zero(), photo = Eigen::Vector2d::Zero();
+  int vertex = -1; ///< given by index instead of a render pixel
 };
 
 struct Spec {
@@ -48,6 +53,7 @@ struct Spec {
   Eigen::Vector3d view = Eigen::Vector3d::UnitZ(), up = -Eigen::Vector3d::UnitY();
   double frame_scale = 1, frame_dx = 0, frame_dy = 0;
   nlohmann::json params = nlohmann::json::object();
+  bool frame_is_camera = false;
   std::vector<Landmark> landmarks;
 };
 
@@ -74,6 +80,10 @@ Spec read_spec(const fs::path& file) {
       (key == "view" ? spec.view : spec.up) = d.normalized();
     } else if (key == "frame") {
       if (!(words >> spec.frame_scale >> spec.frame_dx >> spec.frame_dy)) fail();
+    } else if (key == "camera") {
+      std::string which;
+      if (!(words >> which) || which != "frame") fail();
+      spec.frame_is_camera = true;
     } else if (key == "param") {
       std::string name;
       double value = 0;
@@ -83,7 +93,14 @@ Spec read_spec(const fs::path& file) {
     } else {
       Landmark l;
       l.name = key;
-      if (!(words >> l.render.x() >> l.render.y() >> l.photo.x() >> l.photo.y())) fail();
+      std::string first;
+      if (!(words >> first)) fail();
+      if (first.size() > 1 && first[0] == 'v') {
+        l.vertex = std::stoi(first.substr(1));
+      } else if (!(std::istringstream(first) >> l.render.x()) || !(words >> l.render.y())) {
+        fail();
+      }
+      if (!(words >> l.photo.x() >> l.photo.y())) fail();
       spec.landmarks.push_back(l);
     }
   }
@@ -188,7 +205,11 @@ int render(const Spec& spec, const fs::path& out, int zoom) {
   draw_grid(right, zoom);
   for (const Landmark& l : spec.landmarks) {
     dot(left, l.photo.x() * zoom, l.photo.y() * zoom, 5);
-    dot(right, l.render.x() * zoom, l.render.y() * zoom, 5);
+    const Eigen::Vector2d r =
+        l.vertex >= 0 ? cam.project(mesh.V.row(l.vertex).transpose()) : Eigen::Vector2d(l.render * zoom);
+    dot(right, r.x(), r.y(), 5);
+    // Where the marks went, in the picture's pixels, for labelling (tools/landmark-sheet.sh).
+    std::cout << l.photo.x() * zoom << " " << l.photo.y() * zoom << " " << r.x() + w + 8 << " " << r.y() << "\n";
   }
   io::Image canvas;
   canvas.width = 2 * w + 8, canvas.height = h;
@@ -206,7 +227,8 @@ int render(const Spec& spec, const fs::path& out, int zoom) {
 int scene(const Spec& spec, const fs::path& out) {
   const core::Mesh mesh = io::load_mesh(spec.mesh.string());
   const io::Image photo = io::load_image(spec.image.string());
-  const FaceBuffer buffer = rasterize_faces(mesh, frame_camera(spec, mesh, photo), photo.width, photo.height, 8);
+  const core::AffineCamera frame = frame_camera(spec, mesh, photo);
+  const FaceBuffer buffer = rasterize_faces(mesh, frame, photo.width, photo.height, 8);
   const fs::path base = fs::absolute(out).parent_path();
   nlohmann::json doc;
   doc["mesh"] = fs::relative(fs::absolute(spec.mesh), base).generic_string();
@@ -214,6 +236,15 @@ int scene(const Spec& spec, const fs::path& out) {
   doc["features"] = nlohmann::json::array();
   int failures = 0;
   for (const Landmark& l : spec.landmarks) {
+    if (l.vertex >= 0) {
+      if (l.vertex >= mesh.V.rows()) {
+        std::cerr << spec.file.string() << ": landmark " << l.name << ": no vertex " << l.vertex << "\n";
+        ++failures;
+        continue;
+      }
+      doc["features"].push_back({{"vertex", l.vertex}, {"pixel", {l.photo.x(), l.photo.y()}}, {"name", l.name}});
+      continue;
+    }
     // The covered sample nearest to the landmark, within three frame pixels:
     // a landmark on the outline snaps onto the surface.
     const int cx = static_cast<int>(l.render.x() * buffer.zoom), cy = static_cast<int>(l.render.y() * buffer.zoom);
@@ -244,6 +275,9 @@ int scene(const Spec& spec, const fs::path& out) {
   }
   if (failures) return 1;
   if (!spec.params.empty()) doc["params"] = spec.params;
+  if (spec.frame_is_camera)
+    doc["camera"] = {{"M", {{frame.M(0, 0), frame.M(0, 1), frame.M(0, 2)}, {frame.M(1, 0), frame.M(1, 1), frame.M(1, 2)}}},
+                     {"c", {frame.c(0), frame.c(1)}}};
   const fs::path tmp = out.string() + ".tmp";
   std::ofstream(tmp) << doc.dump(1) << "\n";
   fs::rename(tmp, out);
@@ -255,11 +289,16 @@ int scene(const Spec& spec, const fs::path& out) {
 
 int main(int argc, char** argv) {
   try {
-    if (argc < 4) {
-      std::cerr << "usage: morphotex_landmarks render LANDMARKS OUT.png [--zoom K] | scene LANDMARKS OUT.json\n";
+    if (argc < 3 || (argc < 4 && std::string(argv[1]) != "bottle")) {
+      std::cerr << "usage: morphotex_landmarks render LANDMARKS OUT.png [--zoom K] | scene LANDMARKS OUT.json | bottle OUT.off\n";
       return 2;
     }
     const std::string command = argv[1];
+    if (command == "bottle") {
+      // About the paper's bottle: 1,500 vertices, as tall as 2.4 radii.
+      io::save_mesh(argv[2], core::closed_cylinder(0.5, 1.2, 48, 20, 6));
+      return 0;
+    }
     const Spec spec = read_spec(argv[2]);
     if (command == "render") {
       const int zoom = (argc >= 6 && std::string(argv[4]) == "--zoom") ? std::stoi(argv[5]) : 4;

@@ -18,6 +18,12 @@ void CameraController::reset(const Eigen::MatrixXd& V) {
   pitch_ = 0.0f;
 }
 
+void CameraController::look_along(const Eigen::Vector3d& view) {
+  // eye() puts the eye at offset (sin yaw cos pitch, sin pitch, cos yaw cos pitch): the opposite of view.
+  pitch_ = std::clamp(static_cast<float>(std::asin(std::clamp(-view.y(), -1.0, 1.0))), -1.55f, 1.55f);
+  yaw_ = static_cast<float>(std::atan2(-view.x(), -view.z()));
+}
+
 void CameraController::orbit(float dx, float dy) {
   yaw_ -= dx * 0.008f;
   pitch_ = std::clamp(pitch_ - dy * 0.008f, -1.55f, 1.55f);

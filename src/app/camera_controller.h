@@ -19,6 +19,8 @@ public:
   /// Turntable: yaw by the given angle in radians.
   void turn(float radians) { yaw_ += radians; }
   void set_yaw_pitch(float yaw, float pitch) { yaw_ = yaw; pitch_ = pitch; }
+  /// Orbits to look along `view` (unit, from the eye into the scene), world y up.
+  void look_along(const Eigen::Vector3d& view);
 
   /// The model-view and projection for a viewport of the given aspect.
   [[nodiscard]] glm::mat4 model_view() const;

@@ -32,6 +32,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -45,7 +46,7 @@ namespace morphotex::app {
 
 CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
   auto* view = app.add_subcommand("view", "Open the interactive viewer (the default with no arguments)");
-  view->add_option("scene", options.scene, "SCENE.json (default: the generated default scene)");
+  view->add_option("scene", options.scene, "SCENE.json (default: the elephant demo, or the generated default scene without the fetched assets)");
   view->add_flag("--solve", options.solve, "Solve to convergence before the screenshot");
   view->add_option("--screenshot", options.screenshot, "Save the 3D view as this PNG and exit (scripted capture)");
   view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
@@ -53,6 +54,10 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
       ->check(CLI::IsMember({"global", "front", "side", "back"}));
   view->add_option("--turntable", options.turntable, "Save N screenshots around the model (name_000.png ...)");
   view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
+  view->add_flag("--no-deform", options.no_deform, "Texture only: keep the shape (as solve --no-deform)");
+  view->add_option("--orbit", options.orbit_degrees,
+                   "Screenshot: turn the view this many degrees about the vertical (from the photo's view with "
+                   "--view global: the model seen from another side)");
   view->add_option("--benchmark-frames", options.benchmark_frames,
                    "Measure N frames while the solver runs and N idle, print median and 99th percentile");
   return view;
@@ -60,7 +65,23 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
 
 namespace {
 
+/// The scene `morphotex` opens without arguments: the elephant demo where its
+/// fetched assets are present, otherwise the generated default scene.
 std::string default_scene_path() {
+  const char* override_dir = std::getenv("MORPHOTEX_EXAMPLES");
+  const fs::path examples = override_dir ? fs::path(override_dir) : fs::path(MORPHOTEX_EXAMPLES_DIR);
+  const fs::path demo = examples / "elephant.json";
+  if (fs::exists(demo)) {
+    try {
+      (void)io::load_scene(demo.string(), false);
+      return demo.string();
+    } catch (const Error&) {
+      // Assets not fetched: fall through to the generated scene.
+    }
+  }
+  std::fprintf(stderr,
+               "morphotex: the elephant demo needs its assets (run scripts/fetch-assets.sh); opening the generated "
+               "default scene\n");
   const fs::path dir = fs::temp_directory_path() / "morphotex-default-scene";
   if (!fs::exists(dir / "scene.json")) io::write_default_scene(dir.string());
   return (dir / "scene.json").string();
@@ -881,11 +902,16 @@ public:
     upload();
   }
 
-  void set_scripted_view(const std::string& view) {
+  void set_scripted_view(const std::string& view, double orbit_degrees) {
     camera_.reset(shape());
     global_view_ = view == "global" && snapshot_;
     if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
     if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
+    if (orbit_degrees != 0) {
+      if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
+      global_view_ = false;
+      camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
+    }
   }
 
   SolverWorker& worker() { return worker_; }
@@ -983,8 +1009,9 @@ int run_view(const ViewerOptions& options) {
   {
     Viewer viewer(window, scene_path);
     if (scripted) {
+      if (options.no_deform) viewer.mutable_params().deform = false;
       if (options.solve) viewer.solve_now(viewer.params().iterations);
-      viewer.set_scripted_view(options.view);
+      viewer.set_scripted_view(options.view, options.orbit_degrees);
       const int frames = std::max(1, options.turntable);
       for (int k = 0; k < frames; ++k) {
         std::string path = options.screenshot;

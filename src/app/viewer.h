@@ -15,6 +15,8 @@ struct ViewerOptions {
   int turntable = 0;           ///< scripted capture: this many frames around the model
   bool transparent = false;
   int benchmark_frames = 0;    ///< measure frame times while solving and idle, then exit
+  bool no_deform = false;      ///< texture only, the shape kept (as `solve --no-deform`)
+  double orbit_degrees = 0;    ///< scripted capture: turn the view this far about the vertical
 };
 
 /// Adds `morphotex view [SCENE.json] [--solve --screenshot out.png ...]`.

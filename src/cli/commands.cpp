@@ -26,6 +26,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.epsilon_set) params.epsilon = from_scene.epsilon;
   if (!options.iterations_set) params.iterations = from_scene.iterations;
   if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
+  if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
 
   core::Solver solver(io::to_problem(scene), params);
   for (const auto& warning : solver.warnings()) print("warning: " + warning);

@@ -40,10 +40,11 @@ int main(int argc, char** argv) {
   bool no_deform = false;
   solve_cmd->add_flag("--no-deform", no_deform, "Texture only: keep the shape (the FlexiStickers baseline)");
   solve_cmd->add_option("--threads", solve.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  solve_cmd->add_option("--global-camera", global_camera,
-                        "robust (default: IRLS scaled-orthographic fit to all features) or paper (the local camera "
-                        "of the vertex nearest all features)")
-      ->check(CLI::IsMember({"robust", "paper"}));
+  auto* global_camera_option = solve_cmd->add_option(
+      "--global-camera", global_camera,
+      "robust (default: IRLS scaled-orthographic fit to all features) or paper (the local camera of the vertex "
+      "nearest all features); either replaces a camera the scene gives");
+  global_camera_option->check(CLI::IsMember({"robust", "paper"}));
   solve_cmd->add_option("--bending", solve.params.bending,
                         "Bending stiffness, times the surface area (arap: turned curvature normals; sr-arap: rotation "
                         "smoothness)");
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
       solve.epsilon_set = epsilon->count() > 0;
       solve.iterations_set = iterations->count() > 0;
       solve.tolerance_set = tolerance->count() > 0;
+      solve.global_camera_set = global_camera_option->count() > 0;
       return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });
     }
     if (*demo_cmd) {

@@ -72,29 +72,20 @@ Mesh grid_plane(int nx, int ny, double width, double height) {
   return from_lists(points, faces);
 }
 
-Mesh capsule(double half_length, double radius, int segments, int rings) {
-  // Build as a surface of revolution about x: a profile (x, r) from the left
-  // pole to the right pole, swept around the axis.
-  const int cap_rings = std::max(2, segments / 4);
-  std::vector<std::pair<double, double>> profile; // interior rings only (no poles)
-  for (int k = 1; k <= cap_rings; ++k) {
-    const double a = std::numbers::pi / 2 * (1.0 - double(k) / cap_rings); // from pi/2 down to 0
-    profile.emplace_back(-half_length - radius * std::sin(a), radius * std::cos(a));
-  }
-  for (int k = 1; k < rings; ++k)
-    profile.emplace_back(-half_length + 2 * half_length * k / rings, radius);
-  for (int k = 0; k < cap_rings; ++k) {
-    const double a = std::numbers::pi / 2 * double(k) / cap_rings;
-    profile.emplace_back(half_length + radius * std::sin(a), radius * std::cos(a));
-  }
+namespace {
+
+/// A closed surface of revolution about x: `profile` holds the (x, radius) of
+/// the rings between the two poles at x = x_first and x = x_last.
+Mesh revolve_about_x(double x_first, const std::vector<std::pair<double, double>>& profile, double x_last,
+                     int segments) {
   std::vector<Eigen::Vector3d> points;
-  points.emplace_back(-half_length - radius, 0, 0);
+  points.emplace_back(x_first, 0, 0);
   for (const auto& [x, r] : profile)
     for (int s = 0; s < segments; ++s) {
       const double phi = 2 * std::numbers::pi * s / segments;
       points.emplace_back(x, r * std::cos(phi), r * std::sin(phi));
     }
-  points.emplace_back(half_length + radius, 0, 0);
+  points.emplace_back(x_last, 0, 0);
   const int last = static_cast<int>(points.size()) - 1;
   const int nr = static_cast<int>(profile.size());
   auto id = [segments](int ring, int s) { return 1 + ring * segments + (s % segments); };
@@ -109,6 +100,41 @@ Mesh capsule(double half_length, double radius, int segments, int rings) {
     }
   for (int s = 0; s < segments; ++s) faces.emplace_back(last, id(nr - 1, s), id(nr - 1, s + 1));
   return from_lists(points, faces);
+}
+
+} // namespace
+
+Mesh capsule(double half_length, double radius, int segments, int rings) {
+  // A profile (x, r) from the left pole to the right pole, swept around the axis.
+  const int cap_rings = std::max(2, segments / 4);
+  std::vector<std::pair<double, double>> profile; // interior rings only (no poles)
+  for (int k = 1; k <= cap_rings; ++k) {
+    const double a = std::numbers::pi / 2 * (1.0 - double(k) / cap_rings); // from pi/2 down to 0
+    profile.emplace_back(-half_length - radius * std::sin(a), radius * std::cos(a));
+  }
+  for (int k = 1; k < rings; ++k)
+    profile.emplace_back(-half_length + 2 * half_length * k / rings, radius);
+  for (int k = 0; k < cap_rings; ++k) {
+    const double a = std::numbers::pi / 2 * double(k) / cap_rings;
+    profile.emplace_back(half_length + radius * std::sin(a), radius * std::cos(a));
+  }
+  return revolve_about_x(-half_length - radius, profile, half_length + radius, segments);
+}
+
+Mesh closed_cylinder(double radius, double height, int segments, int rings, int cap_rings) {
+  // Built along x (bottom cap, side, top cap), then turned so that x becomes y.
+  std::vector<std::pair<double, double>> profile;
+  for (int k = 1; k <= cap_rings; ++k) profile.emplace_back(0.0, radius * k / cap_rings);
+  for (int k = 1; k < rings; ++k) profile.emplace_back(height * k / rings, radius);
+  for (int k = cap_rings; k >= 1; --k) profile.emplace_back(height, radius * k / cap_rings);
+  Mesh mesh = revolve_about_x(0.0, profile, height, segments);
+  // (x, y, z) -> (y, x, -z): a rotation, so the orientation stays outward.
+  Eigen::MatrixXd turned(mesh.V.rows(), 3);
+  turned.col(0) = mesh.V.col(1);
+  turned.col(1) = mesh.V.col(0);
+  turned.col(2) = -mesh.V.col(2);
+  mesh.V = turned;
+  return mesh;
 }
 
 Eigen::MatrixXd bend_about_z(const Eigen::MatrixXd& V, double angle, double joint, double half_width) {

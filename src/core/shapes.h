@@ -17,6 +17,10 @@ namespace morphotex::core {
 /// along the cylinder (caps get segments / 4 rings each).
 [[nodiscard]] Mesh capsule(double half_length, double radius, int segments, int rings);
 
+/// A closed upright cylinder (a plain bottle): the y axis from 0 to `height`,
+/// flat caps of `cap_rings` rings each, `rings` along the side.
+[[nodiscard]] Mesh closed_cylinder(double radius, double height, int segments, int rings, int cap_rings);
+
 /// Bends a shape that lies along the x axis about the z axis: the centre line
 /// turns by `angle` radians, smoothly over x in [joint - half_width, joint + half_width],
 /// and every cross-section moves rigidly with it (an isometry of the centre line).

@@ -4,6 +4,8 @@
 #include "io/atomic_output.h"
 #include "io/mesh_io.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +102,19 @@ Scene load_scene(const std::string& path, bool solvable) {
     if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
   }
 
+  if (doc.contains("camera")) {
+    const json& c = doc["camera"];
+    const std::string where = name + "camera";
+    if (!c.is_object() || !c.contains("M") || !c["M"].is_array() || c["M"].size() != 2 || !c.contains("c"))
+      throw InputError(where + " must be {\"M\": [[m00, m01, m02], [m10, m11, m12]], \"c\": [cx, cy]}");
+    core::AffineCamera camera;
+    for (int r = 0; r < 2; ++r) camera.M.row(r) = vector_of<3>(c["M"][r], where + ".M").transpose();
+    camera.c = vector_of<2>(c["c"], where + ".c");
+    if (!(camera.M.row(0).cross(camera.M.row(1)).norm() > 0))
+      throw InputError(where + ": its two rows are parallel, so it sees no picture");
+    scene.params.camera = camera;
+  }
+
   scene.mesh = load_mesh(scene.mesh_path);
   scene.image = load_image(scene.image_path);
   // Index ranges are checked here, where the message can say vertex or face.
@@ -173,6 +188,9 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
   if (!params.empty()) doc["params"] = params;
+  if (const auto& cam = scene.params.camera)
+    doc["camera"] = {{"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
+                     {"c", {cam->c(0), cam->c(1)}}};
   return doc;
 }
 
@@ -191,6 +209,7 @@ void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
   if (params.epsilon) solver.epsilon = *params.epsilon;
   if (params.tolerance) solver.tolerance = *params.tolerance;
   if (params.iterations) solver.iterations = *params.iterations;
+  if (params.camera) solver.known_camera = *params.camera;
 }
 
 } // namespace morphotex::io

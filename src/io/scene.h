@@ -25,10 +25,14 @@ struct FeatureSpec {
 struct SceneParams {
   std::optional<double> alpha, beta, epsilon, tolerance;
   std::optional<int> iterations;
+  /// The scene's "camera": the photo's viewpoint where it is known (for
+  /// instance measured from a circle in the photo); replaces the fitted global camera.
+  std::optional<core::AffineCamera> camera;
 };
 
-/// SCENE.json: {"mesh": ..., "image": ..., "features": [...], "params": {...}},
-/// paths relative to the scene file.
+/// SCENE.json: {"mesh": ..., "image": ..., "features": [...], "params": {...},
+/// "camera": {"M": [[3], [3]], "c": [2]}}, paths relative to the scene file;
+/// params and camera optional.
 struct Scene {
   std::string path;       ///< the scene file
   std::string mesh_path;  ///< as resolved against the scene's folder

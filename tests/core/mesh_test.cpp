@@ -50,6 +50,17 @@ TEST(Shapes, CapsuleIsClosedOutwardManifold) {
   EXPECT_NEAR(signed_volume(c), exact, 0.03 * exact); // positive: normals point outward
 }
 
+TEST(Shapes, ClosedCylinderIsClosedOutwardUpright) {
+  const Mesh c = closed_cylinder(0.5, 1.2, 48, 20, 6);
+  EXPECT_EQ(error_of(c), "");
+  EXPECT_EQ(c.vertex_count() - unique_edges(c.F).rows() + c.face_count(), 2);
+  EXPECT_NEAR(c.V.col(1).minCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR(c.V.col(1).maxCoeff(), 1.2, 1e-12);
+  const double pi = 3.14159265358979;
+  const double exact = pi * 0.5 * 0.5 * 1.2;
+  EXPECT_NEAR(signed_volume(c), exact, 0.01 * exact); // a 48-gon prism, normals outward
+}
+
 TEST(Shapes, LoopSubdivisionQuadruplesFaces) {
   const Mesh s = icosphere(1);
   const Mesh t = loop_subdivide(s);

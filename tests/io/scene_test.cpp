@@ -91,3 +91,55 @@ TEST(SceneIo, SceneBeingAuthoredLoadsWithoutASolvableFeatureSet) {
   EXPECT_THROW((void)io::load_scene((dir / "bad.json").string(), false), InputError);
   fs::remove_all(dir);
 }
+
+TEST(SceneIo, KnownCameraRoundTripsAndReachesTheSolver) {
+  const fs::path dir = fresh_folder("camera");
+  const auto synthetic = core::make_bent_tube_scene({.segments = 16, .rings = 8, .width = 200, .height = 150});
+  io::save_mesh((dir / "m.off").string(), synthetic.problem.mesh);
+  io::save_png((dir / "p.png").string(), io::Image{200, 150, synthetic.rgba, true});
+  std::ofstream(dir / "s.json")
+      << R"({"mesh": "m.off", "image": "p.png", "features": [],
+             "camera": {"M": [[100, 0, 0], [0, -100, 0]], "c": [100, 75]}})";
+  io::Scene scene = io::load_scene((dir / "s.json").string(), false);
+  ASSERT_TRUE(scene.params.camera.has_value());
+  EXPECT_DOUBLE_EQ(scene.params.camera->M(1, 1), -100);
+  EXPECT_DOUBLE_EQ(scene.params.camera->c(0), 100);
+  core::SolverParams params;
+  io::apply_scene_params(scene.params, params);
+  ASSERT_TRUE(params.known_camera.has_value());
+  EXPECT_DOUBLE_EQ(params.known_camera->M(0, 0), 100);
+  io::save_scene((dir / "again.json").string(), scene);
+  EXPECT_DOUBLE_EQ(io::load_scene((dir / "again.json").string(), false).params.camera->c(1), 75);
+
+  // A camera with parallel rows sees nothing: refused, naming it.
+  std::ofstream(dir / "flat.json")
+      << R"({"mesh": "m.off", "image": "p.png", "features": [],
+             "camera": {"M": [[1, 0, 0], [2, 0, 0]], "c": [0, 0]}})";
+  try {
+    (void)io::load_scene((dir / "flat.json").string(), false);
+    ADD_FAILURE() << "a degenerate camera was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flat.json: camera"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ImageIo, TransparentBackgroundTakesTheNearestSubjectColour) {
+  const fs::path dir = fresh_folder("bleed");
+  // A red subject on the left half over a transparent white background.
+  io::Image image{8, 4, std::vector<std::uint8_t>(8 * 4 * 4, 255), true};
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) {
+      std::uint8_t* p = &image.rgba[4 * (y * 8 + x)];
+      if (x < 4) p[0] = 200, p[1] = 10, p[2] = 20, p[3] = 255;
+      else p[3] = 0;
+    }
+  io::save_png((dir / "cut.png").string(), image);
+  const io::Image back = io::load_image((dir / "cut.png").string());
+  ASSERT_TRUE(back.has_alpha);
+  const std::uint8_t* far = &back.rgba[4 * (2 * 8 + 7)];
+  EXPECT_EQ(far[0], 200);
+  EXPECT_EQ(far[1], 10);
+  EXPECT_EQ(far[3], 0); // still transparent: the silhouette is unchanged
+  fs::remove_all(dir);
+}

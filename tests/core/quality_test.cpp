@@ -1,0 +1,61 @@
+#include "core/nearest_pixel.h"
+#include "core/quality.h"
+#include "core/shapes.h"
+
+#include <gtest/gtest.h>
+
+using namespace morphotex::core;
+
+namespace {
+
+AffineCamera front_camera() {
+  AffineCamera cam;
+  cam.M << 100, 0, 0, 0, -100, 0; // x right, y up in the world, looking along -z
+  cam.c = Eigen::Vector2d(200, 200);
+  return cam;
+}
+
+} // namespace
+
+TEST(Quality, FlippedTexturedFacesCountsOnlyFoldedTexturedFaces) {
+  const Mesh grid = grid_plane(4, 4, 1.0, 1.0);
+  const AffineCamera cam = front_camera();
+  Eigen::MatrixXd uv(grid.V.rows(), 2);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) uv.row(v) = cam.project(grid.V.row(v).transpose()).transpose();
+  std::vector<std::uint8_t> textured(grid.F.rows(), 1);
+  EXPECT_EQ(flipped_textured_faces(grid.V, grid.F, uv, textured, cam), 0);
+
+  // Mirror the photo coordinates: every face folds over...
+  Eigen::MatrixXd mirrored = uv;
+  mirrored.col(0) = 400.0 - mirrored.col(0).array();
+  EXPECT_EQ(flipped_textured_faces(grid.V, grid.F, mirrored, textured, cam), grid.F.rows());
+  // ...but only textured faces count.
+  std::fill(textured.begin(), textured.begin() + 10, 0);
+  EXPECT_EQ(flipped_textured_faces(grid.V, grid.F, mirrored, textured, cam), grid.F.rows() - 10);
+}
+
+TEST(Quality, ReprojectionErrorsMeasureFromEachPixel) {
+  const Mesh grid = grid_plane(2, 2, 1.0, 1.0);
+  const AffineCamera cam = front_camera();
+  std::vector<Feature> features(2);
+  features[0].point = SurfacePoint::at_vertex(0);
+  features[0].pixel = cam.project(grid.V.row(0).transpose()) + Eigen::Vector2d(3, 4);
+  features[1].point = SurfacePoint::at_vertex(4);
+  features[1].pixel = cam.project(grid.V.row(4).transpose());
+  const Eigen::VectorXd e = reprojection_errors(features, grid.V, cam);
+  EXPECT_NEAR(e(0), 5.0, 1e-12);
+  EXPECT_NEAR(e(1), 0.0, 1e-12);
+}
+
+TEST(Quality, GrowSilhouetteReachesTheMarginExactly) {
+  const int w = 41, h = 21;
+  std::vector<std::uint8_t> alpha(w * h, 0);
+  alpha[10 * w + 20] = 255; // one subject pixel in the middle
+  const auto grown = grow_silhouette(alpha, w, h, 5.0);
+  EXPECT_EQ(grown[10 * w + 25], 255);     // 5 pixels right
+  EXPECT_EQ(grown[10 * w + 26], 0);       // 6 pixels right
+  EXPECT_EQ(grown[(10 + 3) * w + 24], 255); // distance 5 diagonally (3, 4)
+  EXPECT_EQ(grown[(10 + 4) * w + 24], 0);   // distance 5.66
+  const auto none = grow_silhouette(std::vector<std::uint8_t>(w * h, 0), w, h, 5.0);
+  EXPECT_EQ(std::count(none.begin(), none.end(), 255), 0);
+}
