@@ -1,16 +1,84 @@
 #!/usr/bin/env bash
-# Regenerates the README's pictures from the project's own output.
+# Regenerates the README's pictures and demo table from the project's own
+# output: for each demo in examples/, the input photo, the texture-only result
+# (--no-deform) and the textured-and-deformed result as the photo sees them,
+# and the result turned about the vertical, all by the viewer's scripted
+# capture; then N, P, iterations and milliseconds per iteration from the
+# command line's report.json, next to the paper's Table 1.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="$root/build/src/cli/morphotex"
+out="$root/docs/images"
+command -v convert >/dev/null || {
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends imagemagick
+}
+"$root/scripts/fetch-assets.sh"
 tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+capture() { xvfb-run -a -s "-screen 0 1600x900x24" "$bin" view "$@" --size 420x360 >/dev/null; }
+
+# The generated default scene (README's first picture).
 "$bin" demo "$tmp/scene" >/dev/null
 "$bin" solve "$tmp/scene/scene.json" --out "$tmp/result" >/dev/null
 "$bin" solve "$tmp/scene/scene.json" --out "$tmp/texture-only" --no-deform >/dev/null
-cp "$tmp/result/preview.png" "$root/docs/images/default-scene.png"
-cp "$tmp/texture-only/preview.png" "$root/docs/images/default-scene-texture-only.png"
-run="xvfb-run -a -s '-screen 0 1600x900x24' $bin view $tmp/scene/scene.json --solve --size 960x600"
-eval "$run --view global --screenshot $root/docs/images/viewer-global.png" >/dev/null
-eval "$run --view back --screenshot $root/docs/images/viewer-back.png" >/dev/null
-rm -rf "$tmp"
-echo "pictures in docs/images/"
+cp "$tmp/result/preview.png" "$out/default-scene.png"
+cp "$tmp/texture-only/preview.png" "$out/default-scene-texture-only.png"
+
+# name | orbit degrees | elevation ("" keeps the photo's)
+demos=("elephant -50 10" "bull -50 10" "camel -50 10" "bottle 50 25")
+rows=()
+for entry in "${demos[@]}"; do
+  read -r name orbit elevation <<<"$entry"
+  scene="$root/examples/$name.json"
+  "$bin" solve "$scene" --out "$tmp/$name" --no-preview >"$tmp/$name.log"
+  "$bin" solve "$scene" --out "$tmp/$name-texture-only" --no-deform --no-preview >/dev/null
+  photo=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['image'])" "$scene")
+  convert "$root/examples/$photo" -background '#292b30' -alpha remove -resize 420x360 -gravity center \
+    -extent 420x360 "$tmp/$name-photo.png"
+  capture "$scene" --no-deform --solve --view global --screenshot "$tmp/$name-texture-only.png"
+  capture "$scene" --solve --view global --screenshot "$tmp/$name-deformed.png"
+  capture "$scene" --solve --view global --orbit "$orbit" --elevation "$elevation" --screenshot "$tmp/$name-turned.png"
+  convert "$tmp/$name-photo.png" "$tmp/$name-texture-only.png" "$tmp/$name-deformed.png" "$tmp/$name-turned.png" \
+    +append "$out/demo-$name.png"
+  rows+=("$(python3 - "$tmp/$name/report.json" "$tmp/$name-texture-only/report.json" "$name" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
+steps = r["iterations"]
+later = [s["ms"]["total"] for s in steps[1:]] or [steps[0]["ms"]["total"]]
+print(f"| {sys.argv[3]} | {r['N']:,} | {r['P']} | {len(steps)}{'' if r['converged'] else ' (not converged)'} "
+      f"| {steps[0]['ms']['total']:.0f} ms | {sum(later) / len(later):.1f} ms "
+      f"| {t['reprojection_error']['mean']:.1f} px | {r['reprojection_error']['mean']:.1f} px |")
+PY
+)")
+  echo "gallery: $name done"
+done
+
+# The table between the README's markers.
+table="$tmp/table.md"
+{
+  echo "| demo | N | P | iterations | first | later, mean | error, texture only | error, deformed |"
+  echo "|---|---|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+  echo
+  echo "The paper's Table 1, for comparison (seconds per iteration on its hardware):"
+  echo
+  echo "| model | N | P | iterations | per iteration |"
+  echo "|---|---|---|---|---|"
+  echo "| lion | 5,000 | 86 | 12 | 33.77 s |"
+  echo "| halfman | 3,243 | 81 | 4 | 15.79 s |"
+  echo "| bottle | 1,441 | 40 | 3 | 12.52 s |"
+  echo "| woman | 4,865 | 70 | 4 | 15.24 s |"
+  echo
+  echo "Measured by \`scripts/gallery.sh\` on $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, all of them used."
+} >"$table"
+python3 - "$root/README.md" "$table" <<'PY'
+import sys
+readme, table = sys.argv[1], open(sys.argv[2]).read()
+text = open(readme).read()
+begin, end = "<!-- demo-table:begin -->\n", "<!-- demo-table:end -->"
+i, j = text.index(begin) + len(begin), text.index(end)
+open(readme, "w").write(text[:i] + table + text[j:])
+PY
+echo "pictures in docs/images/, table in README.md"

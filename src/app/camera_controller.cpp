@@ -52,7 +52,7 @@ glm::mat4 CameraController::projection(float aspect) const {
   return glm::perspective(glm::radians(45.0f), aspect, 0.01f * radius_, distance_ + 10.0f * radius_);
 }
 
-void CameraController::photo_matrices(const core::AffineCamera& camera, int width, int height,
+void CameraController::photo_matrices(const core::AffineCamera& camera, double width, double height,
                                       const Eigen::MatrixXd& V, glm::mat4& model_view, glm::mat4& projection) {
   const Eigen::Vector3d d = camera.view_direction();
   const Eigen::VectorXd depth = V * d;

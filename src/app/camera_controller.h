@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <glm/glm.hpp>
 
+#include <algorithm>
+
 namespace morphotex::app {
 
 /// Orbit / pan / zoom around a target (MeshLab and Polyscope style), or the
@@ -19,6 +21,7 @@ public:
   /// Turntable: yaw by the given angle in radians.
   void turn(float radians) { yaw_ += radians; }
   void set_yaw_pitch(float yaw, float pitch) { yaw_ = yaw; pitch_ = pitch; }
+  void set_pitch(float pitch) { pitch_ = std::clamp(pitch, -1.55f, 1.55f); }
   /// Orbits to look along `view` (unit, from the eye into the scene), world y up.
   void look_along(const Eigen::Vector3d& view);
 
@@ -29,7 +32,7 @@ public:
   /// Matrices that reproduce the affine camera: pixel (x, y) of a photo of
   /// width x height maps to the viewport's normalised coordinates, depth
   /// along the viewing direction spans V's extent.
-  static void photo_matrices(const core::AffineCamera& camera, int width, int height, const Eigen::MatrixXd& V,
+  static void photo_matrices(const core::AffineCamera& camera, double width, double height, const Eigen::MatrixXd& V,
                              glm::mat4& model_view, glm::mat4& projection);
 
   [[nodiscard]] glm::vec3 eye() const;

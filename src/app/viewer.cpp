@@ -58,6 +58,8 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
   view->add_option("--orbit", options.orbit_degrees,
                    "Screenshot: turn the view this many degrees about the vertical (from the photo's view with "
                    "--view global: the model seen from another side)");
+  view->add_option("--elevation", options.elevation_degrees,
+                   "Screenshot: look from this many degrees above the horizon (leaves the photo's view)");
   view->add_option("--benchmark-frames", options.benchmark_frames,
                    "Measure N frames while the solver runs and N idle, print median and 99th percentile");
   return view;
@@ -205,23 +207,32 @@ public:
     return (snapshot_ && !show_original_) ? snapshot_->V : scene_.mesh.V;
   }
 
+  /// The photo pixels a viewport of width x height shows from the global
+  /// camera: the whole photo with a margin (what overhangs it stays in view),
+  /// letterboxed to the viewport's aspect.
+  struct PhotoFrame {
+    double x0, y0, x1, y1;
+  };
+  [[nodiscard]] PhotoFrame photo_frame(double width, double height) const {
+    const double pw = scene_.image.width, ph = scene_.image.height, margin = 0.06 * std::max(pw, ph);
+    PhotoFrame f{-margin, -margin, pw + margin, ph + margin};
+    const double aspect = width / std::max(1.0, height), frame_aspect = (f.x1 - f.x0) / (f.y1 - f.y0);
+    if (aspect > frame_aspect) {
+      const double extra = (aspect * (f.y1 - f.y0) - (f.x1 - f.x0)) / 2;
+      f.x0 -= extra, f.x1 += extra;
+    } else {
+      const double extra = ((f.x1 - f.x0) / aspect - (f.y1 - f.y0)) / 2;
+      f.y0 -= extra, f.y1 += extra;
+    }
+    return f;
+  }
+
   void matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
     if (global_view_ && snapshot_) {
-      // Letterbox the photo's frame into the viewport.
-      const double photo_aspect = double(scene_.image.width) / scene_.image.height;
-      const double aspect = double(width) / height;
+      const PhotoFrame f = photo_frame(width, height);
       core::AffineCamera cam = snapshot_->global_camera;
-      int w = scene_.image.width, h = scene_.image.height;
-      if (aspect > photo_aspect) {
-        const double extra = (aspect / photo_aspect - 1) * w;
-        cam.c.x() += extra / 2;
-        w = static_cast<int>(w + extra);
-      } else {
-        const double extra = (photo_aspect / aspect - 1) * h;
-        cam.c.y() += extra / 2;
-        h = static_cast<int>(h + extra);
-      }
-      CameraController::photo_matrices(cam, w, h, shape(), mv, proj);
+      cam.c -= Eigen::Vector2d(f.x0, f.y0);
+      CameraController::photo_matrices(cam, f.x1 - f.x0, f.y1 - f.y0, shape(), mv, proj);
     } else {
       mv = camera_.model_view();
       proj = camera_.projection(float(width) / std::max(1, height));
@@ -754,12 +765,11 @@ public:
     ImDrawList* draw = ImGui::GetForegroundDrawList();
     draw->PushClipRect(ImVec2(view_rect_.x, view_rect_.y), ImVec2(view_rect_.x + view_rect_.z, view_rect_.y + view_rect_.w));
     if (global_view_ && snapshot_ && onion_opacity_ > 0) {
-      // The photo over the view, in the same letterboxed frame as the 3D projection.
-      const float aspect = view_rect_.z / view_rect_.w;
-      const float photo_aspect = float(scene_.image.width) / scene_.image.height;
-      float w = view_rect_.z, h = view_rect_.w;
-      if (aspect > photo_aspect) w = h * photo_aspect; else h = w / photo_aspect;
-      const ImVec2 a(view_rect_.x + (view_rect_.z - w) / 2, view_rect_.y + (view_rect_.w - h) / 2);
+      // The photo over the view, in the same frame as the 3D projection.
+      const PhotoFrame f = photo_frame(view_rect_.z, view_rect_.w);
+      const float sx = view_rect_.z / float(f.x1 - f.x0), sy = view_rect_.w / float(f.y1 - f.y0);
+      const ImVec2 a(view_rect_.x + float(-f.x0) * sx, view_rect_.y + float(-f.y0) * sy);
+      const float w = scene_.image.width * sx, h = scene_.image.height * sy;
       draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), a,
                      ImVec2(a.x + w, a.y + h), ImVec2(0, 0), ImVec2(1, 1),
                      IM_COL32(255, 255, 255, int(onion_opacity_ * 255)));
@@ -902,16 +912,18 @@ public:
     upload();
   }
 
-  void set_scripted_view(const std::string& view, double orbit_degrees) {
+  void set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees) {
     camera_.reset(shape());
     global_view_ = view == "global" && snapshot_;
     if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
     if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
-    if (orbit_degrees != 0) {
-      if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
-      global_view_ = false;
-      camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
-    }
+    if (orbit_degrees == 0 && !elevation_degrees) return;
+    // Leave the photo's view for the orbit camera looking the same way, then turn.
+    if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
+    global_view_ = false;
+    camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
+    if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
+    camera_.zoom(1.5f); // the framing sphere is loose for a model seen from the side
   }
 
   SolverWorker& worker() { return worker_; }
@@ -1011,7 +1023,7 @@ int run_view(const ViewerOptions& options) {
     if (scripted) {
       if (options.no_deform) viewer.mutable_params().deform = false;
       if (options.solve) viewer.solve_now(viewer.params().iterations);
-      viewer.set_scripted_view(options.view, options.orbit_degrees);
+      viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees);
       const int frames = std::max(1, options.turntable);
       for (int k = 0; k < frames; ++k) {
         std::string path = options.screenshot;

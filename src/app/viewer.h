@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
 namespace morphotex::app {
@@ -17,6 +18,7 @@ struct ViewerOptions {
   int benchmark_frames = 0;    ///< measure frame times while solving and idle, then exit
   bool no_deform = false;      ///< texture only, the shape kept (as `solve --no-deform`)
   double orbit_degrees = 0;    ///< scripted capture: turn the view this far about the vertical
+  std::optional<double> elevation_degrees; ///< scripted capture: look from this far above the horizon
 };
 
 /// Adds `morphotex view [SCENE.json] [--solve --screenshot out.png ...]`.

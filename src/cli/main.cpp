@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   solve_cmd->add_option("--grazing-angle", solve.params.grazing_angle_degrees,
                         "Faces seen more obliquely than this many degrees stay untextured");
   solve_cmd->add_option("--silhouette-margin", solve.params.silhouette_margin,
-                        "Pixels around the photo's alpha silhouette that still give texture (default: 3% of the "
+                        "Pixels around the photo's alpha silhouette that still give texture (default: 5% of the "
                         "photo's diagonal)");
   bool no_preview = false;
   solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");

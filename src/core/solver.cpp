@@ -207,7 +207,7 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.V = s.V0;
   if (!s.problem.alpha.empty()) {
     const int w = s.problem.image_width, h = s.problem.image_height;
-    const double margin = params.silhouette_margin >= 0 ? params.silhouette_margin : 0.03 * std::hypot(w, h);
+    const double margin = params.silhouette_margin >= 0 ? params.silhouette_margin : 0.05 * std::hypot(w, h);
     s.silhouette = grow_silhouette(s.problem.alpha, w, h, margin);
   }
 

@@ -60,7 +60,7 @@ struct SolverParams {
   double grazing_angle_degrees = 80.0;
   /// Pixels around the photo's subject (its alpha silhouette) that still give
   /// texture, so that a shape slightly wider than the subject is not left grey
-  /// at its outline; negative: 3 % of the photo's diagonal.
+  /// at its outline; negative: 5 % of the photo's diagonal.
   double silhouette_margin = -1;
   /// A known global camera (mesh units to pixels), for instance from a
   /// calibration; when set it replaces the fitted one.
