@@ -36,7 +36,8 @@ if(MORPHOTEX_BUILD_VIEWER)
     app/solver_worker_test.cpp
   )
   target_link_libraries(app_tests PRIVATE morphotex_app)
-  morphotex_test(viewer_tests app/viewer_capture_test.cpp)
+  morphotex_test(viewer_tests app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
+  target_compile_definitions(viewer_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(viewer_tests morphotex)
 
   # The worker test again under ThreadSanitizer, with the core compiled the same way.

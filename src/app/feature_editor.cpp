@@ -34,6 +34,12 @@ void FeatureEditor::move_pixel(int index, const Eigen::Vector2d& pixel) {
   features_[index].pixel = pixel;
 }
 
+void FeatureEditor::rename(int index, const std::string& name) {
+  if (index < 0 || index >= static_cast<int>(features_.size()) || features_[index].name == name) return;
+  record();
+  features_[index].name = name;
+}
+
 void FeatureEditor::move_point(int index, int face, const Eigen::Vector3d& bary) {
   if (index < 0 || index >= static_cast<int>(features_.size())) return;
   record();

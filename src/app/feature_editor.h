@@ -20,6 +20,7 @@ public:
   void remove(int index);
   void move_pixel(int index, const Eigen::Vector2d& pixel);
   void move_point(int index, int face, const Eigen::Vector3d& bary);
+  void rename(int index, const std::string& name);
   /// Replaces the list without recording (a drag in progress); commit_drag records it.
   void preview(Features features);
   void commit_drag(const Features& before);

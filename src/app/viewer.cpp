@@ -560,14 +560,26 @@ public:
           worst = static_cast<int>(j);
         }
       }
+    if (selected_ >= 0 && selected_ < static_cast<int>(features.size())) {
+      // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
+      char name[64];
+      std::snprintf(name, sizeof name, "%s", features[selected_].name.c_str());
+      if (ImGui::InputText("name", name, sizeof name, ImGuiInputTextFlags_EnterReturnsTrue)) {
+        editor_.rename(selected_, name);
+        scene_.features = editor_.features(); // no restart: the solver does not read names
+        write_autosave();
+      }
+    }
     ImGui::BeginChild("feature list", ImVec2(0, 0), true);
     for (std::size_t j = 0; j < features.size(); ++j) {
-      char label[96];
+      char label[128];
+      const char* name = features[j].name.empty() ? "" : features[j].name.c_str();
       if (errors[j] >= 0)
-        std::snprintf(label, sizeof label, "%2zu  %6.2f px  (%.0f, %.0f)", j, errors[j], features[j].pixel.x(),
-                      features[j].pixel.y());
+        std::snprintf(label, sizeof label, "%2zu  %-16.16s %6.2f px  (%.0f, %.0f)", j, name, errors[j],
+                      features[j].pixel.x(), features[j].pixel.y());
       else
-        std::snprintf(label, sizeof label, "%2zu  (%.0f, %.0f)", j, features[j].pixel.x(), features[j].pixel.y());
+        std::snprintf(label, sizeof label, "%2zu  %-16.16s (%.0f, %.0f)", j, name, features[j].pixel.x(),
+                      features[j].pixel.y());
       if (static_cast<int>(j) == worst) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
       if (ImGui::Selectable(label, selected_ == static_cast<int>(j))) selected_ = static_cast<int>(j);
       if (static_cast<int>(j) == worst) ImGui::PopStyleColor();

@@ -10,7 +10,8 @@ namespace {
 bool same(const FeatureEditor::Features& a, const FeatureEditor::Features& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t j = 0; j < a.size(); ++j)
-    if (a[j].vertex != b[j].vertex || a[j].face != b[j].face || a[j].bary != b[j].bary || a[j].pixel != b[j].pixel)
+    if (a[j].vertex != b[j].vertex || a[j].face != b[j].face || a[j].bary != b[j].bary || a[j].pixel != b[j].pixel ||
+        a[j].name != b[j].name)
       return false;
   return true;
 }
@@ -67,4 +68,20 @@ TEST(FeatureEditor, DragRecordsOneStep) {
   ASSERT_TRUE(editor.undo());
   EXPECT_TRUE(same(editor.features(), before));
   EXPECT_FALSE(editor.can_undo());
+}
+
+TEST(FeatureEditor, RenameIsAnUndoableEdit) {
+  FeatureEditor editor;
+  FeatureEditor::Features start(2);
+  start[0].vertex = 1;
+  start[1].vertex = 2;
+  start[1].name = "tail";
+  editor.reset(start);
+  editor.rename(0, "trunk tip");
+  EXPECT_EQ(editor.features()[0].name, "trunk tip");
+  EXPECT_TRUE(editor.dirty());
+  editor.rename(1, "tail"); // unchanged: no step
+  ASSERT_TRUE(editor.undo());
+  EXPECT_TRUE(same(editor.features(), start));
+  EXPECT_FALSE(editor.undo());
 }

@@ -1,0 +1,65 @@
+// Each demo scene solved by the real viewer under Xvfb (the scripted capture
+// runs the same solver and parameters as the interactive session): it
+// converges, and the picture from the photo's camera shows the model.
+#include "io/image.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace morphotex;
+
+namespace {
+
+std::string binary() { return std::getenv("MORPHOTEX_BIN") ? std::getenv("MORPHOTEX_BIN") : "morphotex"; }
+
+const fs::path examples = fs::path(MORPHOTEX_SOURCE_DIR) / "examples";
+
+bool assets_present(const std::string& demo) {
+  const auto scene = nlohmann::json::parse(std::ifstream(examples / (demo + ".json")));
+  return fs::exists(examples / scene["mesh"].get<std::string>()) &&
+         fs::exists(examples / scene["image"].get<std::string>());
+}
+
+class DemoInViewer : public ::testing::TestWithParam<std::string> {};
+
+} // namespace
+
+TEST_P(DemoInViewer, ConvergesAndShowsTheModel) {
+  const std::string demo = GetParam();
+  if (!assets_present(demo)) {
+    if (std::getenv("MORPHOTEX_REQUIRE_ASSETS")) FAIL() << demo << ": assets missing, run scripts/fetch-assets.sh";
+    GTEST_SKIP() << demo << ": assets missing, run scripts/fetch-assets.sh";
+  }
+  const fs::path dir = fs::temp_directory_path() / ("morphotex_viewer_demo_" + demo);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string command = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " +
+                              (examples / (demo + ".json")).string() + " --solve --size 480x360 --screenshot " +
+                              (dir / "shot.png").string() + " > " + (dir / "log.txt").string() + " 2>&1";
+  ASSERT_EQ(WEXITSTATUS(std::system(command.c_str())), 0);
+  std::ifstream log(dir / "log.txt");
+  std::string line, last_iteration;
+  while (std::getline(log, line))
+    if (line.rfind("iteration", 0) == 0) last_iteration = line;
+  EXPECT_NE(last_iteration.find("converged"), std::string::npos) << "last step: " << last_iteration;
+
+  const io::Image shot = io::load_image((dir / "shot.png").string());
+  ASSERT_EQ(shot.width, 480);
+  const std::uint8_t* corner = shot.rgba.data(); // the background colour
+  std::size_t model = 0;
+  for (std::size_t k = 0; k < shot.rgba.size() / 4; ++k) {
+    const std::uint8_t* p = &shot.rgba[4 * k];
+    if (std::abs(p[0] - corner[0]) + std::abs(p[1] - corner[1]) + std::abs(p[2] - corner[2]) > 12) ++model;
+  }
+  EXPECT_GT(double(model) / (480.0 * 360.0), 0.05) << "share of the picture covered by the model";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DemoInViewer, ::testing::Values("elephant", "bull", "camel", "bottle"),
+                         [](const auto& info) { return info.param; });
