@@ -1,11 +1,13 @@
 // Per-step cost of the alternation on CGAL's lion.off (7.5 k vertices) and its
-// Loop subdivisions (30 k, 120 k, 480 k) with 86 features, on one thread.
-// scripts/bench.sh runs each size in its own process and prints the table.
+// Loop subdivisions (30 k, 120 k, 480 k) with 86 features, on one thread;
+// and the whole alternation, to convergence, on each demo scene in examples/.
+// scripts/bench.sh runs each size in its own process and prints the tables.
 #include "core/operators.h"
 #include "core/parallel.h"
 #include "core/shapes.h"
 #include "core/solver.h"
 #include "io/mesh_io.h"
+#include "io/scene.h"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -120,12 +122,43 @@ void BM_StepKeepingDistances(benchmark::State& state) {
   report(state, steps);
 }
 
+const std::vector<std::string> demos = {"elephant", "bull", "camel", "bottle"};
+
+/// A demo scene solved to convergence with its own parameters, as
+/// `morphotex solve` does: in a fresh solver, first step included.
+void BM_DemoSolve(benchmark::State& state) {
+  core::set_thread_count(1);
+  const std::string name = demos.at(static_cast<std::size_t>(state.range(0)));
+  const io::Scene scene = io::load_scene(MORPHOTEX_SOURCE_DIR "/examples/" + name + ".json");
+  core::SolverParams params;
+  io::apply_scene_params(scene.params, params);
+  const core::Problem problem = io::to_problem(scene);
+  std::vector<core::Snapshot> steps;
+  bool converged = false;
+  for (auto _ : state) {
+    core::Solver solver(problem, params);
+    steps.clear();
+    while (!solver.converged() && solver.iteration() < params.iterations) steps.push_back(*solver.step());
+    converged = solver.converged();
+  }
+  double later = 0;
+  for (std::size_t k = 1; k < steps.size(); ++k) later += steps[k].ms.total / double(steps.size() - 1);
+  state.SetLabel(name);
+  state.counters["N"] = static_cast<double>(problem.mesh.vertex_count());
+  state.counters["P"] = static_cast<double>(problem.features.size());
+  state.counters["iterations"] = static_cast<double>(steps.size());
+  state.counters["converged"] = converged ? 1 : 0;
+  state.counters["first_ms"] = steps.front().ms.total;
+  state.counters["later_ms"] = later;
+}
+
 } // namespace
 
 // The first step runs first, in a fresh process, as a solve from the command line does.
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_DemoSolve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 int main(int argc, char** argv) {
   core::keep_freed_memory(); // as the morphotex executable does

@@ -28,7 +28,6 @@ cp "$tmp/texture-only/preview.png" "$out/default-scene-texture-only.png"
 
 # name | orbit degrees | elevation ("" keeps the photo's)
 demos=("elephant -50 10" "bull -50 10" "camel -50 10" "bottle 50 25")
-rows=()
 for entry in "${demos[@]}"; do
   read -r name orbit elevation <<<"$entry"
   scene="$root/examples/$name.json"
@@ -42,25 +41,28 @@ for entry in "${demos[@]}"; do
   capture "$scene" --solve --view global --orbit "$orbit" --elevation "$elevation" --screenshot "$tmp/$name-turned.png"
   convert "$tmp/$name-photo.png" "$tmp/$name-texture-only.png" "$tmp/$name-deformed.png" "$tmp/$name-turned.png" \
     +append "$out/demo-$name.png"
-  rows+=("$(python3 - "$tmp/$name/report.json" "$tmp/$name-texture-only/report.json" "$name" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
-steps = r["iterations"]
-later = [s["ms"]["total"] for s in steps[1:]] or [steps[0]["ms"]["total"]]
-print(f"| {sys.argv[3]} | {r['N']:,} | {r['P']} | {len(steps)}{'' if r['converged'] else ' (not converged)'} "
-      f"| {steps[0]['ms']['total']:.0f} ms | {sum(later) / len(later):.1f} ms "
-      f"| {t['reprojection_error']['mean']:.1f} px | {r['reprojection_error']['mean']:.1f} px |")
-PY
-)")
   echo "gallery: $name done"
 done
 
-# The table between the README's markers.
+# The table between the README's markers: timings from the Google Benchmark
+# (one thread, the whole alternation to convergence), errors from report.json.
+"$root/build/bench/morphotex_bench" --benchmark_filter=BM_DemoSolve --benchmark_format=json >"$tmp/bench.json"
 table="$tmp/table.md"
 {
-  echo "| demo | N | P | iterations | first | later, mean | error, texture only | error, deformed |"
-  echo "|---|---|---|---|---|---|---|---|"
-  printf '%s\n' "${rows[@]}"
+  echo "| demo | N | P | iterations | first step | later steps, mean | whole solve | error, texture only | error, deformed |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+  python3 - "$tmp" <<'PY'
+import json, os, sys
+tmp = sys.argv[1]
+for b in json.load(open(os.path.join(tmp, "bench.json")))["benchmarks"]:
+    name = b["label"]
+    deformed = json.load(open(os.path.join(tmp, name, "report.json")))
+    texture_only = json.load(open(os.path.join(tmp, name + "-texture-only", "report.json")))
+    iterations = f"{b['iterations']:.0f}" + ("" if b["converged"] else " (not converged)")
+    print(f"| {name} | {b['N']:,.0f} | {b['P']:.0f} | {iterations} | {b['first_ms']:.0f} ms | {b['later_ms']:.1f} ms "
+          f"| {b['real_time']:.0f} ms | {texture_only['reprojection_error']['mean']:.1f} px "
+          f"| {deformed['reprojection_error']['mean']:.1f} px |")
+PY
   echo
   echo "The paper's Table 1, for comparison (seconds per iteration on its hardware):"
   echo
@@ -71,7 +73,9 @@ table="$tmp/table.md"
   echo "| bottle | 1,441 | 40 | 3 | 12.52 s |"
   echo "| woman | 4,865 | 70 | 4 | 15.24 s |"
   echo
-  echo "Measured by \`scripts/gallery.sh\` on $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, all of them used."
+  echo "Measured by \`scripts/gallery.sh\` (Google Benchmark \`BM_DemoSolve\`, one thread) on"
+  echo "$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; errors are the mean distance, under the"
+  echo "global camera, from each feature's point on the result to its pixel (\`report.json\`)."
 } >"$table"
 python3 - "$root/README.md" "$table" <<'PY'
 import sys
