@@ -1033,6 +1033,7 @@ int run_view(const ViewerOptions& options) {
   {
     Viewer viewer(window, scene_path);
     if (scripted) {
+      std::printf("scene: %s\n", scene_path.c_str());
       if (options.no_deform) viewer.mutable_params().deform = false;
       if (options.solve) viewer.solve_now(viewer.params().iterations);
       viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees);

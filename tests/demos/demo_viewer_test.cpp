@@ -63,3 +63,27 @@ TEST_P(DemoInViewer, ConvergesAndShowsTheModel) {
 
 INSTANTIATE_TEST_SUITE_P(Examples, DemoInViewer, ::testing::Values("elephant", "bull", "camel", "bottle"),
                          [](const auto& info) { return info.param; });
+
+TEST(DefaultScene, NoSceneOpensTheElephantOrFallsBackWithAHint) {
+  const fs::path dir = fs::temp_directory_path() / "morphotex_viewer_default";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto run = [&](const std::string& env) {
+    const std::string command = env + " xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() +
+                                " view --size 320x240 --screenshot " + (dir / "shot.png").string() + " > " +
+                                (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
+    EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 0);
+    std::ifstream out(dir / "out.txt"), err(dir / "err.txt");
+    return std::pair(std::string(std::istreambuf_iterator<char>(out), {}), std::string(std::istreambuf_iterator<char>(err), {}));
+  };
+  if (assets_present("elephant")) {
+    const auto [out, err] = run("");
+    EXPECT_NE(out.find("scene: " + (examples / "elephant.json").string()), std::string::npos) << out;
+    EXPECT_EQ(err.find("elephant demo needs"), std::string::npos) << err;
+  }
+  // Without the demo (here: an empty examples folder) the generated scene opens, with one hint line.
+  const auto [out, err] = run("MORPHOTEX_EXAMPLES=" + dir.string());
+  EXPECT_NE(out.find("morphotex-default-scene"), std::string::npos) << out;
+  EXPECT_NE(err.find("the elephant demo needs its assets (run scripts/fetch-assets.sh)"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
