@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 #include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -35,6 +36,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <thread>
@@ -67,12 +69,41 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
 
 namespace {
 
+std::string default_generated_scene() {
+  const fs::path dir = fs::temp_directory_path() / "morphotex-default-scene";
+  if (!fs::exists(dir / "scene.json")) io::write_default_scene(dir.string());
+  return (dir / "scene.json").string();
+}
+
+fs::path examples_dir() {
+  const char* override_dir = std::getenv("MORPHOTEX_EXAMPLES");
+  return override_dir ? fs::path(override_dir) : fs::path(MORPHOTEX_EXAMPLES_DIR);
+}
+
+/// The demo scenes whose mesh and photo are present, by name, for the Demos menu.
+std::vector<std::pair<std::string, fs::path>> available_demos() {
+  std::vector<std::pair<std::string, fs::path>> demos;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(examples_dir(), ec)) {
+    const fs::path& p = entry.path();
+    if (p.extension() != ".json" || p.stem().extension() == ".autosave") continue;
+    try {
+      const auto doc = nlohmann::json::parse(std::ifstream(p));
+      if (fs::exists(p.parent_path() / doc.at("mesh").get<std::string>()) &&
+          fs::exists(p.parent_path() / doc.at("image").get<std::string>()))
+        demos.emplace_back(p.stem().string(), p);
+    } catch (const std::exception&) {
+      // Not a scene: not listed.
+    }
+  }
+  std::sort(demos.begin(), demos.end());
+  return demos;
+}
+
 /// The scene `morphotex` opens without arguments: the elephant demo where its
 /// fetched assets are present, otherwise the generated default scene.
 std::string default_scene_path() {
-  const char* override_dir = std::getenv("MORPHOTEX_EXAMPLES");
-  const fs::path examples = override_dir ? fs::path(override_dir) : fs::path(MORPHOTEX_EXAMPLES_DIR);
-  const fs::path demo = examples / "elephant.json";
+  const fs::path demo = examples_dir() / "elephant.json";
   if (fs::exists(demo)) {
     try {
       (void)io::load_scene(demo.string(), false);
@@ -84,9 +115,7 @@ std::string default_scene_path() {
   std::fprintf(stderr,
                "morphotex: the elephant demo needs its assets (run scripts/fetch-assets.sh); opening the generated "
                "default scene\n");
-  const fs::path dir = fs::temp_directory_path() / "morphotex-default-scene";
-  if (!fs::exists(dir / "scene.json")) io::write_default_scene(dir.string());
-  return (dir / "scene.json").string();
+  return default_generated_scene();
 }
 
 std::string timestamp() {
@@ -99,7 +128,9 @@ std::string timestamp() {
 /// Everything the viewer shows and edits.
 class Viewer {
 public:
-  Viewer(GLFWwindow* window, const std::string& scene_path) : window_(window) { load(scene_path); }
+  Viewer(GLFWwindow* window, const std::string& scene_path) : window_(window), demos_(available_demos()) {
+    load(scene_path);
+  }
 
   void load(const std::string& path) {
     io::Scene scene = io::load_scene(path, false); // fewer than 4 features is a scene being authored
@@ -418,6 +449,15 @@ public:
         if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
         ImGui::Separator();
         if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        ImGui::EndMenu();
+      }
+      if (ImGui::BeginMenu("Demos")) {
+        // Edits to the open scene are in its autosave: switching loses nothing.
+        for (const auto& [name, path] : demos_)
+          if (ImGui::MenuItem(name.c_str(), nullptr, fs::path(scene_.path) == path)) open(path.string());
+        if (demos_.empty()) ImGui::TextDisabled("none: run scripts/fetch-assets.sh");
+        ImGui::Separator();
+        if (ImGui::MenuItem("Generated default scene")) open(default_generated_scene());
         ImGui::EndMenu();
       }
       if (ImGui::BeginMenu("Edit")) {
@@ -863,6 +903,15 @@ public:
     }
   }
 
+  /// Loads another scene, keeping the current one where that fails.
+  void open(const std::string& path) {
+    try {
+      load(path);
+    } catch (const Error& e) {
+      message_ = e.what();
+    }
+  }
+
   void drop(const std::string& path) {
     const std::string ext = fs::path(path).extension().string();
     try {
@@ -971,6 +1020,7 @@ private:
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;
+  std::vector<std::pair<std::string, fs::path>> demos_;
   std::string message_;
   double upload_ms_ = 0;
 
