@@ -630,7 +630,7 @@ public:
   void build_photo_panel() {
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
-    const float fit = std::min(avail.x / scene_.image.width, avail.y / scene_.image.height);
+    const float fit = 0.94f * std::min(avail.x / scene_.image.width, avail.y / scene_.image.height); // room for markers at the border
     const float zoom = fit * photo_zoom_;
     photo_origin_ = ImVec2(origin.x + photo_pan_.x + (avail.x - scene_.image.width * zoom) / 2,
                            origin.y + photo_pan_.y + (avail.y - scene_.image.height * zoom) / 2);
