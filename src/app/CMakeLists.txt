@@ -1,9 +1,13 @@
 add_library(morphotex_app
   camera_controller.cpp
+  demo_scenes.cpp
   feature_editor.cpp
   picking.cpp
   solver_worker.cpp
   viewer.cpp
+  viewer_panels.cpp
+  viewer_scene.cpp
+  viewer_view.cpp
 )
 target_include_directories(morphotex_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(morphotex_app

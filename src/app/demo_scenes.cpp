@@ -1,0 +1,64 @@
+#include "app/demo_scenes.h"
+
+#include "core/error.h"
+#include "io/default_scene.h"
+#include "io/scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+fs::path examples_dir() {
+  const char* override_dir = std::getenv("MORPHOTEX_EXAMPLES");
+  return override_dir ? fs::path(override_dir) : fs::path(MORPHOTEX_EXAMPLES_DIR);
+}
+
+std::vector<std::pair<std::string, fs::path>> available_demos() {
+  std::vector<std::pair<std::string, fs::path>> demos;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(examples_dir(), ec)) {
+    const fs::path& p = entry.path();
+    if (p.extension() != ".json" || p.stem().extension() == ".autosave") continue;
+    try {
+      const auto doc = nlohmann::json::parse(std::ifstream(p));
+      if (fs::exists(p.parent_path() / doc.at("mesh").get<std::string>()) &&
+          fs::exists(p.parent_path() / doc.at("image").get<std::string>()))
+        demos.emplace_back(p.stem().string(), p);
+    } catch (const std::exception&) {
+      // Not a scene: not listed.
+    }
+  }
+  std::sort(demos.begin(), demos.end());
+  return demos;
+}
+
+std::string generated_default_scene() {
+  const fs::path dir = fs::temp_directory_path() / "morphotex-default-scene";
+  if (!fs::exists(dir / "scene.json")) io::write_default_scene(dir.string());
+  return (dir / "scene.json").string();
+}
+
+std::string default_scene_path() {
+  const fs::path demo = examples_dir() / "elephant.json";
+  if (fs::exists(demo)) {
+    try {
+      (void)io::load_scene(demo.string(), false);
+      return demo.string();
+    } catch (const Error&) {
+      // Assets not fetched: fall through to the generated scene.
+    }
+  }
+  std::fprintf(stderr,
+               "morphotex: the elephant demo needs its assets (run scripts/fetch-assets.sh); opening the generated "
+               "default scene\n");
+  return generated_default_scene();
+}
+
+} // namespace morphotex::app

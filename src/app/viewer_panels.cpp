@@ -1,0 +1,318 @@
+#include "app/viewer_window.h"
+
+#include "app/demo_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+void Viewer::build_ui() {
+  ImGuiIO& io = ImGui::GetIO();
+  const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+  const float menu_h = ImGui::GetFrameHeight(), status_h = ImGui::GetFrameHeight() + 6;
+  const float panel_w = 330, photo_w = std::max(200.0f, (W - panel_w) * 0.42f);
+
+  if (ImGui::BeginMainMenuBar()) {
+    if (ImGui::BeginMenu("File")) {
+      if (ImGui::MenuItem("Save scene", "Ctrl+S")) save_scene();
+      if (ImGui::MenuItem("Export OBJ + MTL + PNG")) export_obj();
+      if (ImGui::MenuItem("Export binary glTF (.glb)")) export_glb();
+      if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
+      ImGui::Separator();
+      if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Demos")) {
+      // Edits to the open scene are in its autosave: switching loses nothing.
+      for (const auto& [name, path] : demos_)
+        if (ImGui::MenuItem(name.c_str(), nullptr, fs::path(scene_.path) == path)) open(path.string());
+      if (demos_.empty()) ImGui::TextDisabled("none: run scripts/fetch-assets.sh");
+      ImGui::Separator();
+      if (ImGui::MenuItem("Generated default scene")) open(generated_default_scene());
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+      if (ImGui::MenuItem("Undo", "Ctrl+Z", false, editor_.can_undo()) && editor_.undo()) restart(false);
+      if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo()) && editor_.redo()) restart(false);
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+      if (ImGui::MenuItem("Reset view", "R")) {
+        camera_.reset(shape());
+        global_view_ = false;
+      }
+      ImGui::MenuItem("View from the global camera", "G", &global_view_);
+      ImGui::EndMenu();
+    }
+    ImGui::EndMainMenuBar();
+  }
+
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+  ImGui::SetNextWindowPos(ImVec2(0, menu_h));
+  ImGui::SetNextWindowSize(ImVec2(panel_w, H - menu_h - status_h));
+  ImGui::Begin("Controls", nullptr, fixed);
+  build_solver_panel();
+  build_display_panel();
+  build_feature_list();
+  ImGui::End();
+
+  view_rect_ = ImVec4(panel_w, menu_h, W - panel_w - photo_w, H - menu_h - status_h);
+  {
+    // Once per frame: the markers and picks below all use it.
+    glm::mat4 mv, proj;
+    matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+    frame_view_projection_ = proj * mv;
+  }
+
+  ImGui::SetNextWindowPos(ImVec2(W - photo_w, menu_h));
+  ImGui::SetNextWindowSize(ImVec2(photo_w, H - menu_h - status_h));
+  ImGui::Begin("Photo", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  build_photo_panel();
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(0, H - status_h));
+  ImGui::SetNextWindowSize(ImVec2(W, status_h));
+  ImGui::Begin("Status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  const auto status = worker_.status();
+  char text[512];
+  std::snprintf(text, sizeof text, "%s | iteration %d%s | E %.4e | step %.1f ms | %.0f fps | %s%s",
+                status.busy ? "solving" : (status.running ? "running" : "paused"), status.iteration,
+                status.converged ? " (converged)" : "", snapshot_ ? snapshot_->energy : 0.0,
+                snapshot_ ? snapshot_->ms.total : 0.0, io.Framerate, editor_.dirty() ? "unsaved edits | " : "",
+                message_.c_str());
+  ImGui::TextUnformatted(text);
+  ImGui::End();
+
+  handle_view_input();
+  draw_overlays();
+  build_quit_dialog();
+}
+
+void Viewer::build_solver_panel() {
+  if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  bool changed = false;
+  float alpha = float(params_.alpha), beta = float(params_.beta), epsilon = float(params_.epsilon);
+  changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
+  changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
+  changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
+  changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
+  int mode = static_cast<int>(params_.deform_mode);
+  const char* modes[] = {"laplacian", "arap", "sr-arap"};
+  changed |= ImGui::Combo("deform", &mode, modes, 3);
+  changed |= ImGui::Checkbox("deform the shape", &params_.deform);
+  if (changed) {
+    params_.alpha = alpha;
+    params_.beta = beta;
+    params_.epsilon = epsilon;
+    params_.deform_mode = static_cast<core::DeformMode>(mode);
+    history_.clear();
+    worker_.set_params(params_);
+    if (auto_run_) worker_.run();
+  }
+  if (ImGui::Button("Run")) {
+    auto_run_ = true;
+    worker_.run();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Pause")) {
+    auto_run_ = false;
+    worker_.pause();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) {
+    auto_run_ = false;
+    worker_.step();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) {
+    auto_run_ = false;
+    history_.clear();
+    worker_.reset();
+    snapshot_.reset();
+    upload_original();
+  }
+  if (!history_.empty())
+    ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                     ImVec2(0, 60));
+  if (snapshot_)
+    ImGui::Text("last step %.1f ms: geodesic %.1f, cameras %.1f,\ndeform %.1f, visibility %.1f; upload %.1f ms",
+                snapshot_->ms.total, snapshot_->ms.geodesic, snapshot_->ms.cameras, snapshot_->ms.deform,
+                snapshot_->ms.visibility, upload_ms_);
+}
+
+void Viewer::build_display_panel() {
+  if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Checkbox("wireframe", &draw_options_.wireframe);
+  if (ImGui::Checkbox("original shape", &show_original_)) upload();
+  ImGui::Checkbox("feature markers", &show_markers_);
+  ImGui::Checkbox("texture stretch heat map", &draw_options_.stretch);
+  ImGui::Checkbox("outline on the photo", &show_outline_);
+  ImGui::Checkbox("view from the global camera", &global_view_);
+  ImGui::SliderFloat("onion skin", &onion_opacity_, 0.0f, 1.0f, "%.2f");
+  ImGui::Checkbox("global camera frustum", &show_frustum_);
+  ImGui::SliderInt("screenshot scale", &screenshot_scale_, 1, 4);
+  ImGui::Checkbox("transparent screenshots", &screenshot_transparent_);
+}
+
+void Viewer::build_feature_list() {
+  if (!ImGui::CollapsingHeader("Features", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
+                                          : "Click the mesh, then the photo, to add a pair. Drag a marker "
+                                            "to move it; Delete removes the selected one.");
+  const auto& features = editor_.features();
+  int worst = -1;
+  double worst_error = -1;
+  std::vector<double> errors(features.size(), -1);
+  for (std::size_t j = 0; j < features.size(); ++j)
+    if (auto uv = feature_uv(features[j])) {
+      errors[j] = (*uv - features[j].pixel).norm();
+      if (errors[j] > worst_error) {
+        worst_error = errors[j];
+        worst = static_cast<int>(j);
+      }
+    }
+  if (selected_ >= 0 && selected_ < static_cast<int>(features.size())) {
+    // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
+    char name[64];
+    std::snprintf(name, sizeof name, "%s", features[selected_].name.c_str());
+    if (ImGui::InputText("name", name, sizeof name, ImGuiInputTextFlags_EnterReturnsTrue)) {
+      editor_.rename(selected_, name);
+      scene_.features = editor_.features(); // no restart: the solver does not read names
+      write_autosave();
+    }
+  }
+  ImGui::BeginChild("feature list", ImVec2(0, 0), true);
+  for (std::size_t j = 0; j < features.size(); ++j) {
+    char label[128];
+    const char* name = features[j].name.empty() ? "" : features[j].name.c_str();
+    if (errors[j] >= 0)
+      std::snprintf(label, sizeof label, "%2zu  %-16.16s %6.2f px  (%.0f, %.0f)", j, name, errors[j],
+                    features[j].pixel.x(), features[j].pixel.y());
+    else
+      std::snprintf(label, sizeof label, "%2zu  %-16.16s (%.0f, %.0f)", j, name, features[j].pixel.x(),
+                    features[j].pixel.y());
+    if (static_cast<int>(j) == worst) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+    if (ImGui::Selectable(label, selected_ == static_cast<int>(j))) selected_ = static_cast<int>(j);
+    if (static_cast<int>(j) == worst) ImGui::PopStyleColor();
+  }
+  ImGui::EndChild();
+}
+
+void Viewer::build_photo_panel() {
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float fit = 0.94f * std::min(avail.x / scene_.image.width, avail.y / scene_.image.height); // room for markers at the border
+  const float zoom = fit * photo_zoom_;
+  photo_origin_ = ImVec2(origin.x + photo_pan_.x + (avail.x - scene_.image.width * zoom) / 2,
+                         origin.y + photo_pan_.y + (avail.y - scene_.image.height * zoom) / 2);
+  ImGui::InvisibleButton("photo canvas", avail, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                                                     ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->PushClipRect(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), true);
+  draw->AddRectFilled(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), IM_COL32(40, 42, 46, 255));
+  const ImVec2 end(photo_origin_.x + scene_.image.width * zoom, photo_origin_.y + scene_.image.height * zoom);
+  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), photo_origin_, end);
+  auto to_panel = [&](const Eigen::Vector2d& p) {
+    return ImVec2(photo_origin_.x + float(p.x()) * zoom, photo_origin_.y + float(p.y()) * zoom);
+  };
+  if (show_outline_ && snapshot_) draw_outline(draw, to_panel);
+  const auto& features = editor_.features();
+  for (std::size_t j = 0; j < features.size(); ++j) {
+    const ImVec2 p = to_panel(features[j].pixel);
+    if (auto uv = feature_uv(features[j])) draw->AddLine(p, to_panel(*uv), IM_COL32(255, 200, 60, 255), 1.5f);
+    const bool sel = static_cast<int>(j) == selected_;
+    draw->AddCircleFilled(p, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
+    char number[24];
+    std::snprintf(number, sizeof number, "%zu", j);
+    draw->AddText(ImVec2(p.x + 6, p.y - 8), IM_COL32(255, 255, 255, 230), number);
+  }
+  draw->PopClipRect();
+
+  // Zoom about the cursor, pan with the right or middle button.
+  ImGuiIO& io = ImGui::GetIO();
+  if (hovered && io.MouseWheel != 0) {
+    const float old = photo_zoom_;
+    photo_zoom_ = std::clamp(photo_zoom_ * std::pow(1.15f, io.MouseWheel), 0.2f, 40.0f);
+    const float k = photo_zoom_ / old;
+    const ImVec2 centre(origin.x + avail.x / 2 + photo_pan_.x, origin.y + avail.y / 2 + photo_pan_.y);
+    photo_pan_.x += (io.MousePos.x - centre.x) * (1 - k);
+    photo_pan_.y += (io.MousePos.y - centre.y) * (1 - k);
+  }
+  if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
+    photo_pan_.x += io.MouseDelta.x;
+    photo_pan_.y += io.MouseDelta.y;
+  }
+  const Eigen::Vector2d mouse_pixel((io.MousePos.x - photo_origin_.x) / zoom, (io.MousePos.y - photo_origin_.y) / zoom);
+  const bool inside = mouse_pixel.x() >= 0 && mouse_pixel.y() >= 0 && mouse_pixel.x() <= scene_.image.width &&
+                      mouse_pixel.y() <= scene_.image.height;
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    // Grab a marker, or finish a pending pair.
+    photo_drag_ = -1;
+    for (std::size_t j = 0; j < features.size(); ++j) {
+      const ImVec2 p = to_panel(features[j].pixel);
+      if (std::hypot(p.x - io.MousePos.x, p.y - io.MousePos.y) < 7) photo_drag_ = static_cast<int>(j);
+    }
+    if (photo_drag_ >= 0 && !pending_) {
+      selected_ = photo_drag_;
+      drag_before_ = features;
+    } else if (pending_ && inside) {
+      io::FeatureSpec spec;
+      spec.face = pending_->face;
+      spec.bary = pending_->bary;
+      spec.pixel = mouse_pixel;
+      editor_.add(spec);
+      selected_ = static_cast<int>(editor_.features().size()) - 1;
+      message_ = "added feature " + std::to_string(selected_);
+      pending_.reset();
+      photo_drag_ = -1;
+      restart(false);
+    }
+  }
+  if (photo_drag_ >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left) && inside) {
+    auto moved = editor_.features();
+    moved[photo_drag_].pixel = mouse_pixel;
+    editor_.preview(moved);
+  }
+  if (photo_drag_ >= 0 && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+    if (editor_.features()[photo_drag_].pixel != drag_before_[photo_drag_].pixel) {
+      editor_.commit_drag(drag_before_);
+      restart(false);
+    }
+    photo_drag_ = -1;
+  }
+}
+
+void Viewer::build_quit_dialog() {
+  if (glfwWindowShouldClose(window_) && editor_.dirty() && !quit_confirmed_) {
+    glfwSetWindowShouldClose(window_, GLFW_FALSE);
+    ImGui::OpenPopup("Unsaved edits");
+  }
+  if (ImGui::BeginPopupModal("Unsaved edits", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The features were edited since the scene was saved.");
+    if (ImGui::Button("Save and quit")) {
+      save_scene();
+      if (!editor_.dirty()) {
+        quit_confirmed_ = true;
+        glfwSetWindowShouldClose(window_, GLFW_TRUE);
+      }
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Quit without saving")) {
+      quit_confirmed_ = true;
+      glfwSetWindowShouldClose(window_, GLFW_TRUE);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
+} // namespace morphotex::app

@@ -1,0 +1,269 @@
+#include "app/viewer_window.h"
+
+#include "core/error.h"
+#include "core/operators.h"
+#include "io/gltf_writer.h"
+#include "io/image.h"
+#include "io/mesh_io.h"
+#include "io/result_writer.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+void Viewer::load(const std::string& path) {
+  io::Scene scene = io::load_scene(path, false); // fewer than 4 features is a scene being authored
+  scene_ = std::move(scene);
+  editor_.reset(scene_.features);
+  params_.known_camera.reset(); // a camera belongs to its scene; the sliders carry over
+  io::apply_scene_params(scene_.params, params_);
+  view_ = std::make_unique<render::MeshView>();
+  view_->set_faces(scene_.mesh.F);
+  view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
+  build_edge_faces();
+  camera_.reset(scene_.mesh.V);
+  snapshot_.reset();
+  history_.clear();
+  upload_original();
+  message_ = "loaded " + path;
+  (void)restore_autosave(); // replaces the message when it restores
+  restart(true);
+}
+
+std::string Viewer::autosave_path() const {
+  const fs::path p(scene_.path);
+  return (p.parent_path() / (p.stem().string() + ".autosave.json")).string();
+}
+
+void Viewer::write_autosave() {
+  if (!editor_.dirty()) return;
+  try {
+    io::Scene copy = scene_;
+    copy.features = editor_.features();
+    io::save_scene(autosave_path(), copy);
+  } catch (const Error& e) {
+    message_ = std::string("autosave failed: ") + e.what();
+  }
+}
+
+bool Viewer::restore_autosave() {
+  const std::string path = autosave_path();
+  std::error_code ec;
+  if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
+  try {
+    // The autosave sits beside the scene and names the same mesh and photo.
+    const io::Scene saved = io::load_scene(path, false);
+    const auto before = editor_.features();
+    editor_.preview(saved.features);
+    editor_.commit_drag(before); // one undoable step, and unsaved
+    message_ = "restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)";
+    return true;
+  } catch (const std::exception& e) {
+    message_ = "could not read " + path + ": " + e.what();
+    return false;
+  }
+}
+
+void Viewer::restart(bool from_original) {
+  scene_.features = editor_.features();
+  write_autosave();
+  try {
+    worker_.set_problem(io::to_problem(scene_), params_, from_original);
+    if (auto_run_) worker_.run();
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+  history_.clear();
+}
+
+void Viewer::poll_solver() {
+  auto latest = worker_.latest();
+  if (latest && latest != snapshot_) {
+    if (!snapshot_ && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
+    snapshot_ = latest;
+    if (history_.empty() || snapshot_->iteration <= static_cast<int>(history_.size())) history_.clear();
+    history_.push_back(static_cast<float>(snapshot_->energy));
+    upload();
+  }
+  const auto status = worker_.status();
+  if (!status.error.empty()) message_ = status.error;
+}
+
+void Viewer::upload_original() {
+  const Eigen::MatrixXd& V = scene_.mesh.V;
+  Eigen::MatrixXd cameras(V.rows(), 8);
+  cameras.setZero();
+  view_->set_shape(V, core::vertex_normals(V, scene_.mesh.F), cameras,
+                   std::vector<std::uint8_t>(scene_.mesh.F.rows(), 0), std::vector<float>(scene_.mesh.F.rows(), 0));
+}
+
+void Viewer::upload() {
+  if (!snapshot_) return upload_original();
+  const auto start = std::chrono::steady_clock::now();
+  // Normals and stretch come with the snapshot, computed on the solver's thread.
+  if (show_original_)
+    view_->set_shape(scene_.mesh.V, core::vertex_normals(scene_.mesh.V, scene_.mesh.F), snapshot_->cameras,
+                     snapshot_->textured, snapshot_->stretch);
+  else
+    view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
+  upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  rebuild_outline();
+}
+
+void Viewer::save_scene() {
+  scene_.features = editor_.features();
+  try {
+    io::save_scene(scene_.path, scene_);
+    editor_.mark_saved();
+    std::error_code ec;
+    fs::remove(autosave_path(), ec);
+    message_ = "saved " + scene_.path;
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::export_obj() {
+  if (!snapshot_) {
+    message_ = "nothing to export yet: run the solver";
+    return;
+  }
+  const std::string dir = (fs::path(scene_.path).parent_path() / "morphotex-result").string();
+  try {
+    io::SolveRecord record;
+    record.scene_path = scene_.path;
+    record.params = params_;
+    record.vertex_count = scene_.mesh.vertex_count();
+    record.feature_count = static_cast<int>(editor_.features().size());
+    record.converged = snapshot_->converged;
+    record.steps.push_back(*snapshot_);
+    io::Scene edited = scene_;
+    edited.features = editor_.features();
+    record.features = io::to_problem(edited).features;
+    for (const auto& f : edited.features) record.feature_names.push_back(f.name);
+    record.faces = scene_.mesh.F;
+    io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
+                     io::make_report(record, *snapshot_), nullptr);
+    message_ = "exported " + dir + "/result.obj";
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::export_glb() {
+  if (!snapshot_) {
+    message_ = "nothing to export yet: run the solver";
+    return;
+  }
+  const std::string path = (fs::path(scene_.path).parent_path() / "morphotex-result.glb").string();
+  try {
+    io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
+    message_ = "exported " + path;
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::open(const std::string& path) {
+  try {
+    load(path);
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::drop(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  try {
+    std::string lower = ext;
+    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower == ".json") {
+      load(path);
+    } else if (lower == ".png" || lower == ".jpg" || lower == ".jpeg" || lower == ".bmp" || lower == ".tga") {
+      // A new photo for the same mesh: features whose pixel falls outside it are dropped.
+      scene_.image = io::load_image(path);
+      scene_.image_path = path;
+      scene_.image_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
+      auto kept = editor_.features();
+      std::erase_if(kept, [&](const io::FeatureSpec& f) {
+        return f.pixel.x() > scene_.image.width || f.pixel.y() > scene_.image.height;
+      });
+      const auto before = editor_.features();
+      editor_.preview(kept);
+      editor_.commit_drag(before);
+      view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
+      restart(true);
+      message_ = "photo " + path;
+    } else {
+      // A new mesh with the same photo: features on vertices or faces it lacks are dropped.
+      core::Mesh mesh = io::load_mesh(path);
+      scene_.mesh = std::move(mesh);
+      scene_.mesh_path = path;
+      scene_.mesh_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
+      auto kept = editor_.features();
+      std::erase_if(kept, [&](const io::FeatureSpec& f) {
+        return (f.vertex && *f.vertex >= scene_.mesh.vertex_count()) || (f.face && *f.face >= scene_.mesh.face_count());
+      });
+      const auto before = editor_.features();
+      editor_.preview(kept);
+      editor_.commit_drag(before);
+      view_->set_faces(scene_.mesh.F);
+      build_edge_faces();
+      camera_.reset(scene_.mesh.V);
+      snapshot_.reset();
+      upload_original();
+      restart(true);
+      message_ = "mesh " + path;
+    }
+  } catch (const Error& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::solve_now(int max_iterations) {
+  core::Solver solver(io::to_problem(scene_), params_);
+  while (!solver.converged() && solver.iteration() < max_iterations) {
+    auto snap = solver.step();
+    std::printf("iteration %2d  E %.6e  %.1f ms%s\n", snap->iteration, snap->energy, snap->ms.total,
+                snap->converged ? "  converged" : "");
+    snapshot_ = std::make_shared<const core::Snapshot>(std::move(*snap));
+  }
+  std::fflush(stdout);
+  upload();
+}
+
+void Viewer::build_edge_faces() {
+  edges_ = core::unique_edges(scene_.mesh.F);
+  std::unordered_map<std::uint64_t, int> index;
+  index.reserve(edges_.rows() * 2);
+  for (Eigen::Index e = 0; e < edges_.rows(); ++e)
+    index[(std::uint64_t(edges_(e, 0)) << 32) | std::uint32_t(edges_(e, 1))] = static_cast<int>(e);
+  edge_faces_ = Eigen::MatrixXi::Constant(edges_.rows(), 2, -1);
+  for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto [a, b] = std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3));
+      const int e = index[(std::uint64_t(a) << 32) | std::uint32_t(b)];
+      edge_faces_(e, edge_faces_(e, 0) < 0 ? 0 : 1) = static_cast<int>(f);
+    }
+}
+
+void Viewer::rebuild_outline() {
+  outline_.clear();
+  if (!snapshot_) return;
+  const auto& T = snapshot_->textured;
+  for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+    const int f0 = edge_faces_(e, 0), f1 = edge_faces_(e, 1);
+    const bool t0 = f0 >= 0 && T[f0], t1 = f1 >= 0 && T[f1];
+    if (t0 != t1)
+      outline_.emplace_back(snapshot_->uv.row(edges_(e, 0)).transpose(), snapshot_->uv.row(edges_(e, 1)).transpose());
+  }
+}
+
+} // namespace morphotex::app

@@ -1,0 +1,308 @@
+#include "app/viewer_window.h"
+
+#include "core/error.h"
+#include "io/image.h"
+
+#include <Eigen/Dense>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <numbers>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+namespace {
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return text;
+}
+
+} // namespace
+
+const Eigen::MatrixXd& Viewer::shape() const {
+  return (snapshot_ && !show_original_) ? snapshot_->V : scene_.mesh.V;
+}
+
+Viewer::PhotoFrame Viewer::photo_frame(double width, double height) const {
+  const double pw = scene_.image.width, ph = scene_.image.height, margin = 0.06 * std::max(pw, ph);
+  PhotoFrame f{-margin, -margin, pw + margin, ph + margin};
+  const double aspect = width / std::max(1.0, height), frame_aspect = (f.x1 - f.x0) / (f.y1 - f.y0);
+  if (aspect > frame_aspect) {
+    const double extra = (aspect * (f.y1 - f.y0) - (f.x1 - f.x0)) / 2;
+    f.x0 -= extra, f.x1 += extra;
+  } else {
+    const double extra = ((f.x1 - f.x0) / aspect - (f.y1 - f.y0)) / 2;
+    f.y0 -= extra, f.y1 += extra;
+  }
+  return f;
+}
+
+void Viewer::matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
+  if (global_view_ && snapshot_) {
+    const PhotoFrame f = photo_frame(width, height);
+    core::AffineCamera cam = snapshot_->global_camera;
+    cam.c -= Eigen::Vector2d(f.x0, f.y0);
+    CameraController::photo_matrices(cam, f.x1 - f.x0, f.y1 - f.y0, shape(), mv, proj);
+  } else {
+    mv = camera_.model_view();
+    proj = camera_.projection(float(width) / std::max(1, height));
+  }
+}
+
+std::optional<ImVec2> Viewer::to_screen(const Eigen::Vector3d& p) const {
+  const glm::vec4 clip = frame_view_projection_ * glm::vec4(p.x(), p.y(), p.z(), 1.0);
+  if (clip.w <= 0) return std::nullopt;
+  const float x = (clip.x / clip.w * 0.5f + 0.5f) * view_rect_.z + view_rect_.x;
+  const float y = (0.5f - clip.y / clip.w * 0.5f) * view_rect_.w + view_rect_.y;
+  return ImVec2(x, y);
+}
+
+std::optional<Pick> Viewer::pick_at(ImVec2 mouse) const {
+  glm::mat4 mv, proj;
+  matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+  const float nx = (mouse.x - view_rect_.x) / view_rect_.z * 2 - 1;
+  const float ny = 1 - (mouse.y - view_rect_.y) / view_rect_.w * 2;
+  const glm::mat4 inv = glm::inverse(proj * mv);
+  glm::vec4 a = inv * glm::vec4(nx, ny, -1, 1), b = inv * glm::vec4(nx, ny, 1, 1);
+  a /= a.w;
+  b /= b.w;
+  const Eigen::Vector3d origin(a.x, a.y, a.z), far_point(b.x, b.y, b.z);
+  return pick_face(shape(), scene_.mesh.F, origin, (far_point - origin).normalized());
+}
+
+Eigen::Vector3d Viewer::feature_position(const io::FeatureSpec& f) const {
+  const Eigen::MatrixXd& V = shape();
+  if (f.vertex) return V.row(*f.vertex).transpose();
+  const auto face = scene_.mesh.F.row(*f.face);
+  return f.bary(0) * V.row(face(0)).transpose() + f.bary(1) * V.row(face(1)).transpose() +
+         f.bary(2) * V.row(face(2)).transpose();
+}
+
+std::optional<Eigen::Vector2d> Viewer::feature_uv(const io::FeatureSpec& f) const {
+  if (!snapshot_ || snapshot_->uv.rows() != scene_.mesh.V.rows()) return std::nullopt;
+  if (f.vertex) return Eigen::Vector2d(snapshot_->uv.row(*f.vertex).transpose());
+  const auto face = scene_.mesh.F.row(*f.face);
+  return Eigen::Vector2d(f.bary(0) * snapshot_->uv.row(face(0)).transpose() +
+                         f.bary(1) * snapshot_->uv.row(face(1)).transpose() +
+                         f.bary(2) * snapshot_->uv.row(face(2)).transpose());
+}
+
+void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) {
+  glViewport(int(view_rect_.x * scale_x), int(fb_height - (view_rect_.y + view_rect_.w) * scale_y),
+             int(view_rect_.z * scale_x), int(view_rect_.w * scale_y));
+  glm::mat4 mv, proj;
+  matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
+  view_->draw(mv, proj, draw_options_);
+}
+
+void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const {
+  target.bind();
+  glClearColor(0.16f, 0.17f, 0.19f, transparent ? 0.0f : 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glm::mat4 mv, proj;
+  matrices(target.width(), target.height(), mv, proj);
+  view_->draw(mv, proj, draw_options_);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Viewer::save_screenshot(const std::string& path, int width, int height, bool transparent) {
+  render::OffscreenTarget target(width, height);
+  render_to(target, transparent);
+  io::Image image{width, height, target.read_rgba(), transparent};
+  io::save_png(path, image);
+}
+
+void Viewer::screenshot() {
+  fs::create_directories("screenshots");
+  const std::string path = "screenshots/morphotex-" + timestamp() + ".png";
+  try {
+    save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
+                    screenshot_transparent_);
+    message_ = "saved " + path;
+  } catch (const std::exception& e) {
+    message_ = std::string("screenshot failed: ") + e.what();
+  }
+}
+
+void Viewer::handle_view_input() {
+  ImGuiIO& io = ImGui::GetIO();
+  const bool over_view = io.MousePos.x >= view_rect_.x && io.MousePos.x < view_rect_.x + view_rect_.z &&
+                         io.MousePos.y >= view_rect_.y && io.MousePos.y < view_rect_.y + view_rect_.w;
+  if (io.WantCaptureMouse && !view_dragging_) return;
+  if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    press_ = io.MousePos;
+    view_dragging_ = true;
+    mesh_drag_ = -1;
+    if (show_markers_) {
+      const auto& features = editor_.features();
+      for (std::size_t j = 0; j < features.size(); ++j)
+        if (auto s = to_screen(feature_position(features[j])))
+          if (std::hypot(s->x - io.MousePos.x, s->y - io.MousePos.y) < 8) mesh_drag_ = static_cast<int>(j);
+      if (mesh_drag_ >= 0) {
+        selected_ = mesh_drag_;
+        drag_before_ = features;
+      }
+    }
+  }
+  if (over_view && (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsMouseClicked(ImGuiMouseButton_Middle)))
+    view_dragging_ = true;
+  if (view_dragging_) {
+    if (mesh_drag_ >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      if (auto hit = pick_at(io.MousePos)) {
+        auto moved = editor_.features();
+        moved[mesh_drag_].vertex.reset();
+        moved[mesh_drag_].face = hit->face;
+        moved[mesh_drag_].bary = hit->bary;
+        editor_.preview(moved);
+      }
+    } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
+        global_view_ = false;
+        user_moved_view_ = true;
+        camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
+      }
+    } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
+      global_view_ = false;
+      camera_.pan(io.MouseDelta.x, io.MouseDelta.y, view_rect_.w);
+    }
+  }
+  if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && view_dragging_) {
+    const bool click = std::hypot(io.MousePos.x - press_.x, io.MousePos.y - press_.y) < 3;
+    if (mesh_drag_ >= 0) {
+      if (!click) {
+        editor_.commit_drag(drag_before_);
+        restart(false);
+      }
+    } else if (click) {
+      if (auto hit = pick_at(io.MousePos)) {
+        pending_ = hit;
+        message_ = "picked face " + std::to_string(hit->face) + ": now click the photo";
+      }
+    }
+    mesh_drag_ = -1;
+  }
+  if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ImGui::IsMouseDown(ImGuiMouseButton_Right) &&
+      !ImGui::IsMouseDown(ImGuiMouseButton_Middle))
+    view_dragging_ = false;
+  if (over_view && !io.WantCaptureMouse && io.MouseWheel != 0) {
+    global_view_ = false;
+    camera_.zoom(io.MouseWheel);
+  }
+}
+
+void Viewer::handle_shortcuts() {
+  ImGuiIO& io = ImGui::GetIO();
+  auto keys = std::move(keys_);
+  keys_.clear();
+  if (io.WantTextInput) return;
+  for (const auto& [key, mods] : keys) {
+    const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+    if (ctrl && key == GLFW_KEY_Z) {
+      if (shift ? editor_.redo() : editor_.undo()) restart(false);
+    } else if (ctrl && key == GLFW_KEY_Y) {
+      if (editor_.redo()) restart(false);
+    } else if (ctrl && key == GLFW_KEY_S) {
+      save_scene();
+    } else if (key == GLFW_KEY_F12) {
+      screenshot();
+    } else if (!ctrl && key == GLFW_KEY_R) {
+      camera_.reset(shape());
+      global_view_ = false;
+    } else if (!ctrl && key == GLFW_KEY_G) {
+      global_view_ = !global_view_;
+    } else if (key == GLFW_KEY_ESCAPE) {
+      pending_.reset();
+    } else if ((key == GLFW_KEY_DELETE || key == GLFW_KEY_BACKSPACE) && selected_ >= 0) {
+      editor_.remove(selected_);
+      selected_ = -1;
+      restart(false);
+    }
+  }
+}
+
+void Viewer::draw_overlays() {
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  draw->PushClipRect(ImVec2(view_rect_.x, view_rect_.y), ImVec2(view_rect_.x + view_rect_.z, view_rect_.y + view_rect_.w));
+  if (global_view_ && snapshot_ && onion_opacity_ > 0) {
+    // The photo over the view, in the same frame as the 3D projection.
+    const PhotoFrame f = photo_frame(view_rect_.z, view_rect_.w);
+    const float sx = view_rect_.z / float(f.x1 - f.x0), sy = view_rect_.w / float(f.y1 - f.y0);
+    const ImVec2 a(view_rect_.x + float(-f.x0) * sx, view_rect_.y + float(-f.y0) * sy);
+    const float w = scene_.image.width * sx, h = scene_.image.height * sy;
+    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), a,
+                   ImVec2(a.x + w, a.y + h), ImVec2(0, 0), ImVec2(1, 1),
+                   IM_COL32(255, 255, 255, int(onion_opacity_ * 255)));
+  }
+  if (show_markers_) {
+    const auto& features = editor_.features();
+    for (std::size_t j = 0; j < features.size(); ++j)
+      if (auto s = to_screen(feature_position(features[j]))) {
+        const bool sel = static_cast<int>(j) == selected_;
+        draw->AddCircleFilled(*s, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
+        char number[24];
+        std::snprintf(number, sizeof number, "%zu", j);
+        draw->AddText(ImVec2(s->x + 6, s->y - 8), IM_COL32(255, 255, 255, 230), number);
+      }
+    if (pending_) {
+      const auto face = scene_.mesh.F.row(pending_->face);
+      const Eigen::MatrixXd& V = shape();
+      const Eigen::Vector3d p = pending_->bary(0) * V.row(face(0)).transpose() +
+                                pending_->bary(1) * V.row(face(1)).transpose() +
+                                pending_->bary(2) * V.row(face(2)).transpose();
+      if (auto s = to_screen(p)) draw->AddCircle(*s, 8.0f, IM_COL32(255, 255, 0, 255), 0, 2.5f);
+    }
+  }
+  if (show_frustum_ && snapshot_ && !global_view_) draw_frustum(draw);
+  draw->PopClipRect();
+}
+
+void Viewer::draw_frustum(ImDrawList* draw) {
+  // An affine camera's frustum is a box: the photo's rectangle swept along the viewing direction.
+  const core::AffineCamera& cam = snapshot_->global_camera;
+  const Eigen::Vector3d d = cam.view_direction();
+  const Eigen::MatrixXd& V = shape();
+  const Eigen::VectorXd depth = V * d;
+  const Eigen::Vector3d centre = V.colwise().mean().transpose();
+  Eigen::Matrix3d A;
+  A.row(0) = cam.M.row(0);
+  A.row(1) = cam.M.row(1);
+  A.row(2) = d.transpose();
+  const Eigen::Matrix3d inv = A.inverse();
+  auto corner = [&](double x, double y, double z) {
+    return Eigen::Vector3d(inv * Eigen::Vector3d(x - cam.c(0), y - cam.c(1), z));
+  };
+  const double lo = depth.minCoeff() - 0.2 * (depth.maxCoeff() - depth.minCoeff()), hi = depth.maxCoeff();
+  (void)centre;
+  const double W = scene_.image.width, H = scene_.image.height;
+  const Eigen::Vector3d c[8] = {corner(0, 0, lo), corner(W, 0, lo), corner(W, H, lo), corner(0, H, lo),
+                                corner(0, 0, hi), corner(W, 0, hi), corner(W, H, hi), corner(0, H, hi)};
+  const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  for (const auto& e : edges) {
+    auto a = to_screen(c[e[0]]), b = to_screen(c[e[1]]);
+    if (a && b) draw->AddLine(*a, *b, IM_COL32(255, 210, 80, 200), e[0] < 4 && e[1] < 4 ? 2.0f : 1.0f);
+  }
+}
+
+void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees) {
+  camera_.reset(shape());
+  global_view_ = view == "global" && snapshot_;
+  if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
+  if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
+  if (orbit_degrees == 0 && !elevation_degrees) return;
+  // Leave the photo's view for the orbit camera looking the same way, then turn.
+  if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
+  global_view_ = false;
+  camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
+  if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
+  camera_.zoom(1.5f); // the framing sphere is loose for a model seen from the side
+}
+
+} // namespace morphotex::app

@@ -1,0 +1,151 @@
+#pragma once
+
+// The viewer's window state, shared by its parts:
+//   viewer_scene.cpp   the scene, its features and autosave, the solver worker, saving and exporting
+//   viewer_view.cpp    the 3D view: cameras, picking, drawing, overlays, input, screenshots
+//   viewer_panels.cpp  the ImGui panels: solver, display, features, photo, the quit dialog
+//   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
+
+#include "app/camera_controller.h"
+#include "app/feature_editor.h"
+#include "app/picking.h"
+#include "app/solver_worker.h"
+#include "core/solver.h"
+#include "io/scene.h"
+#include "render/mesh_view.h"
+#include "render/offscreen.h"
+
+#include <epoxy/gl.h>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <Eigen/Core>
+#include <glm/glm.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace morphotex::app {
+
+/// Everything the viewer shows and edits.
+class Viewer {
+public:
+  /// \param demos the demo scenes for the Demos menu, by name
+  Viewer(GLFWwindow* window, const std::string& scene_path,
+         std::vector<std::pair<std::string, std::filesystem::path>> demos)
+      : window_(window), demos_(std::move(demos)) {
+    load(scene_path);
+  }
+
+  // One frame: take the newest snapshot, handle keys, build the panels, draw.
+  void poll_solver(); ///< picks up the newest snapshot without waiting for the solver
+  void handle_shortcuts();
+  void build_ui();
+  void draw_3d(int fb_width, int fb_height, float scale_x, float scale_y);
+
+  // Input from GLFW's callbacks.
+  /// Key presses arrive through GLFW's callback (queued), so that a press and
+  /// release between two frames still counts.
+  void key_pressed(int key, int mods) { keys_.emplace_back(key, mods); }
+  void drop(const std::string& path); ///< a scene, a photo or a mesh dropped on the window
+
+  // Scripted capture and measurement.
+  void solve_now(int max_iterations);
+  void set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees);
+  void save_screenshot(const std::string& path, int width, int height, bool transparent);
+  SolverWorker& worker() { return worker_; }
+  [[nodiscard]] const core::SolverParams& params() const { return params_; }
+  core::SolverParams& mutable_params() { return params_; }
+  [[nodiscard]] double upload_ms() const { return upload_ms_; }
+  CameraController& camera() { return camera_; }
+  void set_global_view(bool on) { global_view_ = on; }
+
+private:
+  // The scene and the solver (viewer_scene.cpp).
+  void load(const std::string& path);
+  void open(const std::string& path); ///< load, keeping the current scene where that fails
+  /// Edits not yet saved also go to SCENE.autosave.json after every change, so
+  /// that a crash or a killed session loses nothing; a successful save removes it.
+  [[nodiscard]] std::string autosave_path() const;
+  void write_autosave();
+  bool restore_autosave();
+  /// Sends the current features and parameters to the worker.
+  void restart(bool from_original);
+  void upload_original();
+  void upload();
+  void save_scene();
+  void export_obj();
+  void export_glb();
+  /// Each edge's one or two faces (-1 where there is none), for the outline.
+  void build_edge_faces();
+  /// The boundary of the textured region in photo coordinates: edges with
+  /// exactly one textured face. Rebuilt per snapshot, not per frame.
+  void rebuild_outline();
+
+  // The 3D view (viewer_view.cpp).
+  [[nodiscard]] const Eigen::MatrixXd& shape() const;
+  /// The photo pixels a viewport of width x height shows from the global
+  /// camera: the whole photo with a margin (what overhangs it stays in view),
+  /// letterboxed to the viewport's aspect.
+  struct PhotoFrame {
+    double x0, y0, x1, y1;
+  };
+  [[nodiscard]] PhotoFrame photo_frame(double width, double height) const;
+  void matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const;
+  /// Where a 3D point lands in the 3D view (screen pixels), or nothing if behind.
+  [[nodiscard]] std::optional<ImVec2> to_screen(const Eigen::Vector3d& p) const;
+  [[nodiscard]] std::optional<Pick> pick_at(ImVec2 mouse) const;
+  [[nodiscard]] Eigen::Vector3d feature_position(const io::FeatureSpec& f) const;
+  /// The feature's photo coordinate under the current cameras.
+  [[nodiscard]] std::optional<Eigen::Vector2d> feature_uv(const io::FeatureSpec& f) const;
+  void render_to(render::OffscreenTarget& target, bool transparent) const;
+  void screenshot();
+  void handle_view_input();
+  void draw_overlays();
+  void draw_frustum(ImDrawList* draw);
+
+  // The panels (viewer_panels.cpp).
+  void build_solver_panel();
+  void build_display_panel();
+  void build_feature_list();
+  void build_photo_panel();
+  void build_quit_dialog();
+  template <typename ToPanel>
+  void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
+    for (const auto& [a, b] : outline_) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
+  }
+
+  GLFWwindow* window_;
+  io::Scene scene_;
+  FeatureEditor editor_;
+  core::SolverParams params_;
+  SolverWorker worker_;
+  std::unique_ptr<render::MeshView> view_;
+  std::shared_ptr<const core::Snapshot> snapshot_;
+  std::vector<float> history_;
+  CameraController camera_;
+  Eigen::MatrixXi edges_, edge_faces_;
+  render::DrawOptions draw_options_;
+  ImVec4 view_rect_{0, 0, 1, 1};
+  ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
+  float photo_zoom_ = 1.0f, onion_opacity_ = 0.0f;
+  bool auto_run_ = true, show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
+  bool user_moved_view_ = false;
+  bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
+  int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
+  FeatureEditor::Features drag_before_;
+  std::optional<Pick> pending_;
+  std::vector<std::pair<int, int>> keys_;
+  glm::mat4 frame_view_projection_{1.0f};
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;
+  std::vector<std::pair<std::string, std::filesystem::path>> demos_;
+  std::string message_;
+  double upload_ms_ = 0;
+};
+
+} // namespace morphotex::app
