@@ -32,6 +32,7 @@ add_dependencies(demo_tests morphotex)
 
 if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests
+    app/camera_controller_test.cpp
     app/feature_editor_test.cpp
     app/solver_worker_test.cpp
   )
