@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/operators.h"
+#include "core/raster.h"
 #include "io/gltf_writer.h"
 #include "io/image.h"
 #include "io/mesh_io.h"
@@ -10,9 +11,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <cstdint>
 #include <filesystem>
-#include <unordered_map>
 
 namespace fs = std::filesystem;
 
@@ -27,7 +26,6 @@ void Viewer::load(const std::string& path) {
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
   view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
-  build_edge_faces();
   camera_.reset(scene_.mesh.V);
   snapshot_.reset();
   history_.clear();
@@ -215,8 +213,7 @@ void Viewer::drop(const std::string& path) {
       editor_.preview(kept);
       editor_.commit_drag(before);
       view_->set_faces(scene_.mesh.F);
-      build_edge_faces();
-      camera_.reset(scene_.mesh.V);
+          camera_.reset(scene_.mesh.V);
       snapshot_.reset();
       upload_original();
       restart(true);
@@ -239,31 +236,17 @@ void Viewer::solve_now(int max_iterations) {
   upload();
 }
 
-void Viewer::build_edge_faces() {
-  edges_ = core::unique_edges(scene_.mesh.F);
-  std::unordered_map<std::uint64_t, int> index;
-  index.reserve(edges_.rows() * 2);
-  for (Eigen::Index e = 0; e < edges_.rows(); ++e)
-    index[(std::uint64_t(edges_(e, 0)) << 32) | std::uint32_t(edges_(e, 1))] = static_cast<int>(e);
-  edge_faces_ = Eigen::MatrixXi::Constant(edges_.rows(), 2, -1);
-  for (Eigen::Index f = 0; f < scene_.mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const auto [a, b] = std::minmax(scene_.mesh.F(f, k), scene_.mesh.F(f, (k + 1) % 3));
-      const int e = index[(std::uint64_t(a) << 32) | std::uint32_t(b)];
-      edge_faces_(e, edge_faces_(e, 0) < 0 ? 0 : 1) = static_cast<int>(f);
-    }
-}
-
 void Viewer::rebuild_outline() {
   outline_.clear();
   if (!snapshot_) return;
-  const auto& T = snapshot_->textured;
-  for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
-    const int f0 = edge_faces_(e, 0), f1 = edge_faces_(e, 1);
-    const bool t0 = f0 >= 0 && T[f0], t1 = f1 >= 0 && T[f1];
-    if (t0 != t1)
-      outline_.emplace_back(snapshot_->uv.row(edges_(e, 0)).transpose(), snapshot_->uv.row(edges_(e, 1)).transpose());
-  }
+  // The photo pixels the textured faces take their colour from, outlined; at
+  // most 1024 cells on the long side, so that large photos stay cheap.
+  const double scale = std::min(1.0, 1024.0 / std::max(scene_.image.width, scene_.image.height));
+  const int w = std::max(1, static_cast<int>(scene_.image.width * scale));
+  const int h = std::max(1, static_cast<int>(scene_.image.height * scale));
+  const Eigen::MatrixXd grid_uv = snapshot_->uv * scale;
+  const auto mask = core::covered_pixels(scene_.mesh.F, grid_uv, snapshot_->textured, w, h);
+  for (const auto& [p, q] : core::mask_outline(mask, w, h)) outline_.emplace_back(p / scale, q / scale);
 }
 
 } // namespace morphotex::app

@@ -81,10 +81,8 @@ private:
   void save_scene();
   void export_obj();
   void export_glb();
-  /// Each edge's one or two faces (-1 where there is none), for the outline.
-  void build_edge_faces();
-  /// The boundary of the textured region in photo coordinates: edges with
-  /// exactly one textured face. Rebuilt per snapshot, not per frame.
+  /// The outline, on the photo, of the pixels the textured faces use. Rebuilt
+  /// per snapshot, not per frame.
   void rebuild_outline();
 
   // The 3D view (viewer_view.cpp).
@@ -129,7 +127,6 @@ private:
   std::shared_ptr<const core::Snapshot> snapshot_;
   std::vector<float> history_;
   CameraController camera_;
-  Eigen::MatrixXi edges_, edge_faces_;
   render::DrawOptions draw_options_;
   ImVec4 view_rect_{0, 0, 1, 1};
   ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};

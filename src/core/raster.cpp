@@ -19,4 +19,46 @@ void DepthBuffer::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
   });
 }
 
+std::vector<std::uint8_t> covered_pixels(const Eigen::MatrixXi& F, const Eigen::MatrixXd& points,
+                                         const std::vector<std::uint8_t>& use, int width, int height) {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(width) * height, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (!use.empty() && !use[f]) continue;
+    rasterize_triangle(points.row(F(f, 0)), points.row(F(f, 1)), points.row(F(f, 2)), width, height,
+                       [&](int x, int y, const Eigen::Vector3d&) { mask[static_cast<std::size_t>(y) * width + x] = 1; });
+  }
+  return mask;
+}
+
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> mask_outline(const std::vector<std::uint8_t>& mask, int width,
+                                                                       int height) {
+  auto at = [&](int x, int y) -> int {
+    if (x < 0 || y < 0 || x >= width || y >= height) return 0;
+    return mask[static_cast<std::size_t>(y) * width + x] ? 1 : 0;
+  };
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments;
+  // Cells between the centres of pixels (x, y) and (x + 1, y + 1), one ring past the border.
+  for (int y = -1; y < height; ++y)
+    for (int x = -1; x < width; ++x) {
+      const int a = at(x, y), b = at(x + 1, y), c = at(x + 1, y + 1), d = at(x, y + 1);
+      const int code = a | (b << 1) | (c << 2) | (d << 3);
+      if (code == 0 || code == 15) continue;
+      // Edge midpoints of the cell: top, right, bottom, left.
+      const double cx = x + 0.5, cy = y + 0.5;
+      const Eigen::Vector2d top(cx + 0.5, cy), right(cx + 1, cy + 0.5), bottom(cx + 0.5, cy + 1), left(cx, cy + 0.5);
+      auto add = [&](const Eigen::Vector2d& p, const Eigen::Vector2d& q) { segments.emplace_back(p, q); };
+      switch (code) {
+      case 1: case 14: add(left, top); break;
+      case 2: case 13: add(top, right); break;
+      case 3: case 12: add(left, right); break;
+      case 4: case 11: add(right, bottom); break;
+      case 6: case 9: add(top, bottom); break;
+      case 7: case 8: add(left, bottom); break;
+      case 5: add(left, top), add(right, bottom); break;  // diagonal corners a and c: two pieces
+      case 10: add(top, right), add(left, bottom); break; // diagonal corners b and d
+      }
+    }
+  return segments;
+}
+
 } // namespace morphotex::core

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace morphotex::core {
 
@@ -47,5 +50,17 @@ struct DepthBuffer {
   void draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
             const Eigen::Vector3d& corner_depth);
 };
+
+/// The pixels of a width x height grid that the given faces cover in the
+/// plane of `points` (#V by 2, pixel coordinates), as 0 / 1, row-major;
+/// faces with `use[f] == 0` are skipped (all are used when `use` is empty).
+[[nodiscard]] std::vector<std::uint8_t> covered_pixels(const Eigen::MatrixXi& F, const Eigen::MatrixXd& points,
+                                                       const std::vector<std::uint8_t>& use, int width, int height);
+
+/// The outline of a 0 / 1 mask by marching squares over the pixel centres:
+/// segments (pixel coordinates) between covered and uncovered pixels; the
+/// grid's border counts as uncovered, so that every region is closed.
+[[nodiscard]] std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>
+mask_outline(const std::vector<std::uint8_t>& mask, int width, int height);
 
 } // namespace morphotex::core

@@ -1,8 +1,13 @@
 #include "core/nearest_pixel.h"
+#include "core/raster.h"
 #include "core/quality.h"
 #include "core/shapes.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
 
 using namespace morphotex::core;
 
@@ -58,4 +63,37 @@ TEST(Quality, GrowSilhouetteReachesTheMarginExactly) {
   EXPECT_EQ(grown[(10 + 4) * w + 24], 0);   // distance 5.66
   const auto none = grow_silhouette(std::vector<std::uint8_t>(w * h, 0), w, h, 5.0);
   EXPECT_EQ(std::count(none.begin(), none.end(), 255), 0);
+}
+
+TEST(Raster, CoveredPixelsAndTheirOutline) {
+  // Two triangles covering the square [2, 6] x [3, 7] of a 10 x 10 grid.
+  Eigen::MatrixXd P(4, 2);
+  P << 2, 3, 6, 3, 6, 7, 2, 7;
+  Eigen::MatrixXi F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  const auto mask = covered_pixels(F, P, {}, 10, 10);
+  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 16); // pixel centres 2.5 .. 5.5 in x and 3.5 .. 6.5 in y
+  EXPECT_EQ(mask[3 * 10 + 2], 1);
+  EXPECT_EQ(mask[3 * 10 + 6], 0);
+  // Skipped faces leave their half empty.
+  const auto half = covered_pixels(F, P, {1, 0}, 10, 10);
+  EXPECT_LT(std::count(half.begin(), half.end(), 1), 16);
+
+  // The outline of a 4 x 4 block: a closed loop of 16 unit-length segments
+  // (straight sides of 3, corners cut by half-diagonals), every end shared by two segments.
+  const auto outline = mask_outline(mask, 10, 10);
+  std::map<std::pair<double, double>, int> ends;
+  double length = 0;
+  for (const auto& [p, q] : outline) {
+    ++ends[{p.x(), p.y()}];
+    ++ends[{q.x(), q.y()}];
+    length += (q - p).norm();
+  }
+  for (const auto& [point, count] : ends) EXPECT_EQ(count, 2) << point.first << ", " << point.second;
+  EXPECT_NEAR(length, 4 * 3 + 4 * std::sqrt(0.5), 1e-12);
+  // It runs between covered and uncovered centres: x from 2 to 6, y from 3 to 7.
+  for (const auto& [p, q] : outline) {
+    EXPECT_GE(std::min(p.x(), q.x()), 2.0);
+    EXPECT_LE(std::max(p.x(), q.x()), 6.0);
+  }
 }
