@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates the README's pictures and demo table from the project's own
-# output: for each demo in examples/, the input photo, the texture-only result
-# (--no-deform) and the textured-and-deformed result as the photo sees them,
-# and the result turned about the vertical, all by the viewer's scripted
-# capture; then N, P, iterations and milliseconds per iteration from the
-# command line's report.json, next to the paper's Table 1.
+# output: the viewer window on the elephant; for each demo in examples/, the
+# input photo, the texture-only result (--no-deform) and the textured-and-
+# deformed result as the photo sees them, and the result turned about the
+# vertical, by the viewer's scripted capture; then N, P, iterations and
+# milliseconds per iteration (Google Benchmark) and the reprojection errors
+# (report.json), next to the paper's Table 1. Needs the build (scripts/setup.sh).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="$root/build/src/cli/morphotex"
@@ -12,14 +13,15 @@ out="$root/docs/images"
 command -v convert >/dev/null || {
   sudo_cmd=()
   [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends imagemagick
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends imagemagick
 }
 "$root/scripts/fetch-assets.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 capture() { xvfb-run -a -s "-screen 0 1600x900x24" "$bin" view "$@" --size 420x360 >/dev/null; }
 
-# The generated default scene (README's first picture).
+# The generated default scene (the README's command-line preview).
 "$bin" demo "$tmp/scene" >/dev/null
 "$bin" solve "$tmp/scene/scene.json" --out "$tmp/result" >/dev/null
 "$bin" solve "$tmp/scene/scene.json" --out "$tmp/texture-only" --no-deform >/dev/null
