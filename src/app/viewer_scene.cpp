@@ -135,18 +135,11 @@ void Viewer::export_obj() {
   }
   const std::string dir = (fs::path(scene_.path).parent_path() / "morphotex-result").string();
   try {
-    io::SolveRecord record;
-    record.scene_path = scene_.path;
-    record.params = params_;
-    record.vertex_count = scene_.mesh.vertex_count();
-    record.feature_count = static_cast<int>(editor_.features().size());
-    record.converged = snapshot_->converged;
-    record.steps.push_back(*snapshot_);
     io::Scene edited = scene_;
     edited.features = editor_.features();
-    record.features = io::to_problem(edited).features;
-    for (const auto& f : edited.features) record.feature_names.push_back(f.name);
-    record.faces = scene_.mesh.F;
+    io::SolveRecord record = io::start_record(edited, params_);
+    record.converged = snapshot_->converged;
+    record.steps.push_back(*snapshot_);
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
     message_ = "exported " + dir + "/result.obj";

@@ -31,15 +31,9 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   core::Solver solver(io::to_problem(scene), params);
   for (const auto& warning : solver.warnings()) print("warning: " + warning);
 
-  io::SolveRecord record;
-  record.scene_path = options.scene;
-  record.params = params;
-  record.vertex_count = scene.mesh.vertex_count();
-  record.feature_count = static_cast<int>(scene.features.size());
+  io::SolveRecord record = io::start_record(scene, params);
+  record.scene_path = options.scene; // as given on the command line
   record.warnings = solver.warnings();
-  record.features = solver.problem().features;
-  for (const auto& f : scene.features) record.feature_names.push_back(f.name);
-  record.faces = scene.mesh.F;
   char line[256];
   std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features, alpha %.3g, beta %.3g, epsilon %.3g",
                 options.scene.c_str(), record.vertex_count, record.feature_count, params.alpha, params.beta,

@@ -33,6 +33,18 @@ void write_text(const fs::path& path, const std::string& text) {
 
 } // namespace
 
+SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
+  SolveRecord record;
+  record.scene_path = scene.path;
+  record.params = params;
+  record.vertex_count = scene.mesh.vertex_count();
+  record.feature_count = static_cast<int>(scene.features.size());
+  record.features = to_features(scene);
+  for (const auto& f : scene.features) record.feature_names.push_back(f.name);
+  record.faces = scene.mesh.F;
+  return record;
+}
+
 json make_report(const SolveRecord& r, const core::Snapshot& last) {
   json report;
   report["scene"] = r.scene_path;

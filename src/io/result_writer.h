@@ -2,6 +2,7 @@
 
 #include "core/solver.h"
 #include "io/image.h"
+#include "io/scene.h"
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,10 @@ struct SolveRecord {
   std::vector<std::string> feature_names;
   Eigen::MatrixXi faces; ///< for the folds in the texture
 };
+
+/// A record of what the scene brings: its path, the counts, the features (as
+/// surface points) with their names, the faces; steps and outcome to be added.
+[[nodiscard]] SolveRecord start_record(const Scene& scene, const core::SolverParams& params);
 
 /// report.json's content.
 [[nodiscard]] nlohmann::json make_report(const SolveRecord& record, const core::Snapshot& last);

@@ -145,12 +145,8 @@ Scene load_scene(const std::string& path, bool solvable) {
   return scene;
 }
 
-core::Problem to_problem(const Scene& scene) {
-  core::Problem problem;
-  problem.mesh = scene.mesh;
-  problem.image_width = scene.image.width;
-  problem.image_height = scene.image.height;
-  if (scene.image.has_alpha) problem.alpha = scene.image.alpha();
+std::vector<core::Feature> to_features(const Scene& scene) {
+  std::vector<core::Feature> features;
   for (const FeatureSpec& spec : scene.features) {
     core::Feature feature;
     if (spec.vertex) {
@@ -160,8 +156,18 @@ core::Problem to_problem(const Scene& scene) {
       feature.point.bary = spec.bary;
     }
     feature.pixel = spec.pixel;
-    problem.features.push_back(feature);
+    features.push_back(feature);
   }
+  return features;
+}
+
+core::Problem to_problem(const Scene& scene) {
+  core::Problem problem;
+  problem.mesh = scene.mesh;
+  problem.image_width = scene.image.width;
+  problem.image_height = scene.image.height;
+  if (scene.image.has_alpha) problem.alpha = scene.image.alpha();
+  problem.features = to_features(scene);
   return problem;
 }
 

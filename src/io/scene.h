@@ -53,6 +53,9 @@ struct Scene {
 /// \throw InputError naming the file and feature for bad content
 [[nodiscard]] Scene load_scene(const std::string& path, bool solvable = true);
 
+/// The scene's features as surface points with their pixels.
+[[nodiscard]] std::vector<core::Feature> to_features(const Scene& scene);
+
 /// Turns the scene into the solver's problem (features as surface points, the
 /// photo's alpha as silhouette).
 /// \throw InputError naming the scene file and the feature
