@@ -27,8 +27,9 @@ add_dependencies(cli_tests morphotex)
 
 # The demo scenes on the fetched assets (examples/).
 morphotex_test(demo_tests demos/demo_scenes_test.cpp)
-target_compile_definitions(demo_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(demo_tests morphotex)
+target_compile_definitions(demo_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MORPHOTEX_LANDMARKS_BIN="$<TARGET_FILE:morphotex_landmarks>")
+add_dependencies(demo_tests morphotex morphotex_landmarks)
 
 if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -84,3 +86,42 @@ INSTANTIATE_TEST_SUITE_P(Examples, DemoScene, ::testing::Values("elephant", "bul
                          [](const auto& info) { return info.param; });
 
 } // namespace
+
+namespace {
+
+class DemoLandmarks : public DemoScene {};
+
+/// Relative difference of two JSON numbers or structures (0 when equal).
+double difference(const json& a, const json& b) {
+  if (a.is_number() && b.is_number()) return std::abs(a.get<double>() - b.get<double>());
+  if (a.type() != b.type() || a.size() != b.size()) return 1e9;
+  if (a.is_array()) {
+    double d = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, difference(a[k], b[k]));
+    return d;
+  }
+  if (a.is_object()) {
+    double d = 0;
+    for (auto it = a.begin(); it != a.end(); ++it) d = std::max(d, b.contains(it.key()) ? difference(*it, b[it.key()]) : 1e9);
+    return d;
+  }
+  return a == b ? 0 : 1e9;
+}
+
+} // namespace
+
+// The committed scenes are what their landmark files (examples/landmarks) produce.
+TEST_P(DemoLandmarks, SceneIsGeneratedFromItsLandmarkFile) {
+  const std::string tool = MORPHOTEX_LANDMARKS_BIN;
+  const fs::path regenerated = examples / ("." + GetParam() + ".regenerated.json");
+  const std::string command = tool + " scene " + (examples / "landmarks" / (GetParam() + ".txt")).string() +
+                              " " + regenerated.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const json fresh = json::parse(std::ifstream(regenerated));
+  fs::remove(regenerated);
+  const json committed = json::parse(std::ifstream(examples / (GetParam() + ".json")));
+  EXPECT_LT(difference(fresh, committed), 1e-9) << "regenerate examples/" << GetParam() << ".json from its landmarks";
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DemoLandmarks, ::testing::Values("elephant", "bull", "camel", "bottle"),
+                         [](const auto& info) { return info.param; });
