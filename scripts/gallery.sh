@@ -40,7 +40,7 @@ kill "$viewer_pid" "$xvfb_pid" 2>/dev/null || true
 wait 2>/dev/null || true
 
 # name | orbit degrees | elevation ("" keeps the photo's)
-demos=("elephant -50 10" "bull -50 10" "camel -50 10" "bottle 50 25")
+demos=("elephant -50 10" "bull 40 10" "camel -50 10" "bottle 50 25")
 for entry in "${demos[@]}"; do
   read -r name orbit elevation <<<"$entry"
   scene="$root/examples/$name.json"
