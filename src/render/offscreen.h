@@ -5,7 +5,8 @@
 
 namespace morphotex::render {
 
-/// An off-screen colour + depth target for screenshots at any size.
+/// An off-screen colour + depth target for screenshots at any size, drawn
+/// with 4x multisampling where the driver has it (resolved when read).
 class OffscreenTarget {
 public:
   OffscreenTarget(int width, int height);
@@ -22,7 +23,9 @@ public:
 
 private:
   int width_, height_;
+  int samples_ = 0; ///< 0: no multisampling
   unsigned framebuffer_ = 0, colour_ = 0, depth_ = 0;
+  unsigned resolved_framebuffer_ = 0, resolved_colour_ = 0; ///< single-sampled copy, with multisampling
 };
 
 } // namespace morphotex::render
