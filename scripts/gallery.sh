@@ -29,15 +29,11 @@ cp "$tmp/result/preview.png" "$out/default-scene.png"
 cp "$tmp/texture-only/preview.png" "$out/default-scene-texture-only.png"
 
 # The whole viewer window on the elephant demo, once the solver has converged.
-Xvfb :97 -screen 0 1600x900x24 >/dev/null 2>&1 &
-xvfb_pid=$!
-sleep 1
-DISPLAY=:97 "$bin" view "$root/examples/elephant.json" >/dev/null 2>&1 &
-viewer_pid=$!
-sleep 10
-DISPLAY=:97 import -window root "$out/viewer.png"
-kill "$viewer_pid" "$xvfb_pid" 2>/dev/null || true
-wait 2>/dev/null || true
+xvfb-run -a -s "-screen 0 1600x900x24" bash -c '
+  "$1" view "$2" >/dev/null 2>&1 &
+  sleep 10
+  import -window root "$3"
+  kill $!' _ "$bin" "$root/examples/elephant.json" "$out/viewer.png"
 
 # name | orbit degrees | elevation ("" keeps the photo's)
 demos=("elephant -50 10" "bull 40 10" "camel -50 10" "bottle 50 25")

@@ -1,8 +1,6 @@
 #include "app/demo_scenes.h"
 
-#include "core/error.h"
 #include "io/default_scene.h"
-#include "io/scene.h"
 
 #include <nlohmann/json.hpp>
 
@@ -46,15 +44,10 @@ std::string generated_default_scene() {
 }
 
 std::string default_scene_path() {
-  const fs::path demo = examples_dir() / "elephant.json";
-  if (fs::exists(demo)) {
-    try {
-      (void)io::load_scene(demo.string(), false);
-      return demo.string();
-    } catch (const Error&) {
-      // Assets not fetched: fall through to the generated scene.
-    }
-  }
+  // The same test as the Demos menu: the scene and its fetched assets exist
+  // (the viewer reads and checks the scene itself next).
+  for (const auto& [name, path] : available_demos())
+    if (name == "elephant") return path.string();
   std::fprintf(stderr,
                "morphotex: the elephant demo needs its assets (run scripts/fetch-assets.sh); opening the generated "
                "default scene\n");

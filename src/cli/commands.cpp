@@ -32,7 +32,6 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   for (const auto& warning : solver.warnings()) print("warning: " + warning);
 
   io::SolveRecord record = io::start_record(scene, params);
-  record.scene_path = options.scene; // as given on the command line
   record.warnings = solver.warnings();
   char line[256];
   std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features, alpha %.3g, beta %.3g, epsilon %.3g",
