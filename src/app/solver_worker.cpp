@@ -116,8 +116,12 @@ void SolverWorker::loop(std::stop_token stop) {
         try {
           fresh = std::make_unique<core::Solver>(problem, params, generation);
           if (current.rows() == problem.mesh.V.rows()) fresh->restart_from(current);
-          // A slider move keeps mesh and features: the distances carry over.
-          if (solver) (void)fresh->reuse_distances_from(*solver);
+          // A slider move keeps mesh and features: the distances carry over;
+          // any edit keeps the photo: its grown silhouette does.
+          if (solver) {
+            (void)fresh->reuse_distances_from(*solver);
+            (void)fresh->reuse_silhouette_from(*solver);
+          }
         } catch (const Error& e) {
           error = e.what();
         }

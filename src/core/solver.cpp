@@ -98,7 +98,8 @@ struct Solver::State {
   Eigen::MatrixXd V;       // normalised current shape
   Components components;
   std::vector<std::uint8_t> movable; // vertex lies in a component with a feature
-  std::vector<std::uint8_t> silhouette; // the photo's alpha grown by the margin; empty without alpha
+  std::vector<std::uint8_t> silhouette; // the photo's alpha grown by the margin, made at the first step
+  double silhouette_margin = 0;         // in pixels
   std::vector<SurfacePoint> points;
   Eigen::MatrixXd pixels;  // #P by 2
   Eigen::SparseMatrix<double> selection;
@@ -205,11 +206,9 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.diag = std::max(1e-300, bounding_box_diagonal(mesh.V));
   s.V0 = (mesh.V.rowwise() - s.centre.transpose()) / s.diag;
   s.V = s.V0;
-  if (!s.problem.alpha.empty()) {
-    const int w = s.problem.image_width, h = s.problem.image_height;
-    const double margin = params.silhouette_margin >= 0 ? params.silhouette_margin : 0.05 * std::hypot(w, h);
-    s.silhouette = grow_silhouette(s.problem.alpha, w, h, margin);
-  }
+  s.silhouette_margin = params.silhouette_margin >= 0
+                            ? params.silhouette_margin
+                            : 0.05 * std::hypot(s.problem.image_width, s.problem.image_height);
 
   int clamped = 0;
   (void)cotan_stiffness(s.V0, mesh.F, &clamped);
@@ -357,6 +356,9 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   snap.uv = project_with_cameras(snap.cameras, snap.V);
   VisibilitySettings vis;
   vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
+  if (!s.problem.alpha.empty() && s.silhouette.empty())
+    s.silhouette = grow_silhouette(s.problem.alpha, s.problem.image_width, s.problem.image_height,
+                                   s.silhouette_margin);
   snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
                                  s.problem.image_height, vis, s.silhouette, s.movable);
   snap.normals = vertex_normals(snap.V, mesh.F);
@@ -404,6 +406,16 @@ bool Solver::reuse_distances_from(const Solver& other) {
   s.field.D = o.field.D;
   s.field.lengths = o.field.lengths;
   s.derive_weights(s.field); // this solver's beta and epsilon
+  return true;
+}
+
+bool Solver::reuse_silhouette_from(const Solver& other) {
+  auto& s = *state_;
+  const auto& o = *other.state_;
+  if (o.silhouette.empty() || o.silhouette_margin != s.silhouette_margin || o.problem.alpha != s.problem.alpha ||
+      o.problem.image_width != s.problem.image_width)
+    return false;
+  s.silhouette = o.silhouette;
   return true;
 }
 

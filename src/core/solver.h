@@ -122,6 +122,11 @@ public:
   /// not recompute them; the edge-length tolerance still decides when they are
   /// refreshed. Returns false (and takes nothing) when the meshes or features differ.
   bool reuse_distances_from(const Solver& other);
+  /// Takes over the grown silhouette of another solver of the same photo and
+  /// margin (any edit in the viewer), instead of growing it again at the first
+  /// step (tens of milliseconds for a megapixel photo). Returns false (and
+  /// takes nothing) when the photo or margin differ or the other has not stepped.
+  bool reuse_silhouette_from(const Solver& other);
 
 private:
   struct State;

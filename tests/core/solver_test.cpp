@@ -164,3 +164,22 @@ TEST(Solver, ParameterChangeReusesDistances) {
   Solver third(moved, SolverParams{});
   EXPECT_FALSE(third.reuse_distances_from(first));
 }
+
+TEST(Solver, EditKeepsTheGrownSilhouette) {
+  const Problem& problem = bent_tube().problem;
+  ASSERT_FALSE(problem.alpha.empty());
+  Solver first(problem, SolverParams{});
+  Problem moved = problem;
+  moved.features[0].pixel.x() += 3; // an edit: same photo
+  Solver fresh(moved, SolverParams{});
+  EXPECT_FALSE(fresh.reuse_silhouette_from(first)); // nothing grown before its first step
+  const auto a = first.step();
+  ASSERT_TRUE(a.has_value());
+  Solver reused(moved, SolverParams{});
+  ASSERT_TRUE(reused.reuse_silhouette_from(first));
+  EXPECT_EQ(reused.step()->textured, fresh.step()->textured); // the same as growing it again
+  SolverParams wider;
+  wider.silhouette_margin = 40;
+  Solver other_margin(moved, wider);
+  EXPECT_FALSE(other_margin.reuse_silhouette_from(first));
+}
