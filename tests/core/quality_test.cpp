@@ -97,3 +97,18 @@ TEST(Raster, CoveredPixelsAndTheirOutline) {
     EXPECT_LE(std::max(p.x(), q.x()), 6.0);
   }
 }
+
+TEST(Raster, OutlineOfDiagonalPixelsClosesBothLoops) {
+  // Pixels touching only at a corner, both ways round (the two saddle cases):
+  // each stays its own closed loop.
+  for (const bool main_diagonal : {true, false}) {
+    std::vector<std::uint8_t> mask(4 * 4, 0);
+    mask[main_diagonal ? 1 * 4 + 1 : 1 * 4 + 2] = 1;
+    mask[main_diagonal ? 2 * 4 + 2 : 2 * 4 + 1] = 1;
+    std::map<std::pair<double, double>, int> ends;
+    const auto outline = mask_outline(mask, 4, 4);
+    for (const auto& [p, q] : outline) ++ends[{p.x(), p.y()}], ++ends[{q.x(), q.y()}];
+    EXPECT_EQ(outline.size(), 8u); // a diamond of four around each pixel
+    for (const auto& [point, count] : ends) EXPECT_EQ(count, 2) << point.first << ", " << point.second;
+  }
+}
