@@ -22,6 +22,7 @@ morphotex_test(io_tests
 )
 morphotex_test(cli_tests
   cli/solve_command_test.cpp
+  cli/hardening_test.cpp
 )
 add_dependencies(cli_tests morphotex)
 

@@ -23,22 +23,25 @@ void SolverWorker::cancel_step_locked() {
   step_stop_ = std::stop_source();
 }
 
-void SolverWorker::set_problem(core::Problem problem, const core::SolverParams& params, bool from_original) {
+std::uint64_t SolverWorker::set_problem(core::Problem problem, const core::SolverParams& params, bool from_original) {
   std::lock_guard lock(mutex_);
   pending_problem_ = std::move(problem);
   params_ = params;
   rebuild_ = true;
   from_original_ = from_original;
+  latest_.reset(); // of another problem: never to be shown again
   cancel_step_locked();
   wake_.notify_all();
+  return ++generation_;
 }
 
-void SolverWorker::set_params(const core::SolverParams& params) {
+std::uint64_t SolverWorker::set_params(const core::SolverParams& params) {
   std::lock_guard lock(mutex_);
   params_ = params;
   rebuild_ = true;
   cancel_step_locked();
   wake_.notify_all();
+  return ++generation_;
 }
 
 void SolverWorker::run() {
@@ -60,14 +63,16 @@ void SolverWorker::step() {
   wake_.notify_all();
 }
 
-void SolverWorker::reset() {
+std::uint64_t SolverWorker::reset() {
   std::lock_guard lock(mutex_);
   running_ = false;
   steps_requested_ = 0;
   rebuild_ = true;
   from_original_ = true;
+  latest_.reset();
   cancel_step_locked();
   wake_.notify_all();
+  return ++generation_;
 }
 
 std::shared_ptr<const core::Snapshot> SolverWorker::latest() const {
@@ -108,8 +113,7 @@ void SolverWorker::loop(std::stop_token stop) {
         rebuild_ = false;
         from_original_ = false;
         const core::SolverParams params = params_;
-        ++generation_;
-        const std::uint64_t generation = generation_;
+        const std::uint64_t generation = generation_; // bumped by the command that asked for this rebuild
         lock.unlock();
         std::unique_ptr<core::Solver> fresh;
         std::string error;
@@ -122,7 +126,7 @@ void SolverWorker::loop(std::stop_token stop) {
             (void)fresh->reuse_distances_from(*solver);
             (void)fresh->reuse_silhouette_from(*solver);
           }
-        } catch (const Error& e) {
+        } catch (const std::exception& e) { // bad_alloc too: the viewer says it and lives on
           error = e.what();
         }
         lock.lock();
@@ -147,7 +151,9 @@ void SolverWorker::loop(std::stop_token stop) {
     std::string error;
     try {
       snap = solver->step(step_token);
-    } catch (const Error& e) {
+    } catch (const std::bad_alloc&) {
+      error = "not enough memory for this step";
+    } catch (const std::exception& e) {
       error = e.what();
     }
     std::lock_guard lock(mutex_);
@@ -156,6 +162,7 @@ void SolverWorker::loop(std::stop_token stop) {
       status_.error = error;
       running_ = false;
     }
+    // A command since the step began bumped the generation: the step is stale.
     if (snap && snap->generation == generation_) {
       status_.iteration = snap->iteration;
       status_.converged = snap->converged;
@@ -163,6 +170,16 @@ void SolverWorker::loop(std::stop_token stop) {
       if (solver->converged() || solver->iteration() >= params_.iterations) running_ = false;
     }
   }
+}
+
+bool should_adopt(const std::shared_ptr<const core::Snapshot>& offered,
+                  const std::shared_ptr<const core::Snapshot>& shown, std::uint64_t requested_generation,
+                  const core::Mesh& mesh) {
+  return offered && offered != shown && offered->generation >= requested_generation &&
+         offered->V.rows() == mesh.V.rows() && offered->uv.rows() == mesh.V.rows() &&
+         offered->cameras.rows() == mesh.V.rows() &&
+         offered->textured.size() == static_cast<std::size_t>(mesh.F.rows()) &&
+         offered->stretch.size() == static_cast<std::size_t>(mesh.F.rows());
 }
 
 } // namespace morphotex::app

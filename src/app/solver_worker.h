@@ -26,12 +26,15 @@ public:
 
   /// New features or parameters: restart from the current shape (or the
   /// original when `from_original`). Does not start running by itself.
-  void set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
-  void set_params(const core::SolverParams& params);
+  /// Every command that invalidates the solve returns the generation its
+  /// snapshots will carry: nothing of an earlier generation is published
+  /// after it, and a new problem or a reset also withdraws the latest snapshot.
+  std::uint64_t set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
+  std::uint64_t set_params(const core::SolverParams& params);
   void run();   ///< step until converged or the iteration limit
   void pause();
   void step();  ///< one step, then pause
-  void reset(); ///< back to the original shape, paused
+  std::uint64_t reset(); ///< back to the original shape, paused
 
   /// The newest snapshot, or null before the first step. Cheap: a shared pointer copy.
   [[nodiscard]] std::shared_ptr<const core::Snapshot> latest() const;
@@ -65,5 +68,13 @@ private:
   std::uint64_t generation_ = 0;
   std::jthread thread_; // last: starts after everything above exists
 };
+
+/// The viewer's rule for taking the worker's newest snapshot: one it does not
+/// show yet, of the generation it last asked for or a later one, and of the
+/// mesh it shows (same vertex and face counts), so that a stale step of an
+/// earlier scene or a reset solve never reaches the screen.
+[[nodiscard]] bool should_adopt(const std::shared_ptr<const core::Snapshot>& offered,
+                                const std::shared_ptr<const core::Snapshot>& shown, std::uint64_t requested_generation,
+                                const core::Mesh& mesh);
 
 } // namespace morphotex::app

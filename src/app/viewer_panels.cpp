@@ -111,7 +111,7 @@ void Viewer::build_solver_panel() {
     params_.epsilon = epsilon;
     params_.deform_mode = static_cast<core::DeformMode>(mode);
     history_.clear();
-    worker_.set_params(params_);
+    requested_generation_ = worker_.set_params(params_);
     if (auto_run_) worker_.run();
   }
   if (ImGui::Button("Run")) {
@@ -132,7 +132,7 @@ void Viewer::build_solver_panel() {
   if (ImGui::Button("Reset")) {
     auto_run_ = false;
     history_.clear();
-    worker_.reset();
+    requested_generation_ = worker_.reset();
     snapshot_.reset();
     upload_original();
   }

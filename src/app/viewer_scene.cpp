@@ -46,7 +46,7 @@ void Viewer::write_autosave() {
     io::Scene copy = scene_;
     copy.features = editor_.features();
     io::save_scene(autosave_path(), copy);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = std::string("autosave failed: ") + e.what();
   }
 }
@@ -73,9 +73,9 @@ void Viewer::restart(bool from_original) {
   scene_.features = editor_.features();
   write_autosave();
   try {
-    worker_.set_problem(io::to_problem(scene_), params_, from_original);
+    requested_generation_ = worker_.set_problem(io::to_problem(scene_), params_, from_original);
     if (auto_run_) worker_.run();
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
   history_.clear();
@@ -83,7 +83,7 @@ void Viewer::restart(bool from_original) {
 
 void Viewer::poll_solver() {
   auto latest = worker_.latest();
-  if (latest && latest != snapshot_) {
+  if (should_adopt(latest, snapshot_, requested_generation_, scene_.mesh)) {
     if (!snapshot_ && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
     snapshot_ = latest;
     if (history_.empty() || snapshot_->iteration <= static_cast<int>(history_.size())) history_.clear();
@@ -123,7 +123,7 @@ void Viewer::save_scene() {
     std::error_code ec;
     fs::remove(autosave_path(), ec);
     message_ = "saved " + scene_.path;
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
 }
@@ -143,7 +143,7 @@ void Viewer::export_obj() {
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
     message_ = "exported " + dir + "/result.obj";
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
 }
@@ -157,7 +157,7 @@ void Viewer::export_glb() {
   try {
     io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
     message_ = "exported " + path;
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
 }
@@ -165,7 +165,7 @@ void Viewer::export_glb() {
 void Viewer::open(const std::string& path) {
   try {
     load(path);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
 }
@@ -212,7 +212,7 @@ void Viewer::drop(const std::string& path) {
       restart(true);
       message_ = "mesh " + path;
     }
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     message_ = e.what();
   }
 }

@@ -125,6 +125,7 @@ private:
   SolverWorker worker_;
   std::unique_ptr<render::MeshView> view_;
   std::shared_ptr<const core::Snapshot> snapshot_;
+  std::uint64_t requested_generation_ = 0; ///< of the worker's last restart: older snapshots are stale
   std::vector<float> history_;
   CameraController camera_;
   render::DrawOptions draw_options_;

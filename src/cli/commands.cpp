@@ -28,6 +28,12 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
   if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
 
+  try {
+    core::check_params(params);
+  } catch (const InputError& e) {
+    throw InputError(options.scene + " (params and flags): " + e.what());
+  }
+
   core::Solver solver(io::to_problem(scene), params);
   for (const auto& warning : solver.warnings()) print("warning: " + warning);
 
@@ -52,6 +58,12 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   }
   record.converged = solver.converged();
   const core::Snapshot& last = record.steps.back();
+  std::size_t textured = 0;
+  for (auto t : last.textured) textured += t;
+  if (textured == 0) {
+    record.warnings.push_back("no face is textured: no visible face of the mesh lands on the photo's subject");
+    print("warning: " + record.warnings.back());
+  }
   const nlohmann::json report = io::make_report(record, last);
   io::Image preview;
   if (options.preview) {
@@ -62,8 +74,6 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   }
   io::write_result(options.out, scene.mesh.F, last, scene.image_path, scene.image, report,
                    options.preview ? &preview : nullptr);
-  std::size_t textured = 0;
-  for (auto t : last.textured) textured += t;
   std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
                 record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
                 last.textured.size(), options.out.c_str());

@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 #ifdef MORPHOTEX_HAS_VIEWER
 #include "app/viewer.h"
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"global", "local"}));
   bool no_deform = false;
   solve_cmd->add_flag("--no-deform", no_deform, "Texture only: keep the shape (the FlexiStickers baseline)");
-  solve_cmd->add_option("--threads", solve.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  solve_cmd->add_option("--threads", solve.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   auto* global_camera_option = solve_cmd->add_option(
       "--global-camera", global_camera,
       "robust (default: IRLS scaled-orthographic fit to all features) or paper (the local camera of the vertex "
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e); // 0 for --help and --version
+    return code == 0 ? 0 : kExitInput;
   }
 
   try {
@@ -101,11 +104,27 @@ int main(int argc, char** argv) {
     std::cerr << "morphotex: this build has no viewer; use 'morphotex solve SCENE.json --out DIR'" << std::endl;
     return 2;
 #endif
+  } catch (const EnvironmentError& e) {
+    std::cerr << "morphotex: " << e.what() << std::endl;
+    return kExitEnvironment;
+  } catch (const GlError& e) {
+    std::cerr << "morphotex: graphics: " << e.what() << std::endl;
+    return kExitEnvironment;
   } catch (const Error& e) {
     std::cerr << "morphotex: " << e.what() << std::endl;
-    return 1;
+    return kExitInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "morphotex: not enough memory for this scene" << std::endl;
+    return kExitEnvironment;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the file system refuses: a symlink loop, a name too long, no permission.
+    std::cerr << "morphotex: " << e.path1().string() << ": " << e.code().message() << std::endl;
+    return e.code() == std::errc::permission_denied || e.code() == std::errc::no_space_on_device ||
+                   e.code() == std::errc::read_only_file_system
+               ? kExitEnvironment
+               : kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "morphotex: unexpected error: " << e.what() << std::endl;
-    return 3;
+    std::cerr << "morphotex: unexpected error (a bug; please report it): " << e.what() << std::endl;
+    return kExitBug;
   }
 }

@@ -5,6 +5,9 @@
 
 namespace morphotex {
 
+/// Exit codes of the command line: the user's input, the machine, or a bug.
+enum ExitCode : int { kExitInput = 1, kExitEnvironment = 2, kExitBug = 3 };
+
 /// Base of every failure a user can cause. Messages are one line and name the
 /// file, vertex, face or feature at fault.
 class Error : public std::runtime_error {
@@ -18,14 +21,28 @@ public:
   using Error::Error;
 };
 
-/// A file could not be read or written.
+/// An input file is missing, unreadable or of a kind that cannot be decoded.
 class IoError : public Error {
+public:
+  using Error::Error;
+};
+
+/// The machine, not the input, stopped the work: a full disk, a folder without
+/// write permission, not enough memory. The command line exits with 2 for it.
+class EnvironmentError : public Error {
 public:
   using Error::Error;
 };
 
 /// A numerical step failed (for example a factorisation that is not positive definite).
 class SolverError : public Error {
+public:
+  using Error::Error;
+};
+
+/// The graphics driver refused something (a shader, a framebuffer): the
+/// viewer shows it and keeps the user's edits.
+class GlError : public Error {
 public:
   using Error::Error;
 };

@@ -22,10 +22,15 @@ void rasterize_triangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, co
   if (!(std::abs(area) > 1e-12)) return;
   const double min_x = std::min({p0.x(), p1.x(), p2.x()}), max_x = std::max({p0.x(), p1.x(), p2.x()});
   const double min_y = std::min({p0.y(), p1.y(), p2.y()}), max_y = std::max({p0.y(), p1.y(), p2.y()});
-  const int x0 = std::max(0, static_cast<int>(std::ceil(min_x - 0.5)));
-  const int x1 = std::min(width - 1, static_cast<int>(std::floor(max_x - 0.5)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(min_y - 0.5)));
-  const int y1 = std::min(height - 1, static_cast<int>(std::floor(max_y - 0.5)));
+  // Clamped in double before the cast: a corner far outside the grid (or
+  // NaN) must not overflow the conversion to int.
+  const auto to_column = [](double x, int limit) {
+    return static_cast<int>(std::clamp(std::isnan(x) ? -1.0 : x, -1.0, static_cast<double>(limit)));
+  };
+  const int x0 = std::max(0, to_column(std::ceil(min_x - 0.5), width));
+  const int x1 = std::min(width - 1, to_column(std::floor(max_x - 0.5), width));
+  const int y0 = std::max(0, to_column(std::ceil(min_y - 0.5), height));
+  const int y1 = std::min(height - 1, to_column(std::floor(max_y - 0.5), height));
   const double inv = 1.0 / area;
   for (int y = y0; y <= y1; ++y) {
     const double cy = y + 0.5;

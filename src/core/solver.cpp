@@ -10,7 +10,10 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <unistd.h>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -49,11 +52,52 @@ Eigen::MatrixXd cameras_to_mesh_units(const Eigen::MatrixXd& cameras, const Eige
 
 } // namespace
 
+void check_weight_params(double beta, double epsilon) {
+  if (!(beta > 0 && beta <= kMaxBeta))
+    throw InputError("beta must be in (0, " + std::to_string(static_cast<int>(kMaxBeta)) + "], got " +
+                     std::to_string(beta));
+  if (!(epsilon >= kMinEpsilon && std::isfinite(epsilon))) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "epsilon must be a finite number of at least %g, got %g: a feature's camera weight is "
+                  "1 / (epsilon + D^beta), 1 / epsilon at the feature itself, and beyond 1e12 the per-vertex "
+                  "camera fits lose all precision",
+                  kMinEpsilon, epsilon);
+    throw InputError(text);
+  }
+}
+
+void check_params(const SolverParams& params) {
+  if (!(params.alpha >= 0 && params.alpha <= 1)) throw InputError("alpha must be in [0, 1]");
+  check_weight_params(params.beta, params.epsilon);
+  if (params.iterations < 1) throw InputError("iterations must be at least 1");
+  if (!(params.tolerance >= 0) || !std::isfinite(params.tolerance)) throw InputError("tolerance must be a number >= 0");
+  if (!(params.bending >= 0) || !std::isfinite(params.bending)) throw InputError("bending must be a number >= 0");
+  if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
+    throw InputError("the grazing angle must be in (0, 90] degrees");
+  if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
+}
+
 void check_features(const Problem& problem) {
   const auto& features = problem.features;
   const int nv = problem.mesh.vertex_count();
   if (features.size() < 4)
     throw InputError("need at least 4 features, got " + std::to_string(features.size()));
+  if (features.size() > kMaxFeatures)
+    throw InputError(std::to_string(features.size()) + " features: at most " + std::to_string(kMaxFeatures) +
+                     " are supported (the solver keeps dense #V x #P and #P x #P matrices)");
+  // The dense distance, weight and Woodbury matrices, with room for copies.
+  const double count = static_cast<double>(features.size());
+  const double bytes = 8.0 * (4.0 * nv * count + 4.0 * count * count);
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (memory > 0 && bytes > 0.75 * memory) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%zu features on %d vertices need about %.1f GB for the distances and weights, more than this "
+                  "machine's %.1f GB allow",
+                  features.size(), nv, bytes / 1e9, memory / 1e9);
+    throw InputError(text);
+  }
   Eigen::MatrixXd X(features.size(), 3), P(features.size(), 2);
   for (std::size_t j = 0; j < features.size(); ++j) {
     const Feature& f = features[j];
@@ -188,15 +232,7 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   auto& s = *state_;
   check_manifold(problem.mesh, "");
   check_features(problem);
-  if (!(params.alpha >= 0 && params.alpha <= 1)) throw InputError("alpha must be in [0, 1]");
-  if (!(params.beta > 0)) throw InputError("beta must be positive");
-  if (!(params.epsilon > 0)) throw InputError("epsilon must be positive");
-  if (params.iterations < 1) throw InputError("iterations must be at least 1");
-  if (!(params.tolerance >= 0) || !std::isfinite(params.tolerance)) throw InputError("tolerance must be a number >= 0");
-  if (!(params.bending >= 0) || !std::isfinite(params.bending)) throw InputError("bending must be a number >= 0");
-  if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
-    throw InputError("the grazing angle must be in (0, 90] degrees");
-  if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
+  check_params(params);
   s.problem = std::move(problem);
   s.params = params;
   s.generation = generation;
@@ -245,6 +281,11 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   if (without > 0)
     s.warnings.push_back(std::to_string(without) + " of " + std::to_string(with_faces) +
                          " mesh components have no feature: they keep their shape and stay untextured");
+
+  if (!s.problem.alpha.empty() &&
+      std::all_of(s.problem.alpha.begin(), s.problem.alpha.end(), [](std::uint8_t a) { return a < 128; }))
+    s.warnings.push_back("the photo's alpha channel is transparent everywhere: it shows no subject, so no face "
+                         "is textured");
 
   const Eigen::VectorXd area = vertex_areas(s.V0, mesh.F);
   s.mass_fraction = area / area.sum();
@@ -305,6 +346,11 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   snap.ms.cameras = ms_since(phase);
   if (stop.stop_requested()) return std::nullopt;
 
+  if (!cameras.allFinite() || !global.M.allFinite() || !global.c.allFinite())
+    throw SolverError("the camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1) +
+                      " (beta " + std::to_string(s.params.beta) + ", epsilon " + std::to_string(s.params.epsilon) +
+                      "): the weights 1 / (epsilon + D^beta) span too many orders of magnitude");
+
   // 4. Deformation.
   phase = Clock::now();
   Eigen::MatrixXd V_next = s.V;
@@ -339,6 +385,9 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
     detail = s.deformer->detail_energy(V_next);
   }
   snap.ms.deform = ms_since(phase);
+  if (!V_next.allFinite())
+    throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(s.iteration + 1) +
+                      "; try a smaller alpha or --no-deform");
   if (stop.stop_requested()) return std::nullopt;
 
   // 5. Visibility, photo coordinates and Eq. 1 at the new shape.

@@ -67,6 +67,18 @@ struct SolverParams {
   std::optional<AffineCamera> known_camera;
 };
 
+/// The smallest epsilon: the camera weights 1 / (epsilon + D^beta) then span
+/// at most 12 orders of magnitude, what a double's normal equations can resolve.
+inline constexpr double kMinEpsilon = 1e-12;
+/// The largest beta: beyond it every weight is 1 / epsilon or 0.
+inline constexpr double kMaxBeta = 16;
+
+/// The most features a scene may have.
+inline constexpr std::size_t kMaxFeatures = 10000;
+
+/// \throw InputError when beta or epsilon are out of range, saying why
+void check_weight_params(double beta, double epsilon);
+
 struct PhaseTimes {
   double geodesic = 0, cameras = 0, deform = 0, visibility = 0, total = 0; ///< milliseconds
 };
@@ -138,5 +150,8 @@ private:
 ///        coordinates not summing to 1, pixel outside the photo, NaN,
 ///        duplicates, fewer than 4, or all on one line.
 void check_features(const Problem& problem);
+
+/// \throw InputError for a parameter out of its range, saying which and why
+void check_params(const SolverParams& params);
 
 } // namespace morphotex::core

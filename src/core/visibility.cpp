@@ -47,12 +47,13 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
       if (-N.row(f).dot(d) < cos_limit) continue; // back-facing or grazing
       const Eigen::Vector3d centre = (V.row(a) + V.row(b) + V.row(c)).transpose() / 3.0;
       const Eigen::Vector2d p = global.project(centre);
-      const int px = static_cast<int>(std::floor(p.x())), py = static_cast<int>(std::floor(p.y()));
-      if (px < 0 || py < 0 || px >= width || py >= height) continue;
+      // Range first, then the cast (a far-off projection must not overflow int).
+      if (!(p.x() >= 0 && p.y() >= 0 && p.x() < width && p.y() < height)) continue;
+      const int px = static_cast<int>(p.x()), py = static_cast<int>(p.y());
       if (centre.dot(view) > depth.at(px, py) + tolerance) continue; // hidden
       const Eigen::Vector2d q = (uv.row(a) + uv.row(b) + uv.row(c)).transpose() / 3.0;
-      const int qx = static_cast<int>(std::floor(q.x())), qy = static_cast<int>(std::floor(q.y()));
-      if (qx < 0 || qy < 0 || qx >= width || qy >= height) continue;
+      if (!(q.x() >= 0 && q.y() >= 0 && q.x() < width && q.y() < height)) continue;
+      const int qx = static_cast<int>(q.x()), qy = static_cast<int>(q.y());
       if (!alpha.empty() && alpha[static_cast<std::size_t>(qy) * width + qx] < 128) continue;
       textured[f] = 1;
     }

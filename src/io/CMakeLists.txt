@@ -3,6 +3,7 @@ add_library(morphotex_io
   default_scene.cpp
   gltf_writer.cpp
   image.cpp
+  text_mesh_readers.cpp
   mesh_io.cpp
   preview.cpp
   result_writer.cpp

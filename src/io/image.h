@@ -15,6 +15,15 @@ struct Image {
   [[nodiscard]] std::vector<std::uint8_t> alpha() const;
 };
 
+/// The largest photo read: 400 MB as RGBA, before the derived masks.
+inline constexpr std::uint64_t kMaxPhotoPixels = 100'000'000;
+
+/// Checks a photo file's header against its size before anything is decoded:
+/// a supported format (PNG, JPEG, BMP, TGA by content), at most
+/// kMaxPhotoPixels, and for BMP and TGA every pixel present in the file.
+/// \throw IoError naming the file
+void check_photo_header(const std::string& path, const std::string& bytes);
+
 /// Reads PNG, JPEG, BMP or TGA through stb_image. In a photo with an alpha
 /// channel the colours under the transparent background are replaced by the
 /// nearest subject colour (alpha kept), so that texture filtering and faces
@@ -25,8 +34,11 @@ struct Image {
 /// The colour replacement that load_image does for photos with alpha.
 void bleed_subject_colours(Image& image);
 
-/// Writes a PNG through stb_image_write (to a temporary name, then renamed).
-/// \throw IoError naming the file
+/// The PNG encoding of the image.
+[[nodiscard]] std::string encode_png(const Image& image);
+
+/// Writes a PNG (to a temporary name, every write checked, then renamed).
+/// \throw EnvironmentError naming the file
 void save_png(const std::string& path, const Image& image);
 
 } // namespace morphotex::io

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/atomic_output.h"
+#include "io/text_mesh_readers.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
@@ -11,6 +12,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -66,47 +68,59 @@ struct QuietOpenMesh {
 
 } // namespace
 
-/// OpenMesh's text readers stop at "nan" or "inf" and read garbage after it:
-/// find such a token first and say where it is.
-void check_text_numbers(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (ext == ".ply" || ext == ".PLY") {
-    std::getline(in, line);
-    std::getline(in, line);
-    if (line.find("ascii") == std::string::npos) return;
-  } else if (ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ") {
-    return;
-  }
-  in.seekg(0);
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string word;
-    while (words >> word) {
-      std::string lower;
-      for (char c : word) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
-        throw InputError(path + ": line " + std::to_string(number) + " has a non-finite number (" + word + ")");
-    }
-  }
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
-core::Mesh load_mesh(const std::string& path) {
-  static QuietOpenMesh quiet;
-  if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": mesh not found");
-  check_text_numbers(path);
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open the mesh");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(path + ": cannot read the mesh");
+  return bytes;
+}
+
+/// PLY and STL through OpenMesh, once their headers are known to match the file.
+PolygonSoup read_with_openmesh(const std::string& path) {
   PolyMesh scratch;
   RawImporter importer(scratch);
   OpenMesh::IO::Options options;
   if (!OpenMesh::IO::IOManager().read(path, importer, options))
-    throw IoError(path + ": cannot read the mesh (unknown format or malformed file)");
+    throw IoError(path + ": cannot read the mesh (malformed file)");
+  return {std::move(importer.points), std::move(importer.faces)};
+}
 
-  const int nv = static_cast<int>(importer.points.size());
+} // namespace
+
+core::Mesh load_mesh(const std::string& path) {
+  static QuietOpenMesh quiet;
+  std::error_code ec;
+  if (path.empty()) throw IoError("the scene names no mesh file (\"mesh\" is empty)");
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": mesh not found");
+  const std::string ext = lower_extension(path);
+  PolygonSoup soup;
+  if (ext == ".off") {
+    soup = read_off(path, read_bytes(path));
+  } else if (ext == ".obj") {
+    soup = read_obj(path, read_bytes(path));
+  } else if (ext == ".ply") {
+    check_ply(path, read_bytes(path));
+    soup = read_with_openmesh(path);
+  } else if (ext == ".stl") {
+    check_stl(path, read_bytes(path));
+    soup = read_with_openmesh(path);
+  } else {
+    throw IoError(path + ": unknown mesh format '" + ext + "' (OFF, OBJ, PLY or STL)");
+  }
+
+  const int nv = static_cast<int>(soup.points.size());
   std::vector<Eigen::Vector3i> triangles;
-  for (std::size_t f = 0; f < importer.faces.size(); ++f) {
-    const auto& face = importer.faces[f];
+  for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+    const auto& face = soup.faces[f];
     for (int v : face)
       if (v < 0 || v >= nv)
         throw InputError(path + ": face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
@@ -116,7 +130,7 @@ core::Mesh load_mesh(const std::string& path) {
   }
   core::Mesh mesh;
   mesh.V.resize(nv, 3);
-  for (int v = 0; v < nv; ++v) mesh.V.row(v) = importer.points[v].transpose();
+  for (int v = 0; v < nv; ++v) mesh.V.row(v) = soup.points[v].transpose();
   mesh.F.resize(static_cast<Eigen::Index>(triangles.size()), 3);
   for (std::size_t f = 0; f < triangles.size(); ++f) mesh.F.row(f) = triangles[f].transpose();
   core::check_manifold(mesh, path);

@@ -14,6 +14,7 @@ namespace morphotex::io {
 namespace {
 
 Eigen::Vector4d sample_bilinear(const Image& photo, double x, double y) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return Eigen::Vector4d::Zero();
   x = std::clamp(x - 0.5, 0.0, photo.width - 1.0);
   y = std::clamp(y - 0.5, 0.0, photo.height - 1.0);
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
@@ -51,6 +52,7 @@ void paste(Image& canvas, const Image& tile, int ox, int oy) {
 }
 
 void dot(Image& image, double cx, double cy, int radius, const Eigen::Vector3i& colour) {
+  if (!(cx > -radius && cy > -radius && cx < image.width + radius && cy < image.height + radius)) return;
   for (int y = static_cast<int>(cy) - radius; y <= static_cast<int>(cy) + radius; ++y)
     for (int x = static_cast<int>(cx) - radius; x <= static_cast<int>(cx) + radius; ++x) {
       if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;

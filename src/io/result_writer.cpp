@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -25,10 +28,22 @@ const char* mode_name(core::DeformMode mode) {
   return "arap";
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out.good()) throw IoError(path.string() + ": cannot write");
+void write_text(const fs::path& path, const std::string& text) { write_file(path.string(), text); }
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw IoError(path + ": cannot read the photo again to copy it");
+  return bytes;
+}
+
+/// The photo's format from its first bytes, whatever its name says.
+std::string photo_extension(const std::string& bytes) {
+  auto starts = [&](std::string_view magic) { return bytes.compare(0, magic.size(), magic) == 0; };
+  if (starts("\x89PNG\r\n\x1a\n")) return ".png";
+  if (starts("\xff\xd8\xff")) return ".jpg";
+  if (starts("BM")) return ".bmp";
+  return "";
 }
 
 } // namespace
@@ -47,6 +62,7 @@ SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
 
 json make_report(const SolveRecord& r, const core::Snapshot& last) {
   json report;
+  report["format"] = kReportFormat;
   report["scene"] = r.scene_path;
   report["params"] = {
       {"alpha", r.params.alpha},
@@ -140,45 +156,47 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
 }
 
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs) {
-  const fs::path target = fs::weakly_canonical(fs::absolute(dir));
+  if (dir.empty()) throw InputError("--out: the output folder's name is empty");
+  std::error_code ec;
+  const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
+  if (ec) throw InputError(dir + ": cannot resolve the output folder (" + ec.message() + ")");
   for (const auto& input : inputs) {
-    const fs::path in = fs::weakly_canonical(fs::absolute(input));
+    const fs::path in = fs::weakly_canonical(fs::absolute(input), ec);
+    if (ec) continue; // an input that cannot be resolved was refused when it was read
     const auto mismatch = std::mismatch(target.begin(), target.end(), in.begin(), in.end());
     if (mismatch.first == target.end())
-      throw IoError(dir + ": holds the input " + input + "; choose another output folder");
+      throw InputError(dir + ": holds the input " + input + "; choose another output folder");
   }
-  if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "report.json"))
-    throw IoError(dir + ": exists and is not an earlier result (no report.json); refusing to replace it");
+  check_output_folder(dir);
 }
 
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const json& report, const Image* preview) {
   check_result_folder(dir, {photo_path});
-  // A photo with alpha is written as loaded (its background takes the subject's
-  // colours, see load_image), so that other tools show what the viewer shows.
-  const std::string photo_name = photo.has_alpha ? fs::path(photo_path).stem().string() + ".png"
-                                                 : fs::path(photo_path).filename().string();
+  // The photo keeps its own bytes where its format is one every tool reads;
+  // a photo with alpha is written as loaded (its background takes the
+  // subject's colours, see load_image), so that other tools show what the
+  // viewer shows. Its name is fixed, so that it never meets an output's.
+  const std::string photo_bytes = photo.has_alpha ? std::string() : read_bytes(photo_path);
+  const std::string photo_ext = photo_extension(photo_bytes);
+  const std::string photo_name = "photo" + (photo_ext.empty() ? std::string(".png") : photo_ext);
+  std::ostringstream obj;
+  write_obj(obj, last.V, F, last.uv, last.textured, photo.width, photo.height, "result.mtl");
+  const std::string report_text = report.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   write_folder_atomically(dir, [&](const std::string& tmp) {
     const fs::path folder(tmp);
-    {
-      std::ofstream obj(folder / "result.obj", std::ios::binary);
-      write_obj(obj, last.V, F, last.uv, last.textured, photo.width, photo.height, "result.mtl");
-      if (!obj.good()) throw IoError(dir + "/result.obj: cannot write");
-    }
+    write_text(folder / "result.obj", obj.str());
     write_text(folder / "result.mtl",
                "# morphotex materials\n"
                "newmtl photo\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " +
                    photo_name +
                    "\n\n"
                    "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n");
-    if (photo.has_alpha) {
+    if (photo_ext.empty())
       save_png((folder / photo_name).string(), photo);
-    } else {
-      std::error_code ec;
-      fs::copy_file(photo_path, folder / photo_name, fs::copy_options::overwrite_existing, ec);
-      if (ec) throw IoError(photo_path + ": cannot copy the photo beside the result (" + ec.message() + ")");
-    }
-    write_text(folder / "report.json", report.dump(2) + "\n");
+    else
+      write_text(folder / photo_name, photo_bytes);
+    write_text(folder / "report.json", report_text);
     if (preview) save_png((folder / "preview.png").string(), *preview);
   });
 }

@@ -11,6 +11,9 @@
 
 namespace morphotex::io {
 
+/// report.json's "format": tells an earlier result from any other report.json.
+inline constexpr const char* kReportFormat = "morphotex report 1";
+
 /// What a solve produced, for the report.
 struct SolveRecord {
   std::string scene_path;
@@ -41,10 +44,10 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
                   const std::string& photo_path, const Image& photo, const nlohmann::json& report,
                   const Image* preview);
 
-/// Refuses an output folder that would lose something when replaced: one that
-/// contains any of the inputs, or an existing non-empty folder that is not an
-/// earlier result (it has no report.json).
-/// \throw IoError naming the folder
+/// Refuses, before any work, an output folder that would lose something when
+/// replaced or cannot be written: one that contains any of the inputs, a file,
+/// a folder that is not an earlier output (io::check_output_folder).
+/// \throw InputError or EnvironmentError naming the folder
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs);
 
 /// Writes the OBJ text of a result (texture coordinates u = x / W, v = 1 - y / H).

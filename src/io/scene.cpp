@@ -6,7 +6,10 @@
 
 #include <Eigen/Geometry>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,9 +28,28 @@ double finite_number(const json& value, const std::string& where) {
   return x;
 }
 
+/// A non-negative index or count that fits an int; an integral float (12.0,
+/// as some tools write every number) is read as the integer it is.
 int integer(const json& value, const std::string& where) {
-  if (!value.is_number_integer()) throw InputError(where + " must be an integer");
-  return value.get<int>();
+  constexpr double kMax = std::numeric_limits<int>::max();
+  if (value.is_number_unsigned()) {
+    if (value.get<std::uint64_t>() > static_cast<std::uint64_t>(kMax))
+      throw InputError(where + " " + value.dump() + " is out of range (at most " + std::to_string(INT_MAX) + ")");
+    return static_cast<int>(value.get<std::uint64_t>());
+  }
+  if (value.is_number_integer()) {
+    const std::int64_t x = value.get<std::int64_t>();
+    if (x < INT_MIN || x > INT_MAX)
+      throw InputError(where + " " + value.dump() + " is out of range");
+    return static_cast<int>(x);
+  }
+  if (value.is_number_float()) {
+    const double x = value.get<double>();
+    if (!std::isfinite(x) || x != std::floor(x)) throw InputError(where + " must be an integer, got " + value.dump());
+    if (x < INT_MIN || x > kMax) throw InputError(where + " " + value.dump() + " is out of range");
+    return static_cast<int>(x);
+  }
+  throw InputError(where + " must be an integer");
 }
 
 template <int N>
@@ -54,7 +76,8 @@ Scene load_scene(const std::string& path, bool solvable) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e400).
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   const std::string name = path + ": ";
@@ -68,6 +91,8 @@ Scene load_scene(const std::string& path, bool solvable) {
     throw InputError(name + "\"features\" must be an array");
   scene.mesh_entry = doc["mesh"].get<std::string>();
   scene.image_entry = doc["image"].get<std::string>();
+  for (const auto& [key, entry] : {std::pair{"mesh", scene.mesh_entry}, std::pair{"image", scene.image_entry}})
+    if (entry.empty()) throw InputError(name + "\"" + key + "\" is empty: it must name a file");
   scene.mesh_path = resolve(path, scene.mesh_entry);
   scene.image_path = resolve(path, scene.image_entry);
 
@@ -110,6 +135,10 @@ Scene load_scene(const std::string& path, bool solvable) {
     core::AffineCamera camera;
     for (int r = 0; r < 2; ++r) camera.M.row(r) = vector_of<3>(c["M"][r], where + ".M").transpose();
     camera.c = vector_of<2>(c["c"], where + ".c");
+    // Beyond this a projection leaves every range the rasteriser can cover.
+    constexpr double kMaxEntry = 1e12;
+    if (camera.M.cwiseAbs().maxCoeff() > kMaxEntry || camera.c.cwiseAbs().maxCoeff() > kMaxEntry)
+      throw InputError(where + ": an entry beyond 1e12 (mesh units to pixels) projects the mesh out of any photo");
     if (!(camera.M.row(0).cross(camera.M.row(1)).norm() > 0))
       throw InputError(where + ": its two rows are parallel, so it sees no picture");
     scene.params.camera = camera;
@@ -130,10 +159,18 @@ Scene load_scene(const std::string& path, bool solvable) {
                        std::to_string(nf) + " faces)");
   }
   for (std::size_t j = 0; j < scene.features.size(); ++j) {
-    const FeatureSpec& f = scene.features[j];
-    if (f.face && std::abs(f.bary.sum() - 1.0) > 1e-6)
+    FeatureSpec& f = scene.features[j];
+    if (!f.face) continue;
+    // Tools print coordinates rounded (6 decimals: sums of 1 +- 3e-6, corners
+    // of -1e-7): such a point is read, and normalised back onto its face.
+    if (std::abs(f.bary.sum() - 1.0) > kBaryTolerance)
       throw InputError(name + "feature " + std::to_string(j) + ": barycentric coordinates sum to " +
                        std::to_string(f.bary.sum()) + ", not 1");
+    if ((f.bary.array() < -kBaryTolerance).any())
+      throw InputError(name + "feature " + std::to_string(j) +
+                       ": negative barycentric coordinate (the point is outside its face)");
+    f.bary = f.bary.cwiseMax(0.0);
+    f.bary /= f.bary.sum();
   }
   if (solvable) {
     try {

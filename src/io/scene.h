@@ -11,6 +11,10 @@
 
 namespace morphotex::io {
 
+/// How far a face feature's barycentric coordinates may be from summing to 1
+/// (or below 0) and still be read, as rounded by the tool that wrote them.
+inline constexpr double kBaryTolerance = 1e-4;
+
 /// A feature as the scene file writes it: on a vertex, or on a face at
 /// barycentric coordinates; and its pixel.
 struct FeatureSpec {

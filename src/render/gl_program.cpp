@@ -2,6 +2,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "core/error.h"
+
 #include <stdexcept>
 
 namespace morphotex::render {
@@ -20,7 +22,7 @@ GLuint compile(GLenum kind, std::string_view source) {
     char log[2048];
     glGetShaderInfoLog(shader, sizeof log, nullptr, log);
     glDeleteShader(shader);
-    throw std::runtime_error(std::string("shader does not compile: ") + log);
+    throw GlError(std::string("shader does not compile: ") + log);
   }
   return shader;
 }
@@ -41,7 +43,7 @@ GlProgram::GlProgram(std::string_view vertex_source, std::string_view fragment_s
   if (!ok) {
     char log[2048];
     glGetProgramInfoLog(id_, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("program does not link: ") + log);
+    throw GlError(std::string("program does not link: ") + log);
   }
 }
 

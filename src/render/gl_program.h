@@ -8,7 +8,7 @@
 
 namespace morphotex::render {
 
-/// A linked vertex + fragment program. Throws std::runtime_error with the
+/// A linked vertex + fragment program. Throws GlError with the
 /// driver's log when a shader does not compile or link.
 class GlProgram {
 public:

@@ -3,6 +3,8 @@
 #include <epoxy/gl.h>
 
 #include <cstring>
+#include "core/error.h"
+
 #include <stdexcept>
 
 namespace morphotex::render {
@@ -26,7 +28,7 @@ void make_target(int width, int height, int samples, bool with_depth, unsigned& 
   }
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  if (status != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("off-screen framebuffer is incomplete");
+  if (status != GL_FRAMEBUFFER_COMPLETE) throw GlError("off-screen framebuffer is incomplete");
 }
 
 } // namespace

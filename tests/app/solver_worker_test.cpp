@@ -83,3 +83,83 @@ TEST(SolverWorker, StepAndResetAndBadFeaturesReportAnError) {
   ASSERT_TRUE(wait_for([&] { return !worker.status().error.empty(); }));
   EXPECT_NE(worker.status().error.find("at least 4 features"), std::string::npos);
 }
+
+// The hand-off the viewer relies on: after a new problem or a reset, nothing
+// of the earlier solve is offered again, and every step that is offered
+// belongs to the generation the last command returned.
+TEST(SolverWorker, ANewProblemOrAResetWithdrawsTheEarlierSnapshot) {
+  app::SolverWorker worker;
+  core::SolverParams params;
+  params.iterations = 3;
+  const core::Problem first = small_problem();
+  const std::uint64_t g1 = worker.set_problem(first, params, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != nullptr; }));
+  EXPECT_EQ(worker.latest()->generation, g1);
+
+  core::SyntheticSceneOptions o;
+  o.segments = 16;
+  o.rings = 12;
+  o.width = 320;
+  o.height = 240;
+  const core::Problem second = core::make_bent_tube_scene(o).problem;
+  ASSERT_NE(second.mesh.V.rows(), first.mesh.V.rows());
+  const std::uint64_t g2 = worker.set_problem(second, params, true);
+  EXPECT_GT(g2, g1);
+  EXPECT_EQ(worker.latest(), nullptr) << "a snapshot of the earlier mesh is still offered";
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != nullptr; }));
+  EXPECT_EQ(worker.latest()->generation, g2);
+  EXPECT_EQ(worker.latest()->V.rows(), second.mesh.V.rows());
+
+  const std::uint64_t g3 = worker.reset();
+  EXPECT_GT(g3, g2);
+  EXPECT_EQ(worker.latest(), nullptr) << "Reset must not leave the solved shape on offer";
+}
+
+TEST(SolverWorker, StepsOfAnEarlierGenerationAreNeverPublished) {
+  app::SolverWorker worker;
+  core::SolverParams params;
+  params.iterations = 1000;
+  params.tolerance = 0;
+  std::uint64_t generation = worker.set_problem(small_problem(), params, true);
+  worker.run();
+  // Slider moves while steps are in flight: whatever is offered afterwards
+  // is of the latest move.
+  for (int move = 0; move < 40; ++move) {
+    ASSERT_TRUE(wait_for([&] { return worker.status().busy; }));
+    params.alpha = 0.3 + 0.01 * move;
+    generation = worker.set_params(params);
+    const auto before = worker.latest(); // published before the move: may be older
+    worker.run();
+    ASSERT_TRUE(wait_for([&] {
+      const auto snap = worker.latest();
+      if (snap && snap != before) EXPECT_EQ(snap->generation, generation) << "a stale step was published";
+      return snap && snap->generation >= generation;
+    }));
+  }
+}
+
+TEST(SnapshotAdoption, TakesOnlyANewSnapshotOfTheRequestedSolveAndMesh) {
+  const core::Problem problem = small_problem();
+  const auto& mesh = problem.mesh;
+  auto make = [&](std::uint64_t generation, Eigen::Index vertices, Eigen::Index faces) {
+    auto snap = std::make_shared<core::Snapshot>();
+    snap->generation = generation;
+    snap->V = Eigen::MatrixXd::Zero(vertices, 3);
+    snap->uv = Eigen::MatrixXd::Zero(vertices, 2);
+    snap->cameras = Eigen::MatrixXd::Zero(vertices, 8);
+    snap->textured.assign(faces, 0);
+    snap->stretch.assign(faces, 0);
+    return std::shared_ptr<const core::Snapshot>(snap);
+  };
+  const auto good = make(5, mesh.V.rows(), mesh.F.rows());
+  EXPECT_TRUE(app::should_adopt(good, nullptr, 5, mesh));
+  EXPECT_TRUE(app::should_adopt(make(6, mesh.V.rows(), mesh.F.rows()), good, 5, mesh)); // a later restart
+  EXPECT_FALSE(app::should_adopt(good, good, 5, mesh)) << "already shown";
+  EXPECT_FALSE(app::should_adopt(nullptr, good, 5, mesh));
+  EXPECT_FALSE(app::should_adopt(make(4, mesh.V.rows(), mesh.F.rows()), nullptr, 5, mesh)) << "stale: before a reset";
+  // The elephant's snapshot offered to the bull's faces (the heap overflow).
+  EXPECT_FALSE(app::should_adopt(make(5, mesh.V.rows() / 2, mesh.F.rows() / 2), nullptr, 5, mesh));
+  EXPECT_FALSE(app::should_adopt(make(5, mesh.V.rows(), mesh.F.rows() + 1), nullptr, 5, mesh));
+}

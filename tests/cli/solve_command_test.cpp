@@ -1,5 +1,7 @@
 // Drives the real `morphotex` executable: bad input gets one clear line on
 // stderr, a non-zero exit and no output folder; good input writes the contract.
+#include "cli/cli_harness.h"
+
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
@@ -15,68 +17,10 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-std::string binary() {
-  const char* path = std::getenv("MORPHOTEX_BIN");
-  return path ? path : "morphotex";
-}
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome run(const std::string& args, const fs::path& work) {
-  const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
-  const std::string command = binary() + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(command.c_str());
-  return {WEXITSTATUS(status), slurp(out), slurp(err)};
-}
-
-class SolveCommand : public ::testing::Test {
-protected:
-  void SetUp() override {
-    work_ = fs::temp_directory_path() /
-            ("morphotex_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
-    const Outcome demo = run("demo " + (work_ / "scene").string(), work_);
-    ASSERT_EQ(demo.code, 0) << demo.err;
-    scene_ = json::parse(slurp(work_ / "scene" / "scene.json"));
-  }
-  void TearDown() override { fs::remove_all(work_); }
-
-  fs::path write_scene(const json& doc) {
-    const fs::path path = work_ / "scene" / "edited.json";
-    std::ofstream(path) << doc.dump();
-    return path;
-  }
-
-  /// Expects a failure whose single stderr line contains `expected`, and no output.
-  void expect_refused(const fs::path& scene_path, const std::string& expected, const std::string& flags = "") {
-    const fs::path out = work_ / "out";
-    const Outcome r = run("solve " + scene_path.string() + " --out " + out.string() + " " + flags, work_);
-    EXPECT_NE(r.code, 0);
-    EXPECT_NE(r.err.find(expected), std::string::npos) << "stderr: " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
-    EXPECT_FALSE(fs::exists(out));
-    for (const auto& entry : fs::directory_iterator(work_))
-      EXPECT_EQ(entry.path().filename().string().find("out.tmp"), std::string::npos) << entry.path();
-  }
-
-  fs::path work_;
-  json scene_;
-};
-
-} // namespace
+using morphotex::testing::Outcome;
+using morphotex::testing::run;
+using morphotex::testing::slurp;
+using SolveCommand = morphotex::testing::CliTest;
 
 TEST_F(SolveCommand, WritesResultWithVertexCountAndOrder) {
   const fs::path out = work_ / "out";
@@ -167,7 +111,7 @@ TEST_F(SolveCommand, RefusesUnreadablePhotoAndMesh) {
   std::ofstream(work_ / "scene" / "broken.png") << "this is not a picture";
   json doc = scene_;
   doc["image"] = "broken.png";
-  expect_refused(write_scene(doc), "broken.png: cannot decode the photo");
+  expect_refused(write_scene(doc), "broken.png: not a PNG, JPEG, BMP or TGA photo");
   std::ofstream(work_ / "scene" / "broken.off") << "OFF\n3 1 0\n0 0 0\n1 0\n";
   doc = scene_;
   doc["mesh"] = "broken.off";
@@ -186,7 +130,7 @@ TEST_F(SolveCommand, RefusesEmptyAndNonManifoldMeshes) {
   expect_refused(write_scene(doc), "non-manifold edge (0, 1)");
   std::ofstream(work_ / "scene" / "nan.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\nnan 1 0\n1 1 0\n3 0 1 2\n3 2 1 3\n";
   doc["mesh"] = "nan.off";
-  expect_refused(write_scene(doc), "nan.off: line 5 has a non-finite number (nan)");
+  expect_refused(write_scene(doc), "nan.off: line 5: vertex 2: 'nan' is not a finite number");
 }
 
 TEST_F(SolveCommand, RefusesBadFeatures) {
@@ -222,7 +166,7 @@ TEST_F(SolveCommand, RefusesBadParameters) {
   const fs::path scene = work_ / "scene" / "scene.json";
   expect_refused(scene, "alpha must be in [0, 1]", "--alpha nan");
   expect_refused(scene, "alpha must be in [0, 1]", "--alpha 1.5");
-  expect_refused(scene, "epsilon must be positive", "--epsilon 0");
+  expect_refused(scene, "epsilon must be a finite number of at least 1e-12", "--epsilon 0");
   expect_refused(scene, "tolerance must be a number", "--tolerance nan");
   expect_refused(scene, "--deform: bogus not in", "--deform bogus");
 }
@@ -249,6 +193,6 @@ TEST_F(SolveCommand, RefusesAnOutputFolderThatWouldLoseFiles) {
   std::ofstream(mine / "notes.txt") << "keep me";
   const Outcome r = run("solve " + (work_ / "scene" / "scene.json").string() + " --out " + mine.string(), work_);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("is not an earlier result"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not an earlier morphotex output"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(mine / "notes.txt"));
 }
