@@ -121,9 +121,9 @@ void Viewer::save_screenshot(const std::string& path, int width, int height, boo
 }
 
 void Viewer::screenshot() {
-  fs::create_directories("screenshots");
   const std::string path = "screenshots/morphotex-" + timestamp() + ".png";
   try {
+    fs::create_directories("screenshots"); // throws in a read-only folder: said, not fatal
     save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
                     screenshot_transparent_);
     message_ = "saved " + path;

@@ -140,8 +140,13 @@ void check_photo_header(const std::string& path, const std::string& bytes) {
 }
 
 Image load_image(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw IoError(path + ": photo not found");
-  const std::string bytes = read_file(path);
+  std::error_code ec;
+  if (path.empty()) throw IoError("the scene names no photo file (\"image\" is empty)");
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": photo not found");
+  return decode_image(path, read_file(path));
+}
+
+Image decode_image(const std::string& path, const std::string& bytes) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw IoError(path + ": the photo file is over 2 GB");
   check_photo_header(path, bytes);

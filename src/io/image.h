@@ -31,6 +31,9 @@ void check_photo_header(const std::string& path, const std::string& bytes);
 /// \throw IoError naming the file when it is missing or cannot be decoded
 [[nodiscard]] Image load_image(const std::string& path);
 
+/// load_image on bytes already read; `path` names them in messages.
+[[nodiscard]] Image decode_image(const std::string& path, const std::string& bytes);
+
 /// The colour replacement that load_image does for photos with alpha.
 void bleed_subject_colours(Image& image);
 

@@ -51,7 +51,9 @@ public:
     std::vector<int> face;
     for (const auto& vh : indices) face.push_back(vh.idx());
     faces.push_back(std::move(face));
-    return ImporterT<PolyMesh>::add_face(indices);
+    // Not added to the scratch mesh: a face of the file may name any index;
+    // the lists are checked, with messages, after reading.
+    return OpenMesh::FaceHandle();
   }
 
   std::vector<Eigen::Vector3d> points;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -69,13 +70,10 @@ std::string resolve(const std::string& scene_path, const std::string& entry) {
 
 } // namespace
 
-Scene load_scene(const std::string& path, bool solvable) {
-  if (!fs::is_regular_file(path)) throw IoError(path + ": scene file not found");
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open the scene file");
+Scene parse_scene(const std::string& path, std::string_view text) {
   json doc;
   try {
-    doc = json::parse(in);
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     // parse_error, and out_of_range for a number beyond a double (1e400).
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
@@ -144,8 +142,11 @@ Scene load_scene(const std::string& path, bool solvable) {
     scene.params.camera = camera;
   }
 
-  scene.mesh = load_mesh(scene.mesh_path);
-  scene.image = load_image(scene.image_path);
+  return scene;
+}
+
+void check_scene_features(Scene& scene, bool solvable) {
+  const std::string name = scene.path + ": ";
   // Index ranges are checked here, where the message can say vertex or face.
   const int nv = scene.mesh.vertex_count(), nf = scene.mesh.face_count();
   for (std::size_t j = 0; j < scene.features.size(); ++j) {
@@ -179,6 +180,19 @@ Scene load_scene(const std::string& path, bool solvable) {
       throw InputError(name + e.what());
     }
   }
+}
+
+Scene load_scene(const std::string& path, bool solvable) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError(path + ": scene file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open the scene file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(path + ": cannot read the scene file");
+  Scene scene = parse_scene(path, text);
+  scene.mesh = load_mesh(scene.mesh_path);
+  scene.image = load_image(scene.image_path);
+  check_scene_features(scene, solvable);
   return scene;
 }
 

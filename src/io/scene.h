@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace morphotex::io {
@@ -48,6 +49,17 @@ struct Scene {
   std::vector<FeatureSpec> features;
   SceneParams params;
 };
+
+/// The scene file's content alone (entries resolved against `path`; no mesh
+/// or photo loaded, features not yet checked against them).
+/// \throw InputError naming the file and the field
+[[nodiscard]] Scene parse_scene(const std::string& path, std::string_view text);
+
+/// Checks the features against the scene's mesh and photo, and normalises
+/// rounded barycentric coordinates (see kBaryTolerance).
+/// \param solvable also core::check_features
+/// \throw InputError naming the file and the feature
+void check_scene_features(Scene& scene, bool solvable);
 
 /// Reads the scene, its mesh and its photo and checks the features against them.
 /// \param solvable also require a solvable feature set (at least 4, not on

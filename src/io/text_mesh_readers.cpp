@@ -257,23 +257,41 @@ void check_ply(const std::string& path, std::string_view bytes) {
     int line = 0;
   };
   std::vector<Element> elements;
+  // OpenMesh's reader trusts the header's grammar (a property before any
+  // element crashes it): every line is checked here first.
+  bool has_format = false;
+  if (!lines.next(line) || words(line) != std::vector<std::string_view>{"ply"})
+    throw InputError(path + ": not a PLY file (its first line is not 'ply')");
   while (lines.next(line)) {
     const auto w = words(line);
-    if (w.empty()) continue;
-    if (w[0] == "format" && w.size() > 1) ascii = w[1] == "ascii";
-    if (w[0] == "element" && w.size() >= 3) {
-      Element e{std::string(w[1]), 0, 0, lines.number()};
-      if (parse_integer(w[2], e.count) || e.count < 0)
-        refuse(path, lines.number(), "element " + e.name + " has a bad count " + quoted(w[2]));
+    const int at = lines.number();
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (has_format || w.size() != 3 || w[2] != "1.0" ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+        refuse(path, at, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+      has_format = true;
+      ascii = w[1] == "ascii";
+    } else if (w[0] == "element") {
+      if (!has_format) refuse(path, at, "an element before the format line");
+      Element e{w.size() > 1 ? std::string(w[1]) : "", 0, 0, at};
+      if (w.size() != 3 || parse_integer(w[2], e.count) || e.count < 0)
+        refuse(path, at, "expected 'element NAME COUNT'");
       elements.push_back(e);
-    }
-    if (w[0] == "property" && w.size() >= 3 && !elements.empty()) {
+    } else if (w[0] == "property") {
+      if (elements.empty()) refuse(path, at, "a property before any element");
       // A list takes at least its count; a scalar its size (ASCII: a digit and a space).
-      const bool list = w[1] == "list" && w.size() >= 5;
-      const int size = ply_type_size(list ? w[2] : w[1]);
-      elements.back().min_bytes += ascii ? 2 : static_cast<std::uint64_t>(size > 0 ? size : 1);
+      const bool list = w.size() > 1 && w[1] == "list";
+      if (list ? (w.size() != 5 || !ply_type_size(w[2]) || !ply_type_size(w[3]) || w[2] == "float" ||
+                  w[2] == "double" || w[2] == "float32" || w[2] == "float64")
+               : (w.size() != 3 || !ply_type_size(w[1])))
+        refuse(path, at, "expected 'property TYPE NAME' or 'property list COUNT_TYPE INDEX_TYPE NAME'");
+      elements.back().min_bytes += ascii ? 2 : static_cast<std::uint64_t>(ply_type_size(list ? w[2] : w[1]));
+    } else {
+      refuse(path, at, "unknown header line " + quoted(w[0]));
     }
   }
+  if (!has_format) throw InputError(path + ": the PLY header has no format line");
   std::uint64_t needed = 0;
   for (const auto& e : elements) {
     const std::uint64_t count = static_cast<std::uint64_t>(e.count);

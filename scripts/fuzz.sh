@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (clang, ASan + UBSan) into build-fuzz/ and
+# runs each for SECONDS seconds (default 600: the 10-minute run of
+# docs/reliability.md) on a copy of its seed corpus in tests/fuzz/corpus.
+# Exits non-zero on the first crash, leak or sanitizer report; the input that
+# caused it is kept under build-fuzz/crashes/.
+#   scripts/fuzz.sh [SECONDS] [HARNESS...]   (off obj ply stl photo scene)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+seconds="${1:-600}"
+shift || true
+harnesses=("$@")
+((${#harnesses[@]})) || harnesses=(off obj ply stl photo scene)
+
+build="$root/build-fuzz"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DMORPHOTEX_BUILD_FUZZERS=ON -DMORPHOTEX_BUILD_TESTS=OFF -DMORPHOTEX_BUILD_BENCH=OFF \
+  -DMORPHOTEX_BUILD_VIEWER=OFF >/dev/null
+targets=()
+for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
+cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
+
+mkdir -p "$build/crashes"
+for h in "${harnesses[@]}"; do
+  corpus="$build/corpus/$h"
+  mkdir -p "$corpus"
+  cp -n "$root/tests/fuzz/corpus/$h/"* "$corpus/"
+  echo "fuzz: $h for ${seconds}s"
+  # rss_limit: a decoder that reserves gigabytes for a tiny file is a finding too.
+  "$build/tests/fuzz/fuzz_$h" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=65536 \
+    -timeout=20 -artifact_prefix="$build/crashes/$h-" -print_final_stats=1 2>"$build/$h.log" ||
+    { tail -40 "$build/$h.log"; echo "fuzz: $h FAILED (input in $build/crashes/)"; exit 1; }
+  grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/$h.log" | tr '\n' ' '
+  echo
+done
+echo "fuzz: ${#harnesses[@]} harnesses, ${seconds}s each, 0 crashes"

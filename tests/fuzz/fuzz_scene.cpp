@@ -1,0 +1,25 @@
+// libFuzzer harness for the scene JSON: parsing, then the feature checks
+// against a fixed tetrahedron and a 64 x 48 photo, as load_scene does.
+#include "core/error.h"
+#include "io/scene.h"
+
+#include <cstdint>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    morphotex::io::Scene scene =
+        morphotex::io::parse_scene("fuzz.json", std::string(reinterpret_cast<const char*>(data), size));
+    scene.mesh.V.resize(4, 3);
+    scene.mesh.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+    scene.mesh.F.resize(4, 3);
+    scene.mesh.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+    scene.image.width = 64;
+    scene.image.height = 48;
+    scene.image.rgba.assign(64 * 48 * 4, 255);
+    morphotex::io::check_scene_features(scene, true);
+    (void)morphotex::io::scene_to_json(scene).dump();
+  } catch (const morphotex::Error&) {
+  }
+  return 0;
+}
