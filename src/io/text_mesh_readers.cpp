@@ -242,10 +242,21 @@ int ply_type_size(std::string_view type) {
 } // namespace
 
 void check_ply(const std::string& path, std::string_view bytes) {
-  const std::size_t end = bytes.find("end_header");
+  // The header ends at the first line that is exactly "end_header": OpenMesh
+  // reads on through the binary data as header otherwise.
+  std::size_t end = std::string_view::npos, body = std::string_view::npos;
+  for (std::size_t at = bytes.find("\nend_header"); at != std::string_view::npos;
+       at = bytes.find("\nend_header", at + 1)) {
+    const std::size_t after = at + 11;
+    if (after < bytes.size() && (bytes[after] == '\n' || (bytes[after] == '\r' && after + 1 < bytes.size() &&
+                                                          bytes[after + 1] == '\n'))) {
+      end = at + 1;
+      body = bytes[after] == '\n' ? after : after + 1;
+      break;
+    }
+  }
   if (bytes.substr(0, 3) != "ply" || end == std::string_view::npos)
     throw InputError(path + ": not a PLY file (no 'ply' ... 'end_header' header)");
-  const std::size_t body = bytes.find('\n', end);
   const std::size_t body_size = body == std::string_view::npos ? 0 : bytes.size() - body - 1;
   Lines lines(bytes.substr(0, end));
   std::string_view line;
