@@ -12,7 +12,7 @@ shift || true
 harnesses=("$@")
 ((${#harnesses[@]})) || harnesses=(off obj ply stl photo scene)
 
-build="$root/build-fuzz"
+build="${MORPHOTEX_FUZZ_BUILD:-$root/build-fuzz}" # another folder lets a long run go on beside a short one
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMORPHOTEX_BUILD_FUZZERS=ON -DMORPHOTEX_BUILD_TESTS=OFF -DMORPHOTEX_BUILD_BENCH=OFF \
   -DMORPHOTEX_BUILD_VIEWER=OFF >/dev/null

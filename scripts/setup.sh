@@ -10,7 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libglfw3-dev libglm-dev libepoxy-dev libimgui-dev libtinygltf-dev
   xvfb xauth xdotool libgl1-mesa-dri
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libcgal-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -16,6 +16,10 @@ morphotex_test(core_tests
   core/quality_test.cpp
   core/solver_test.cpp
 )
+# The heat method against exact geodesics: CGAL (header-only, libcgal-dev) as a test-only oracle.
+morphotex_test(geodesic_tests core/intrinsic_triangulation_test.cpp core/geodesic_accuracy_test.cpp)
+target_link_libraries(geodesic_tests PRIVATE morphotex::cgal_oracle)
+
 morphotex_test(io_tests
   io/scene_test.cpp
   io/result_writer_test.cpp
@@ -31,6 +35,9 @@ morphotex_test(demo_tests demos/demo_scenes_test.cpp)
 target_compile_definitions(demo_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MORPHOTEX_LANDMARKS_BIN="$<TARGET_FILE:morphotex_landmarks>")
 add_dependencies(demo_tests morphotex morphotex_landmarks)
+morphotex_test(real_geodesic_tests demos/real_geodesics_test.cpp)
+target_link_libraries(real_geodesic_tests PRIVATE morphotex::cgal_oracle)
+target_compile_definitions(real_geodesic_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests

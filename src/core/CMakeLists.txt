@@ -2,6 +2,7 @@ add_library(morphotex_core
   cameras.cpp
   deformation.cpp
   heat_geodesics.cpp
+  intrinsic_triangulation.cpp
   mesh.cpp
   nearest_pixel.cpp
   operators.cpp

@@ -152,14 +152,13 @@ Eigen::Matrix<double, 2, 4> as_matrix(const AffineCamera& cam) {
 } // namespace
 
 Eigen::MatrixXd fit_local_cameras(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const Eigen::MatrixXd& pixels,
-                                  const AffineCamera& prior, double tikhonov, Eigen::VectorXd* energies) {
+                                  const AffineCamera& prior, double tikhonov, const Eigen::MatrixXd& V,
+                                  Eigen::VectorXd* energies) {
   const Eigen::Index N = W.rows();
   // Pixels relative to their mean keep the expanded energy free of cancellation.
   const Eigen::RowVector2d p_mean = pixels.colwise().mean();
   const Eigen::MatrixXd S = normal_sums(W, X, pixels.rowwise() - p_mean);
-  AffineCamera prior_centred = prior;
-  prior_centred.c -= p_mean.transpose();
-  const Eigen::Matrix<double, 2, 4> C0 = as_matrix(prior_centred);
+  const Eigen::Matrix<double, 2, 3> M0 = prior.M;
 
   Eigen::MatrixXd cameras(N, 8);
   if (energies) energies->resize(N);
@@ -172,15 +171,26 @@ Eigen::MatrixXd fit_local_cameras(const Eigen::MatrixXd& W, const Eigen::MatrixX
         for (std::size_t i = begin; i < end; ++i) {
           unpack_normal_sums(S, i, A, B, pp);
           const double total = A(3, 3);
-          Eigen::Matrix<double, 2, 4> C = C0;
+          // In coordinates centred at the vertex (x - v_i), the constant term
+          // is the vertex's own photo coordinate, and the pull to the prior
+          // acts on the linear part alone: a feature at (or next to) the
+          // vertex fixes its coordinate, whatever the regulariser.
+          Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+          T.block<3, 1>(0, 3) = -V.row(i).transpose();
+          Eigen::Matrix<double, 2, 4> C;
           double energy = 0;
           if (total > 0) {
             const double lambda = tikhonov * total;
-            const Eigen::Matrix4d Ar = A + lambda * Eigen::Matrix4d::Identity();
-            const Eigen::Matrix<double, 2, 4> Br = B + lambda * C0;
-            C = Ar.ldlt().solve(Br.transpose()).transpose();
+            Eigen::Matrix4d Ac = T * A * T.transpose();
+            Eigen::Matrix<double, 2, 4> Bc = B * T.transpose();
+            Ac.topLeftCorner<3, 3>() += lambda * Eigen::Matrix3d::Identity();
+            Bc.leftCols<3>() += lambda * M0;
+            const Eigen::Matrix<double, 2, 4> Cc = Ac.ldlt().solve(Bc.transpose()).transpose();
+            C = Cc * T; // back to [M_i c_i] in the original coordinates
             energy = std::max(0.0, (C * A * C.transpose()).trace() - 2 * (C * B.transpose()).trace() + pp +
-                                       lambda * (C - C0).squaredNorm());
+                                       lambda * (C.leftCols<3>() - M0).squaredNorm());
+          } else {
+            C << prior.M.row(0), prior.c(0) - p_mean(0), prior.M.row(1), prior.c(1) - p_mean(1);
           }
           C(0, 3) += p_mean(0);
           C(1, 3) += p_mean(1);
@@ -215,10 +225,8 @@ Eigen::VectorXd local_camera_energies(const Eigen::MatrixXd& W, const Eigen::Mat
           Eigen::Matrix<double, 2, 4> C;
           C << cameras(i, 0), cameras(i, 1), cameras(i, 2), cameras(i, 3) - p_mean(0), cameras(i, 4), cameras(i, 5),
               cameras(i, 6), cameras(i, 7) - p_mean(1);
-          const Eigen::Matrix<double, 2, 4> C_prior =
-              as_matrix(prior) - (Eigen::Matrix<double, 2, 4>() << 0, 0, 0, p_mean(0), 0, 0, 0, p_mean(1)).finished();
           energies(i) = std::max(0.0, (C * A * C.transpose()).trace() - 2 * (C * B.transpose()).trace() + pp +
-                                          tikhonov * total * (C - C_prior).squaredNorm());
+                                          tikhonov * total * (C.leftCols<3>() - prior.M).squaredNorm());
         }
       },
       256);

@@ -45,15 +45,20 @@ struct RobustCameraFit {
                                                 CameraModel model);
 
 /// Per-vertex affine cameras (FlexiStickers): camera i minimises
-///   sum_j W(i, j) ||M_i x_j + c_i - p_j||^2 + lambda_i ||[M_i c_i] - [M_0 c_0]||^2
-/// with lambda_i = tikhonov * sum_j W(i, j), a pull towards the prior camera
-/// that keeps near-coplanar or few features solvable.
+///   sum_j W(i, j) ||M_i x_j + c_i - p_j||^2 + lambda_i ||M_i - M_0||^2
+/// with lambda_i = tikhonov * sum_j W(i, j), a pull of the linear part towards
+/// the prior camera's that keeps near-coplanar or few features solvable. The
+/// fit is made in coordinates centred at the vertex v_i, where c_i + M_i v_i
+/// is the vertex's photo coordinate: the pull never moves it, so that a
+/// vertex feature's coordinate lands on its pixel as epsilon goes to 0.
 /// \param W #V by #P weights, \param X #P by 3 feature positions, \param pixels #P by 2
+/// \param V #V by 3 vertex positions, in the frame of X
 /// \return #V by 8 packed cameras; energies (if not null) gets each vertex's minimum.
 /// Vertices with zero total weight get the prior camera.
 [[nodiscard]] Eigen::MatrixXd fit_local_cameras(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X,
                                                 const Eigen::MatrixXd& pixels, const AffineCamera& prior,
-                                                double tikhonov, Eigen::VectorXd* energies = nullptr);
+                                                double tikhonov, const Eigen::MatrixXd& V,
+                                                Eigen::VectorXd* energies = nullptr);
 
 /// Each vertex's camera objective (as minimised by fit_local_cameras) for
 /// fixed cameras at new feature positions X.

@@ -1,6 +1,7 @@
 #include "core/heat_geodesics.h"
 
 #include "core/error.h"
+#include "core/intrinsic_triangulation.h"
 #include "core/mesh.h"
 #include "core/operators.h"
 #include "core/parallel.h"
@@ -16,7 +17,7 @@ namespace morphotex::core {
 struct HeatGeodesics::Factors {
   SparseCholesky heat;    // M + t K
   SparseCholesky poisson; // K + tiny I
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> grad; // #F by 9: gradients of the three hat functions
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> grad; // #F by 6: 2D gradients of the three hat functions
   Eigen::VectorXd area;   // #F
   bool analyzed = false;
 };
@@ -27,22 +28,29 @@ HeatGeodesics::~HeatGeodesics() = default;
 void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                            const std::vector<int>& vertex_component) {
   limit_blas_threads();
-  F_ = F;
   vertex_component_ = vertex_component;
-  const Eigen::SparseMatrix<double> K = cotan_stiffness(V, F);
-  const Eigen::VectorXd mass = vertex_areas(V, F);
-  const double h = mean_edge_length(V, F);
+  // On the intrinsic Delaunay triangulation: every cotangent weight >= 0, so
+  // that the heat and the Poisson solve have no negative lobes, and zero-area
+  // faces (mollified) are harmless.
+  const IntrinsicTriangulation intrinsic = IntrinsicTriangulation::build(V, F);
+  const bool same_pattern = F_.rows() == intrinsic.F.rows() && F_ == intrinsic.F;
+  F_ = intrinsic.F;
+  const Eigen::Index nv = V.rows();
+  const Eigen::SparseMatrix<double> K = intrinsic.cotan_stiffness(nv);
+  const Eigen::VectorXd mass = intrinsic.vertex_areas(nv);
+  const double h = intrinsic.lengths.mean();
   const double t = h * h;
 
   Eigen::SparseMatrix<double> heat = t * K;
   Eigen::SparseMatrix<double> poisson = K;
   const double shift = 1e-10 * std::max(1e-300, K.diagonal().mean());
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+  for (Eigen::Index v = 0; v < nv; ++v) {
     heat.coeffRef(v, v) += mass(v);
     poisson.coeffRef(v, v) += shift + (mass(v) <= 1e-200 ? 1.0 : 0.0);
   }
   auto& fac = *factors_;
-  if (!fac.analyzed || fac.heat.rows() != heat.rows()) {
+  // Other flips give another sparsity pattern: analyse again.
+  if (!fac.analyzed || fac.heat.rows() != heat.rows() || !same_pattern) {
     fac.heat.analyzePattern(heat);
     fac.poisson.analyzePattern(poisson);
     fac.analyzed = true;
@@ -52,22 +60,22 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   if (fac.heat.info() != Eigen::Success || fac.poisson.info() != Eigen::Success)
     throw SolverError("heat geodesics: the cotangent Laplacian could not be factored");
 
-  fac.area = face_areas(V, F);
-  fac.grad.resize(F.rows(), 9);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d p0 = V.row(F(f, 0)), p1 = V.row(F(f, 1)), p2 = V.row(F(f, 2));
-    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
-    const double twice_area = n.norm();
-    if (twice_area <= 0) {
+  // Gradients of the hat functions in each face's own plane (2D layout).
+  fac.area = intrinsic.face_areas();
+  const Eigen::MatrixXd layout = intrinsic.layouts();
+  fac.grad.resize(F_.rows(), 6);
+  for (Eigen::Index f = 0; f < F_.rows(); ++f) {
+    const Eigen::Vector2d p0 = layout.block<1, 2>(f, 0).transpose(), p1 = layout.block<1, 2>(f, 2).transpose(),
+                          p2 = layout.block<1, 2>(f, 4).transpose();
+    const double twice_area = 2 * fac.area(f);
+    if (!(twice_area > 0)) {
       fac.grad.row(f).setZero();
       continue;
     }
-    const Eigen::Vector3d unit = n / twice_area;
-    // grad phi_k = n x (edge opposite k, counter-clockwise) / (2A)
-    const Eigen::Vector3d g0 = unit.cross(p2 - p1) / twice_area;
-    const Eigen::Vector3d g1 = unit.cross(p0 - p2) / twice_area;
-    const Eigen::Vector3d g2 = unit.cross(p1 - p0) / twice_area;
-    fac.grad.row(f) << g0.transpose(), g1.transpose(), g2.transpose();
+    // grad phi_k = perp(edge opposite k, counter-clockwise) / (2A), perp(x, y) = (-y, x)
+    const auto perp = [](const Eigen::Vector2d& e) { return Eigen::Vector2d(-e.y(), e.x()); };
+    fac.grad.row(f) << (perp(p2 - p1) / twice_area).transpose(), (perp(p0 - p2) / twice_area).transpose(),
+        (perp(p1 - p0) / twice_area).transpose();
   }
   factored_ = true;
 }
@@ -107,16 +115,15 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
             double* d1 = &div_rows(F_(f, 1), c0);
             double* d2 = &div_rows(F_(f, 2), c0);
             for (Eigen::Index s = 0; s < width; ++s) {
-              const double gx = u0[s] * g[0] + u1[s] * g[3] + u2[s] * g[6];
-              const double gy = u0[s] * g[1] + u1[s] * g[4] + u2[s] * g[7];
-              const double gz = u0[s] * g[2] + u1[s] * g[5] + u2[s] * g[8];
-              const double len2 = gx * gx + gy * gy + gz * gz;
+              const double gx = u0[s] * g[0] + u1[s] * g[2] + u2[s] * g[4];
+              const double gy = u0[s] * g[1] + u1[s] * g[3] + u2[s] * g[5];
+              const double len2 = gx * gx + gy * gy;
               if (len2 <= 0) continue;
               const double k = -a / std::sqrt(len2); // X = -grad / |grad|, times the area
-              const double X0 = k * gx, X1 = k * gy, X2 = k * gz;
-              d0[s] += X0 * g[0] + X1 * g[1] + X2 * g[2];
-              d1[s] += X0 * g[3] + X1 * g[4] + X2 * g[5];
-              d2[s] += X0 * g[6] + X1 * g[7] + X2 * g[8];
+              const double X0 = k * gx, X1 = k * gy;
+              d0[s] += X0 * g[0] + X1 * g[1];
+              d1[s] += X0 * g[2] + X1 * g[3];
+              d2[s] += X0 * g[4] + X1 * g[5];
             }
           }
         },

@@ -332,7 +332,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   // 2. Local cameras; 3. the global camera.
   phase = Clock::now();
   const Eigen::MatrixXd X = s.feature_positions(s.V);
-  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov);
+  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov, s.V);
   AffineCamera global;
   if (s.params.known_camera) {
     // Mesh units to the solver's normalised units: x = centre + diag * x_n.

@@ -43,7 +43,7 @@ TEST(LocalCameras, RecoverKnownAffineCameraExactly) {
   for (Eigen::Index k = 0; k < W.size(); ++k) W(k) = u(rng);
   const AffineCamera prior = fit_affine_camera(X, pixels, Eigen::VectorXd::Ones(9));
   Eigen::VectorXd energies;
-  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, pixels, prior, 1e-4, &energies);
+  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, pixels, prior, 1e-4, random_points(300, 7), &energies);
   for (Eigen::Index i = 0; i < cameras.rows(); ++i) {
     const AffineCamera cam = AffineCamera::unpack(cameras.row(i));
     ASSERT_LT((cam.M - truth.M).norm(), 1e-6) << "vertex " << i;
@@ -64,7 +64,7 @@ TEST(LocalCameras, NearerFeaturesDominate) {
   Eigen::MatrixXd W(1, 12);
   W << Eigen::RowVectorXd::Constant(6, 1e4), Eigen::RowVectorXd::Constant(6, 1e-2);
   const AffineCamera prior = fit_affine_camera(X, pixels, Eigen::VectorXd::Ones(12));
-  const AffineCamera got = AffineCamera::unpack(fit_local_cameras(W, X, pixels, prior, 1e-4).row(0));
+  const AffineCamera got = AffineCamera::unpack(fit_local_cameras(W, X, pixels, prior, 1e-4, X.topRows(1)).row(0));
   EXPECT_LT((got.c - a.c).norm(), 0.5);
 }
 
@@ -73,7 +73,8 @@ TEST(LocalCameras, CoplanarFeaturesStaySolvable) {
   X.col(2).setZero(); // all in one plane: depth is undetermined by the data
   const Eigen::MatrixXd pixels = project(known_camera(), X);
   const AffineCamera prior = fit_affine_camera(X, pixels, Eigen::VectorXd::Ones(6));
-  const Eigen::MatrixXd cams = fit_local_cameras(Eigen::MatrixXd::Constant(5, 6, 3.0), X, pixels, prior, 1e-4);
+  const Eigen::MatrixXd cams = fit_local_cameras(Eigen::MatrixXd::Constant(5, 6, 3.0), X, pixels, prior, 1e-4,
+                                               X.row(0).replicate(5, 1));
   EXPECT_TRUE(cams.allFinite());
   const Eigen::MatrixXd uv = project_with_cameras(cams.topRows(1), X.topRows(1));
   EXPECT_LT((uv.row(0) - pixels.row(0)).norm(), 1e-6);
