@@ -106,17 +106,29 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
                              {"c", {cam.c(0), cam.c(1)}}};
   report["warnings"] = r.warnings;
 
-  // How well one camera explains the photo, and whether the texture folds.
+  // How well one camera explains the photo, how closely the texture (the
+  // per-vertex cameras) passes through the features, and whether it folds.
   const Eigen::VectorXd errors = core::reprojection_errors(r.features, last.V, last.global_camera);
-  if (errors.size() > 0) {
-    std::vector<double> sorted(errors.data(), errors.data() + errors.size());
+  Eigen::VectorXd local_errors(static_cast<Eigen::Index>(r.features.size()));
+  for (std::size_t j = 0; j < r.features.size(); ++j) {
+    const auto& point = r.features[j].point;
+    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 3; ++k) uv += point.bary(k) * last.uv.row(point.vertices(k)).transpose();
+    local_errors(static_cast<Eigen::Index>(j)) = (uv - r.features[j].pixel).norm();
+  }
+  const auto summary = [](const Eigen::VectorXd& e) {
+    std::vector<double> sorted(e.data(), e.data() + e.size());
     std::sort(sorted.begin(), sorted.end());
     const std::size_t n = sorted.size();
     const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-    report["reprojection_error"] = {{"mean", errors.mean()}, {"median", median}, {"max", sorted.back()}};
+    return json{{"mean", e.mean()}, {"median", median}, {"max", sorted.back()}};
+  };
+  if (errors.size() > 0) {
+    report["reprojection_error"] = summary(errors);
+    report["texture_reprojection_error"] = summary(local_errors);
     json per_feature = json::array();
     for (Eigen::Index j = 0; j < errors.size(); ++j) {
-      json f = {{"index", j}, {"error", errors(j)}};
+      json f = {{"index", j}, {"error", errors(j)}, {"texture_error", local_errors(j)}};
       if (static_cast<std::size_t>(j) < r.feature_names.size() && !r.feature_names[j].empty())
         f["name"] = r.feature_names[j];
       per_feature.push_back(f);

@@ -159,6 +159,12 @@ void check_scene_features(Scene& scene, bool solvable) {
       throw InputError(where + ": face " + std::to_string(*spec.face) + " is out of range (the mesh has " +
                        std::to_string(nf) + " faces)");
   }
+  for (FeatureSpec& f : scene.features) {
+    // A pixel a rounding error outside the photo's border is on the border.
+    const Eigen::Vector2d size(scene.image.width, scene.image.height);
+    if ((f.pixel.array() >= -kPixelTolerance).all() && (f.pixel.array() <= size.array() + kPixelTolerance).all())
+      f.pixel = f.pixel.cwiseMax(Eigen::Vector2d::Zero()).cwiseMin(size);
+  }
   for (std::size_t j = 0; j < scene.features.size(); ++j) {
     FeatureSpec& f = scene.features[j];
     if (!f.face) continue;

@@ -16,6 +16,10 @@ namespace morphotex::io {
 /// (or below 0) and still be read, as rounded by the tool that wrote them.
 inline constexpr double kBaryTolerance = 1e-4;
 
+/// How far (pixels) a feature's pixel may be outside the photo and still be
+/// read, as on its border: the rounding of a tool that printed it.
+inline constexpr double kPixelTolerance = 0.01;
+
 /// A feature as the scene file writes it: on a vertex, or on a face at
 /// barycentric coordinates; and its pixel.
 struct FeatureSpec {

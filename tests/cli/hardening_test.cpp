@@ -340,3 +340,26 @@ TEST_F(Hardening, APhotoWithNoSubjectIsWarnedAbout) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("warning: the photo's alpha channel is transparent everywhere"), std::string::npos) << r.out;
 }
+
+// Read as other tools write them: a pixel a rounding error outside the photo.
+TEST_F(Hardening, APixelARoundingErrorOutsideThePhotoIsOnItsBorder) {
+  json doc = scene_;
+  doc["features"][3]["pixel"] = {800.000001, doc["features"][3]["pixel"][1]};
+  EXPECT_EQ(solve(write_scene(doc)).code, 0);
+  doc["features"][3]["pixel"] = {801.0, doc["features"][3]["pixel"][1]};
+  expect_refused(write_scene(doc), "feature 3: pixel (801");
+}
+
+// The report says how closely the texture passes through each feature.
+TEST_F(Hardening, TheReportHasTheTexturesErrorAtTheFeatures) {
+  ASSERT_EQ(solve(scene_path(), "--no-deform --epsilon 1e-5").code, 0);
+  const json tight = json::parse(slurp(out() / "report.json"));
+  ASSERT_EQ(solve(scene_path(), "--no-deform --epsilon 0.01").code, 0);
+  const json loose = json::parse(slurp(out() / "report.json"));
+  // The features' pixels carry 0.5 px of noise: only a camera dominated by
+  // its own feature (epsilon -> 0) passes through it.
+  EXPECT_LT(tight["texture_reprojection_error"]["max"].get<double>(), 0.3);
+  EXPECT_GT(loose["texture_reprojection_error"]["mean"].get<double>(), 1.0);
+  ASSERT_EQ(tight["feature_errors"].size(), scene_["features"].size());
+  EXPECT_TRUE(tight["feature_errors"][0].contains("texture_error"));
+}

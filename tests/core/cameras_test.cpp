@@ -104,3 +104,21 @@ TEST(AffineCamera, ViewDirectionIsRightHanded) {
   cam.M << 1, 0, 0, 0, 1, 0; // x right, y down: looks along +z
   EXPECT_NEAR((cam.view_direction() - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
 }
+
+TEST(LocalCameras, ThePullTowardsThePriorNeverMovesAVertexOffItsFeature) {
+  // A vertex on feature 0, weighting it far above the rest; the others'
+  // pixels fit no affine camera, and the prior is 50 px off. The pull acts on
+  // the linear part only, so the vertex's photo coordinate stays on its pixel.
+  const Eigen::MatrixXd X = random_points(10, 9);
+  Eigen::MatrixXd pixels = project(known_camera(), X);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0.0, 8.0);
+  for (Eigen::Index j = 1; j < pixels.rows(); ++j) pixels.row(j) += Eigen::RowVector2d(noise(rng), noise(rng));
+  AffineCamera prior = fit_affine_camera(X, pixels, Eigen::VectorXd::Ones(10));
+  prior.c += Eigen::Vector2d(50, -50);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Ones(1, 10);
+  W(0, 0) = 1e6;
+  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, pixels, prior, 0.1, X.topRows(1));
+  const Eigen::MatrixXd uv = project_with_cameras(cameras, X.topRows(1));
+  EXPECT_LT((uv.row(0) - pixels.row(0)).norm(), 0.01);
+}
