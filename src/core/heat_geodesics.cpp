@@ -29,6 +29,7 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                            const std::vector<int>& vertex_component) {
   limit_blas_threads();
   vertex_component_ = vertex_component;
+  V_ = V;
   // On the intrinsic Delaunay triangulation: every cotangent weight >= 0, so
   // that the heat and the Poisson solve have no negative lobes, and zero-area
   // faces (mollified) are harmless.
@@ -142,6 +143,14 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
             for (Eigen::Index v = 0; v < nv; ++v)
               D(v, begin + s) = vertex_component_[v] == component ? std::max(0.0, phi(v, s) - at_source)
                                                                   : std::numeric_limits<double>::infinity();
+            // A point inside a face: its own corners are at their straight
+            // distance (the geodesic inside the face), not at a blurred one.
+            if ((src.bary.array() != 0).count() > 1) {
+              const Eigen::RowVector3d x = src.bary(0) * V_.row(src.vertices(0)) +
+                                           src.bary(1) * V_.row(src.vertices(1)) +
+                                           src.bary(2) * V_.row(src.vertices(2));
+              for (int k = 0; k < 3; ++k) D(src.vertices(k), begin + s) = (V_.row(src.vertices(k)) - x).norm();
+            }
           }
         },
         1);

@@ -10,10 +10,13 @@
 namespace morphotex::core {
 
 /// Geodesic distances by the heat method (Crane, Weischedel & Wardetzky,
-/// "Geodesics in Heat", 2013) on the cotangent Laplacian, with t = h^2 for the
-/// mean edge length h. The two systems are factored once per shape; a new shape
-/// with the same faces reuses the symbolic analysis. All sources are solved as
-/// one multi-column right-hand side.
+/// "Geodesics in Heat", 2013) on the cotangent Laplacian of the intrinsic
+/// Delaunay triangulation (IntrinsicTriangulation: no negative weights, zero-area
+/// faces mollified), with t = h^2 for the mean edge length h. The two systems
+/// are factored once per shape; a new shape whose triangulation flips the same
+/// edges reuses the symbolic analysis. All sources are solved as one
+/// multi-column right-hand side. A source inside a face is at its straight
+/// distance from that face's corners.
 class HeatGeodesics {
 public:
   HeatGeodesics();
@@ -36,7 +39,8 @@ public:
 private:
   struct Factors;
   std::unique_ptr<Factors> factors_;
-  Eigen::MatrixXi F_;
+  Eigen::MatrixXi F_;  ///< the intrinsic Delaunay faces
+  Eigen::MatrixXd V_;  ///< the shape, for distances inside a source's own face
   std::vector<int> vertex_component_;
   bool factored_ = false;
 };

@@ -81,3 +81,14 @@ TEST(HeatGeodesics, RefactorOnNewShapeReusesAnalysis) {
   const Eigen::MatrixXd D2 = heat.distances({SurfacePoint::at_vertex(0)});
   EXPECT_NEAR((D2 - 2.0 * D1).cwiseAbs().maxCoeff(), 0.0, 1e-6);
 }
+
+TEST(HeatGeodesics, AFacePointIsAtItsStraightDistanceFromItsOwnCorners) {
+  const Mesh plane = grid_plane(20, 20, 1.0, 1.0);
+  SurfacePoint p;
+  p.vertices = plane.F.row(211).transpose();
+  p.bary = Eigen::Vector3d(0.6, 0.3, 0.1);
+  const Eigen::Vector3d x = p.position(plane.V);
+  const Eigen::MatrixXd D = heat_geodesic_distances(plane.V, plane.F, {p});
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(D(p.vertices(k), 0), (plane.V.row(p.vertices(k)).transpose() - x).norm(), 1e-12) << "corner " << k;
+}
