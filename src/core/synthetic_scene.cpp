@@ -31,10 +31,15 @@ Eigen::Vector3d tube_colour(const Eigen::Vector3d& rest) {
 } // namespace
 
 SyntheticScene make_bent_tube_scene(const SyntheticSceneOptions& o) {
-  SyntheticScene scene;
   const double half_length = 1.0, radius = 0.25;
   Mesh mesh = capsule(half_length, radius, o.segments, o.rings);
-  scene.bent = bend_about_z(mesh.V, o.bend_degrees * std::numbers::pi / 180.0, 0.25, 0.3);
+  Eigen::MatrixXd bent = bend_about_z(mesh.V, o.bend_degrees * std::numbers::pi / 180.0, 0.25, 0.3);
+  return make_posed_scene(std::move(mesh), std::move(bent), o);
+}
+
+SyntheticScene make_posed_scene(Mesh mesh, Eigen::MatrixXd posed, const SyntheticSceneOptions& o) {
+  SyntheticScene scene;
+  scene.bent = std::move(posed);
 
   // Scaled orthographic, seen a little from above and from the side; image y points down.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitX()) *

@@ -32,4 +32,10 @@ struct SyntheticScene {
 
 [[nodiscard]] SyntheticScene make_bent_tube_scene(const SyntheticSceneOptions& options = {});
 
+/// The same for any mesh and a known pose of it (same vertices and faces):
+/// the photo is the posed mesh under the known camera, coloured by the rest
+/// shape's position; `options` gives the photo's size, the feature count,
+/// noise and seed (segments, rings and bend are the tube's own).
+[[nodiscard]] SyntheticScene make_posed_scene(Mesh mesh, Eigen::MatrixXd posed, const SyntheticSceneOptions& options);
+
 } // namespace morphotex::core
