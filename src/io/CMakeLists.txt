@@ -5,6 +5,7 @@ add_library(morphotex_io
   image.cpp
   text_mesh_readers.cpp
   mesh_io.cpp
+  read_file.cpp
   preview.cpp
   result_writer.cpp
   scene.cpp

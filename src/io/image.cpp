@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/nearest_pixel.h"
 #include "io/atomic_output.h"
+#include "io/read_file.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -112,14 +113,6 @@ void check_tga(const std::string& path, const std::string& b) {
   if (at > b.size()) throw cut_short();
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the photo");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path + ": cannot read the photo");
-  return bytes;
-}
-
 } // namespace
 
 void check_photo_header(const std::string& path, const std::string& bytes) {
@@ -143,7 +136,7 @@ Image load_image(const std::string& path) {
   std::error_code ec;
   if (path.empty()) throw IoError("the scene names no photo file (\"image\" is empty)");
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": photo not found");
-  return decode_image(path, read_file(path));
+  return decode_image(path, read_file(path, "photo"));
 }
 
 Image decode_image(const std::string& path, const std::string& bytes) {

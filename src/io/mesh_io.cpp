@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/atomic_output.h"
+#include "io/read_file.h"
 #include "io/text_mesh_readers.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -78,14 +79,6 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the mesh");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path + ": cannot read the mesh");
-  return bytes;
-}
-
 /// PLY and STL through OpenMesh, once their headers are known to match the file.
 PolygonSoup read_with_openmesh(const std::string& path) {
   PolyMesh scratch;
@@ -106,14 +99,14 @@ core::Mesh load_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
   PolygonSoup soup;
   if (ext == ".off") {
-    soup = read_off(path, read_bytes(path));
+    soup = read_off(path, read_file(path, "mesh"));
   } else if (ext == ".obj") {
-    soup = read_obj(path, read_bytes(path));
+    soup = read_obj(path, read_file(path, "mesh"));
   } else if (ext == ".ply") {
-    check_ply(path, read_bytes(path));
+    check_ply(path, read_file(path, "mesh"));
     soup = read_with_openmesh(path);
   } else if (ext == ".stl") {
-    check_stl(path, read_bytes(path));
+    check_stl(path, read_file(path, "mesh"));
     soup = read_with_openmesh(path);
   } else {
     throw IoError(path + ": unknown mesh format '" + ext + "' (OFF, OBJ, PLY or STL)");

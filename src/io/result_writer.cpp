@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/quality.h"
 #include "io/atomic_output.h"
+#include "io/read_file.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -29,13 +30,6 @@ const char* mode_name(core::DeformMode mode) {
 }
 
 void write_text(const fs::path& path, const std::string& text) { write_file(path.string(), text); }
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw IoError(path + ": cannot read the photo again to copy it");
-  return bytes;
-}
 
 /// The photo's format from its first bytes, whatever its name says.
 std::string photo_extension(const std::string& bytes) {
@@ -189,7 +183,7 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
   // a photo with alpha is written as loaded (its background takes the
   // subject's colours, see load_image), so that other tools show what the
   // viewer shows. Its name is fixed, so that it never meets an output's.
-  const std::string photo_bytes = photo.has_alpha ? std::string() : read_bytes(photo_path);
+  const std::string photo_bytes = photo.has_alpha ? std::string() : read_file(photo_path, "photo again to copy it");
   const std::string photo_ext = photo_extension(photo_bytes);
   const std::string photo_name = "photo" + (photo_ext.empty() ? std::string(".png") : photo_ext);
   std::ostringstream obj;

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "io/atomic_output.h"
 #include "io/mesh_io.h"
+#include "io/read_file.h"
 
 #include <Eigen/Geometry>
 
@@ -191,11 +192,7 @@ void check_scene_features(Scene& scene, bool solvable) {
 Scene load_scene(const std::string& path, bool solvable) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError(path + ": scene file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the scene file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path + ": cannot read the scene file");
-  Scene scene = parse_scene(path, text);
+  Scene scene = parse_scene(path, read_file(path, "scene file"));
   scene.mesh = load_mesh(scene.mesh_path);
   scene.image = load_image(scene.image_path);
   check_scene_features(scene, solvable);

@@ -5,28 +5,17 @@
 #include "core/shapes.h"
 #include "core/geodesic_oracle.h"
 
+#include "core/test_meshes.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 using namespace morphotex::core;
+using morphotex::testing::jittered_sphere;
 using morphotex::testing::exact_geodesics;
 using morphotex::testing::relative_errors;
 
-namespace {
-
-Mesh jittered_sphere(int subdivisions, double amount, unsigned seed) {
-  Mesh m = icosphere(subdivisions);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, amount);
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    Eigen::Vector3d p = m.V.row(v).transpose() + Eigen::Vector3d(n(rng), n(rng), n(rng));
-    m.V.row(v) = p.normalized().transpose();
-  }
-  return m;
-}
-
-} // namespace
 
 TEST(GeodesicAccuracy, FineSphereWithinOnePercent) {
   const Mesh sphere = icosphere(5); // 10 k vertices

@@ -2,26 +2,16 @@
 #include "core/operators.h"
 #include "core/shapes.h"
 
+#include "core/test_meshes.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 using namespace morphotex::core;
+using morphotex::testing::jittered_sphere;
 
 namespace {
-
-/// An icosphere whose vertices slide along the surface at random: many obtuse
-/// triangles, so that the extrinsic cotangent Laplacian has negative weights.
-Mesh jittered_sphere(int subdivisions, double amount, unsigned seed) {
-  Mesh m = icosphere(subdivisions);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, amount);
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    Eigen::Vector3d p = m.V.row(v).transpose() + Eigen::Vector3d(n(rng), n(rng), n(rng));
-    m.V.row(v) = p.normalized().transpose();
-  }
-  return m;
-}
 
 int negative_off_diagonals(const Eigen::SparseMatrix<double>& K) {
   int count = 0;
