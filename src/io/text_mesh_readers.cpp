@@ -261,11 +261,16 @@ void check_ply(const std::string& path, std::string_view bytes) {
   Lines lines(bytes.substr(0, end));
   std::string_view line;
   bool ascii = false;
+  struct Property {
+    bool list = false;
+    std::string count_type, item_type; // item_type alone for a scalar
+  };
   struct Element {
     std::string name;
     std::int64_t count = 0;
     std::uint64_t min_bytes = 0; // the least one element takes in the body
     int line = 0;
+    std::vector<Property> properties;
   };
   std::vector<Element> elements;
   // OpenMesh's reader trusts the header's grammar (a property before any
@@ -298,6 +303,8 @@ void check_ply(const std::string& path, std::string_view bytes) {
                : (w.size() != 3 || !ply_type_size(w[1])))
         refuse(path, at, "expected 'property TYPE NAME' or 'property list COUNT_TYPE INDEX_TYPE NAME'");
       elements.back().min_bytes += ascii ? 2 : static_cast<std::uint64_t>(ply_type_size(list ? w[2] : w[1]));
+      elements.back().properties.push_back(
+          list ? Property{true, std::string(w[2]), std::string(w[3])} : Property{false, "", std::string(w[1])});
     } else {
       refuse(path, at, "unknown header line " + quoted(w[0]));
     }
@@ -314,16 +321,82 @@ void check_ply(const std::string& path, std::string_view bytes) {
       refuse(path, e.line, "the header declares " + std::to_string(e.count) + " " + e.name +
                                " elements, more than the file's " + std::to_string(body_size) + " bytes of data hold");
   }
-  if (!ascii) return;
-  // The ASCII reader stops at a number it cannot parse and reads on from garbage.
-  Lines data(body == std::string_view::npos ? std::string_view() : bytes.substr(body + 1));
-  while (data.next(line))
-    for (std::string_view word : words(line)) {
-      double value = 0;
-      if (const char* why = parse_number(word, value))
-        throw InputError(path + ": line " + std::to_string(data.number() + lines.number() + 1) + " of the data: " +
-                         quoted(word) + " " + why);
+  // The body, walked element by element without decoding it: OpenMesh's
+  // readers follow a list count wherever it points (an ASCII count of 4e13
+  // reserves gigabytes) and read garbage after a number they cannot parse.
+  constexpr std::int64_t kMaxListLength = 1 << 16;
+  const int header_lines = lines.number() + 1;
+  if (ascii) {
+    Lines data(body == std::string_view::npos ? std::string_view() : bytes.substr(body + 1));
+    const auto next_words = [&](std::vector<std::string_view>& w) {
+      while (data.next(line))
+        if (!(w = words(line)).empty()) return true;
+      return false;
+    };
+    std::vector<std::string_view> w;
+    for (const Element& e : elements)
+      for (std::int64_t n = 0; n < e.count; ++n) {
+        if (!next_words(w))
+          throw InputError(path + ": the file ends after " + std::to_string(n) + " of the header's " +
+                           std::to_string(e.count) + " " + e.name + " elements");
+        const int at = header_lines + data.number();
+        std::size_t k = 0;
+        for (const Property& p : e.properties) {
+          if (p.list) {
+            std::int64_t c = 0;
+            if (k >= w.size() || parse_integer(w[k], c) || c < 0 || c > kMaxListLength ||
+                static_cast<std::size_t>(c) > w.size() - k - 1)
+              refuse(path, at, e.name + " " + std::to_string(n) + ": a bad list length");
+            ++k;
+            for (std::int64_t i = 0; i < c; ++i, ++k) {
+              double value = 0;
+              if (const char* why = parse_number(w[k], value)) refuse(path, at, quoted(w[k]) + " " + why);
+            }
+          } else {
+            double value = 0;
+            if (k >= w.size()) refuse(path, at, e.name + " " + std::to_string(n) + " has too few values");
+            if (const char* why = parse_number(w[k], value)) refuse(path, at, quoted(w[k]) + " " + why);
+            ++k;
+          }
+        }
+        if (k != w.size())
+          refuse(path, at, e.name + " " + std::to_string(n) + " has " + std::to_string(w.size()) +
+                               " values, its properties take " + std::to_string(k));
+      }
+    if (next_words(w)) refuse(path, header_lines + data.number(), "more data after the header's elements");
+    return;
+  }
+  const bool big_endian = bytes.substr(0, end).find("binary_big_endian") != std::string_view::npos;
+  std::uint64_t at = body + 1;
+  const auto read_count = [&](const std::string& type) -> std::int64_t {
+    const int size = ply_type_size(type);
+    if (at + size > bytes.size()) return -1;
+    std::uint64_t u = 0;
+    for (int b = 0; b < size; ++b) {
+      const std::uint64_t byte = static_cast<std::uint8_t>(bytes[at + (big_endian ? b : size - 1 - b)]);
+      u = u << 8 | byte;
     }
+    at += size;
+    const bool is_signed = type == "char" || type == "short" || type == "int" || type == "int8" || type == "int16" ||
+                           type == "int32";
+    if (is_signed && size < 8 && (u >> (8 * size - 1)) & 1) return -1; // negative
+    return static_cast<std::int64_t>(u);
+  };
+  for (const Element& e : elements)
+    for (std::int64_t n = 0; n < e.count; ++n)
+      for (const Property& p : e.properties) {
+        if (p.list) {
+          const std::int64_t c = read_count(p.count_type);
+          if (c < 0 || c > kMaxListLength)
+            throw InputError(path + ": " + e.name + " " + std::to_string(n) + ": a bad list length");
+          at += static_cast<std::uint64_t>(c) * ply_type_size(p.item_type);
+        } else {
+          at += ply_type_size(p.item_type);
+        }
+        if (at > bytes.size())
+          throw InputError(path + ": the file ends inside " + e.name + " " + std::to_string(n) + " of " +
+                           std::to_string(e.count));
+      }
 }
 
 void check_stl(const std::string& path, std::string_view bytes) {

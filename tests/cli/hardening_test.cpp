@@ -237,6 +237,15 @@ TEST_F(Hardening, SizesBeyondMemoryAreRefusedQuickly) {
   expect_refused(with_mesh("bomb-binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
                                               "property float x\nproperty float y\nproperty float z\nend_header\n"),
                  "the header declares 2000000000 vertex elements");
+  // Found by fuzzing: a list length that OpenMesh's readers would reserve.
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  expect_refused(with_mesh("list.ply", header + kTetVertices + "44444444444444 0 1 2\n"),
+                 "list.ply: line 14: face 0: a bad list length");
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 1\nproperty list int int vertex_indices\n"
+                       "end_header\n" + std::string(12, '\0') + le32(2000000000) + std::string(12, '\0');
+  expect_refused(with_mesh("list-binary.ply", binary), "list-binary.ply: face 0: a bad list length");
 }
 
 // 10. Valid input is read, and an unwritable --out is refused before the work.
