@@ -143,12 +143,6 @@ void unpack_normal_sums(const Eigen::MatrixXd& S, Eigen::Index i, Eigen::Matrix4
   pp = S(i, k);
 }
 
-Eigen::Matrix<double, 2, 4> as_matrix(const AffineCamera& cam) {
-  Eigen::Matrix<double, 2, 4> C;
-  C << cam.M.row(0), cam.c(0), cam.M.row(1), cam.c(1);
-  return C;
-}
-
 } // namespace
 
 Eigen::MatrixXd fit_local_cameras(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X, const Eigen::MatrixXd& pixels,

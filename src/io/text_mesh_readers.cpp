@@ -80,7 +80,10 @@ const char* parse_integer(std::string_view word, std::int64_t& value) {
 
 std::string quoted(std::string_view word) {
   constexpr std::size_t kShown = 40;
-  return "'" + std::string(word.substr(0, kShown)) + (word.size() > kShown ? "...'" : "'");
+  std::string out(1, '\'');
+  out.append(word.substr(0, kShown));
+  out.append(word.size() > kShown ? "...'" : "'");
+  return out;
 }
 
 /// One vertex from the first three words.
@@ -290,7 +293,7 @@ void check_ply(const std::string& path, std::string_view bytes) {
       ascii = w[1] == "ascii";
     } else if (w[0] == "element") {
       if (!has_format) refuse(path, at, "an element before the format line");
-      Element e{w.size() > 1 ? std::string(w[1]) : "", 0, 0, at};
+      Element e{w.size() > 1 ? std::string(w[1]) : "", 0, 0, at, {}};
       if (w.size() != 3 || parse_integer(w[2], e.count) || e.count < 0)
         refuse(path, at, "expected 'element NAME COUNT'");
       elements.push_back(e);

@@ -134,7 +134,9 @@ TEST(SolverWorker, StepsOfAnEarlierGenerationAreNeverPublished) {
     worker.run();
     ASSERT_TRUE(wait_for([&] {
       const auto snap = worker.latest();
-      if (snap && snap != before) EXPECT_EQ(snap->generation, generation) << "a stale step was published";
+      if (snap && snap != before) {
+        EXPECT_EQ(snap->generation, generation) << "a stale step was published";
+      }
       return snap && snap->generation >= generation;
     }));
   }

@@ -113,7 +113,7 @@ TEST_F(Hardening, APhotoNamedLikeAnOutputDoesNotClobberIt) {
     ASSERT_EQ(r.code, 0) << name << ": " << r.err;
     EXPECT_EQ(slurp(out() / "result.obj").rfind("# morphotex result", 0), 0u) << name;
     EXPECT_NE(slurp(out() / "result.mtl").find("map_Kd photo.png"), std::string::npos) << name;
-    EXPECT_NO_THROW((void)json::parse(slurp(out() / "report.json"))) << name;
+    EXPECT_TRUE(json::accept(slurp(out() / "report.json"))) << name;
     EXPECT_EQ(slurp(out() / "preview.png").substr(1, 3), "PNG") << name;
     EXPECT_EQ(slurp(out() / "photo.png").substr(1, 3), "PNG") << name;
   }
@@ -264,7 +264,7 @@ TEST_F(Hardening, ASceneWhoseNameIsNotUtf8IsSolved) {
   fs::copy_file(scene_path(), odd);
   const Outcome r = solve(odd);
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NO_THROW((void)json::parse(slurp(out() / "report.json")));
+  EXPECT_TRUE(json::accept(slurp(out() / "report.json")));
 }
 
 TEST_F(Hardening, AnUnwritableOutIsRefusedBeforeTheSolve) {
