@@ -149,11 +149,6 @@ void write_file(const std::string& path, std::string_view bytes) {
     data += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 && errno != EINVAL) {
-    const int error = errno;
-    ::close(fd);
-    fail(path, "cannot write", error);
-  }
   if (::close(fd) != 0) fail(path, "cannot write", errno);
 }
 

@@ -13,8 +13,9 @@ namespace morphotex::io {
 /// the marker does not list.
 inline constexpr const char* kResultMarker = ".morphotex-result";
 
-/// Writes `bytes` to `path` (created or truncated), checking every write,
-/// then fsyncs and closes it.
+/// Writes `bytes` to `path` (created or truncated), checking every write and
+/// the close. Not flushed to disk by itself: write_atomically and
+/// write_folder_atomically fsync what they put in place, once.
 /// \throw EnvironmentError naming `path` (a full disk, no permission)
 void write_file(const std::string& path, std::string_view bytes);
 
