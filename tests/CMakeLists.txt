@@ -11,10 +11,12 @@ endfunction()
 
 morphotex_test(core_tests
   core/cameras_test.cpp
+  core/deformation_test.cpp
   core/heat_geodesics_test.cpp
   core/mesh_test.cpp
   core/quality_test.cpp
   core/solver_test.cpp
+  core/solver_edit_test.cpp
 )
 # The heat method against exact geodesics: CGAL (header-only, libcgal-dev) as a test-only oracle.
 morphotex_test(geodesic_tests core/intrinsic_triangulation_test.cpp core/geodesic_accuracy_test.cpp)

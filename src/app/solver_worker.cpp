@@ -29,7 +29,18 @@ std::uint64_t SolverWorker::set_problem(core::Problem problem, const core::Solve
   params_ = params;
   rebuild_ = true;
   from_original_ = from_original;
+  pending_features_.reset();
   latest_.reset(); // of another problem: never to be shown again
+  cancel_step_locked();
+  wake_.notify_all();
+  return ++generation_;
+}
+
+std::uint64_t SolverWorker::set_features(std::vector<core::Feature> features) {
+  std::lock_guard lock(mutex_);
+  if (pending_problem_) pending_problem_->features = std::move(features);
+  else pending_features_ = std::move(features);
+  rebuild_ = true;
   cancel_step_locked();
   wake_.notify_all();
   return ++generation_;
@@ -65,6 +76,7 @@ void SolverWorker::step() {
 
 std::uint64_t SolverWorker::reset() {
   std::lock_guard lock(mutex_);
+  // The solver keeps its caches: back to the original shape, nothing refactored.
   running_ = false;
   steps_requested_ = 0;
   rebuild_ = true;
@@ -87,58 +99,90 @@ SolverWorker::Status SolverWorker::status() const {
   return s;
 }
 
+namespace {
+
+bool same_mesh(const core::Mesh& a, const core::Mesh& b) {
+  return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.V == b.V && a.F == b.F;
+}
+
+} // namespace
+
+std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem,
+                                bool& usable) {
+  try {
+    if (edit.problem) {
+      const bool keep = solver && same_mesh(solver->problem().mesh, edit.problem->mesh);
+      problem = std::move(*edit.problem);
+      if (!keep) {
+        usable = false;
+        solver.reset(); // free its memory before the next one takes as much
+        solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
+        usable = true;
+        return {};
+      }
+      // The same mesh: a photo or feature edit of the scene, kept in the living solver.
+      usable = false; // until every part of the edit is taken
+      solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features);
+    } else if (edit.features) {
+      problem.features = *edit.features;
+    }
+    if (!solver) {
+      // The last problem was refused: try again with the edit applied.
+      solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
+      usable = true;
+      return {};
+    }
+    usable = false; // until every part of the edit is taken
+    if (edit.features) solver->set_features(*edit.features);
+    solver->set_params(edit.params);
+    if (edit.from_original) solver->restart_from(problem.mesh.V);
+    solver->set_generation(edit.generation);
+    usable = true;
+  } catch (const std::exception& e) { // bad_alloc too: the viewer says it and lives on
+    return e.what();
+  }
+  return {};
+}
+
 void SolverWorker::loop(std::stop_token stop) {
   // Below the render loop: a frame must never wait for a step.
   setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
   std::unique_ptr<core::Solver> solver;
-  core::Problem problem;
+  core::Problem problem; // the last problem asked for, with its latest features
+  bool usable = false;   // the solver holds the latest edit and may step
   while (!stop.stop_requested()) {
     std::stop_token step_token;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, stop, [&] {
-        const bool can_step = solver && !solver->converged() && solver->iteration() < params_.iterations;
-        return rebuild_ || ((running_ || steps_requested_ > 0) && (can_step || !solver));
+        const bool can_step =
+            usable && solver && !solver->converged() && solver->iteration() < params_.iterations;
+        return rebuild_ || ((running_ || steps_requested_ > 0) && (can_step || !usable));
       });
       if (stop.stop_requested()) return;
       if (rebuild_) {
-        // Rebuild outside of the step: cheap (factorisations happen in the first step).
-        const bool original = from_original_ || !solver;
-        Eigen::MatrixXd current;
-        if (!original && solver) current = solver->positions();
-        if (pending_problem_) {
-          problem = std::move(*pending_problem_);
-          pending_problem_.reset();
-        }
+        Edit edit;
+        edit.problem = std::move(pending_problem_);
+        edit.features = std::move(pending_features_);
+        pending_problem_.reset();
+        pending_features_.reset();
+        edit.params = params_;
+        edit.from_original = from_original_;
+        edit.generation = generation_; // bumped by the command that asked for this rebuild
         rebuild_ = false;
         from_original_ = false;
-        const core::SolverParams params = params_;
-        const std::uint64_t generation = generation_; // bumped by the command that asked for this rebuild
         lock.unlock();
-        std::unique_ptr<core::Solver> fresh;
-        std::string error;
-        try {
-          fresh = std::make_unique<core::Solver>(problem, params, generation);
-          if (current.rows() == problem.mesh.V.rows()) fresh->restart_from(current);
-          // A slider move keeps mesh and features: the distances carry over;
-          // any edit keeps the photo: its grown silhouette does.
-          if (solver) {
-            (void)fresh->reuse_distances_from(*solver);
-            (void)fresh->reuse_silhouette_from(*solver);
-          }
-        } catch (const std::exception& e) { // bad_alloc too: the viewer says it and lives on
-          error = e.what();
-        }
+        // Outside the lock: a new mesh builds its solver here (the factorisations wait for the first step).
+        const std::string error = apply(std::move(edit), solver, problem, usable);
         lock.lock();
-        solver = std::move(fresh);
         status_.error = error;
-        status_.generation = generation;
+        status_.generation = generation_;
         status_.iteration = 0;
         status_.converged = false;
-        if (!solver) running_ = false;
+        if (!usable) running_ = false;
         continue;
       }
-      if (!solver) {
+      if (!usable) {
         running_ = false;
         steps_requested_ = 0;
         continue;

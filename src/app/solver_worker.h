@@ -15,8 +15,10 @@ namespace morphotex::app {
 
 /// Runs the alternation on a background thread and publishes every step.
 /// The UI thread posts commands (never blocks on a step) and picks up the
-/// newest snapshot with latest(). A new problem or new parameters cancel the
-/// step in flight and restart from the current shape.
+/// newest snapshot with latest(). Every command cancels the step in flight;
+/// the worker keeps one core::Solver per mesh and forwards edits to it, so
+/// that a feature edit or a slider move keeps the factorisations and the
+/// distances that still hold (docs/architecture.md).
 class SolverWorker {
 public:
   SolverWorker();
@@ -30,6 +32,8 @@ public:
   /// snapshots will carry: nothing of an earlier generation is published
   /// after it, and a new problem or a reset also withdraws the latest snapshot.
   std::uint64_t set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
+  /// New features on the current problem's mesh and photo: restart from the current shape.
+  std::uint64_t set_features(std::vector<core::Feature> features);
   std::uint64_t set_params(const core::SolverParams& params);
   void run();   ///< step until converged or the iteration limit
   void pause();
@@ -53,10 +57,22 @@ private:
   void loop(std::stop_token stop);
   void cancel_step_locked();
 
+  /// What the loop applies before its next step, taken from the inbox at once.
+  struct Edit {
+    std::optional<core::Problem> problem;
+    std::optional<std::vector<core::Feature>> features;
+    core::SolverParams params;
+    bool from_original = false;
+    std::uint64_t generation = 0;
+  };
+  /// Applies an edit to the solver (or builds one); returns the error, empty if none.
+  std::string apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem, bool& usable);
+
   mutable std::mutex mutex_;
   std::condition_variable_any wake_;
   // Inbox, under mutex_.
   std::optional<core::Problem> pending_problem_;
+  std::optional<std::vector<core::Feature>> pending_features_;
   core::SolverParams params_;
   bool rebuild_ = false, from_original_ = false;
   bool running_ = false;

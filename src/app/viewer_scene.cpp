@@ -73,7 +73,10 @@ void Viewer::restart(bool from_original) {
   scene_.features = editor_.features();
   write_autosave();
   try {
-    requested_generation_ = worker_.set_problem(io::to_problem(scene_), params_, from_original);
+    // An edit goes to the worker's living solver as features only; a scene
+    // (or a reset to its original shape) as a whole problem.
+    requested_generation_ = from_original ? worker_.set_problem(io::to_problem(scene_), params_, true)
+                                          : worker_.set_features(io::to_features(scene_));
     if (auto_run_) worker_.run();
   } catch (const std::exception& e) {
     message_ = e.what();
@@ -139,7 +142,7 @@ void Viewer::export_obj() {
     edited.features = editor_.features();
     io::SolveRecord record = io::start_record(edited, params_);
     record.converged = snapshot_->converged;
-    record.steps.push_back(*snapshot_);
+    record.steps.push_back(io::StepRecord::of(*snapshot_));
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
     message_ = "exported " + dir + "/result.obj";

@@ -44,6 +44,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
                 options.scene.c_str(), record.vertex_count, record.feature_count, params.alpha, params.beta,
                 params.epsilon);
   print(line);
+  std::optional<core::Snapshot> last_step;
   while (!solver.converged() && solver.iteration() < params.iterations) {
     auto snap = solver.step();
     if (!snap) break;
@@ -54,10 +55,11 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
                   snap->ms.geodesic, snap->ms.cameras, snap->ms.deform, snap->ms.visibility,
                   snap->converged ? "  converged" : "");
     print(line);
-    record.steps.push_back(std::move(*snap));
+    record.steps.push_back(io::StepRecord::of(*snap));
+    last_step = std::move(snap);
   }
   record.converged = solver.converged();
-  const core::Snapshot& last = record.steps.back();
+  const core::Snapshot& last = *last_step;
   std::size_t textured = 0;
   for (auto t : last.textured) textured += t;
   if (textured == 0) {

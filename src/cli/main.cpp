@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   solve_cmd->add_option("--silhouette-margin", solve.params.silhouette_margin,
                         "Pixels around the photo's alpha silhouette that still give texture (default: 5% of the "
                         "photo's diagonal)");
+  std::string linear_solver = "cholmod";
+  solve_cmd->add_option("--linear-solver", linear_solver,
+                        "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")
+      ->check(CLI::IsMember({"cholmod", "ldlt"}));
   bool no_preview = false;
   solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");
 
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
       solve.params.deform_camera = deform_camera == "local" ? core::DeformCamera::Local : core::DeformCamera::Global;
       solve.params.global_camera =
           global_camera == "paper" ? core::GlobalCameraChoice::Paper : core::GlobalCameraChoice::Robust;
+      solve.params.linear_solver = core::parse_linear_solver(linear_solver);
       solve.preview = !no_preview;
       solve.alpha_set = alpha->count() > 0;
       solve.beta_set = beta->count() > 0;

@@ -3,6 +3,7 @@ add_library(morphotex_core
   deformation.cpp
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
+  linear_solver.cpp
   mesh.cpp
   nearest_pixel.cpp
   operators.cpp

@@ -3,11 +3,11 @@
 #include "core/error.h"
 #include "core/operators.h"
 #include "core/parallel.h"
-#include "core/sparse_cholesky.h"
 
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <map>
 
 namespace morphotex::core {
 
@@ -18,18 +18,64 @@ using SpMat = Eigen::SparseMatrix<double>;
 /// Identity rows and columns for vertices that must not move. They only
 /// connect to other fixed vertices (a component without features), so the
 /// matrix stays symmetric.
-void fix_rows(SpMat& A, const std::vector<std::uint8_t>& movable, int block) {
+void fix_rows(SpMat& A, const std::vector<std::uint8_t>& movable) {
   for (int k = 0; k < A.outerSize(); ++k)
-    for (SpMat::InnerIterator it(A, k); it; ++it) {
-      const bool fixed_row = !movable[it.row() / block], fixed_col = !movable[it.col() / block];
-      if (fixed_row || fixed_col) it.valueRef() = it.row() == it.col() ? 1.0 : 0.0;
-    }
+    for (SpMat::InnerIterator it(A, k); it; ++it)
+      if (!movable[it.row()] || !movable[it.col()]) it.valueRef() = it.row() == it.col() ? 1.0 : 0.0;
 }
 
-/// The rotation R maximising tr(R^T C). Fast path: the polar factor
-/// C (C^T C)^-1/2 from a closed-form 3x3 eigen decomposition; an SVD where C is
-/// near singular or a reflection.
+SpMat selection_matrix(const std::vector<ConstraintSet::Term>& terms, Eigen::Index nv) {
+  std::vector<Eigen::Triplet<double>> sel;
+  for (std::size_t j = 0; j < terms.size(); ++j)
+    for (int k = 0; k < 3; ++k)
+      if (terms[j].point.bary(k) != 0.0) sel.emplace_back(j, terms[j].point.vertices(k), terms[j].point.bary(k));
+  SpMat S(static_cast<Eigen::Index>(terms.size()), nv);
+  S.setFromTriplets(sel.begin(), sel.end());
+  return S;
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- constraints
+
+ConstraintSet::Term& ConstraintSet::term_at(const SurfacePoint& point) {
+  // Features are few and distinct: a linear search from the back finds the
+  // usual case (constraints of one point added one after another) at once.
+  for (auto it = terms_.rbegin(); it != terms_.rend(); ++it)
+    if (it->point == point) return *it;
+  terms_.push_back({point, Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero()});
+  return terms_.back();
+}
+
+void ConstraintSet::add(const ProjectionConstraint& c) {
+  // (M x + c - t)^T W (M x + c - t) = x^T M^T W M x - 2 (M^T W (t - c))^T x + (t - c)^T W (t - c)
+  const Eigen::Matrix2d W = 0.5 * (c.weight + c.weight.transpose());
+  const Eigen::Vector2d d = c.target - c.camera.c;
+  add_quadratic(c.point, c.camera.M.transpose() * W * c.camera.M, c.camera.M.transpose() * (W * d), d.dot(W * d));
+}
+
+void ConstraintSet::add_quadratic(const SurfacePoint& point, const Eigen::Matrix3d& Q, const Eigen::Vector3d& r,
+                                  double constant) {
+  Term& term = term_at(point);
+  term.Q += 0.5 * (Q + Q.transpose());
+  term.r += r;
+  constant_ += constant;
+}
+
+double ConstraintSet::energy(const Eigen::MatrixXd& V) const {
+  double e = constant_;
+  for (const Term& t : terms_) {
+    const Eigen::Vector3d x = t.point.position(V);
+    e += x.dot(t.Q * x) - 2 * t.r.dot(x);
+  }
+  return e;
+}
+
+// ---------------------------------------------------------------- rotations
+
 Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& C) {
+  // Fast path: the polar factor C (C^T C)^-1/2 from a closed-form 3x3 eigen
+  // decomposition; an SVD where C is near singular or a reflection.
   if (C.determinant() > 0) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(C.transpose() * C);
@@ -44,18 +90,26 @@ Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& C) {
   Eigen::Matrix3d U = svd.matrixU();
   Eigen::Matrix3d R = U * svd.matrixV().transpose();
   if (R.determinant() < 0) {
-    U.col(2) *= -1;
+    U.col(2) *= -1; // flip the axis of the smallest singular value
     R = U * svd.matrixV().transpose();
   }
   return R;
 }
 
-} // namespace
+// ---------------------------------------------------------------- operators
+
+ShapeOperators ShapeOperators::build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  ShapeOperators ops;
+  ops.cotan = cotan_stiffness(V, F, &ops.clamped_faces);
+  ops.mass = vertex_areas(V, F);
+  ops.area = face_areas(V, F).sum();
+  return ops;
+}
+
+// ---------------------------------------------------------------- deformer
 
 struct Deformer::Impl {
   Eigen::MatrixXd V0;
-  Eigen::MatrixXi F;
-  std::vector<SurfacePoint> features;
   std::vector<std::uint8_t> movable;
   Eigen::VectorXd mass;
   // Edge weights (clamped cotangents) as adjacency lists.
@@ -68,25 +122,61 @@ struct Deformer::Impl {
   Eigen::VectorXd inv_mass;
   Eigen::MatrixXd rest_normals;          // M^-1 K V0: rest mean-curvature normals (Arap bending)
   double lambda = 0;                     // bending weight (Arap)
-  SpMat selection;                       // #P by #V: feature positions = selection * V
-  double gamma = 0;                      // rotation smoothness weight
-  std::vector<Eigen::Matrix3d> rotations;
+  double gamma = 0;                      // rotation smoothness weight (SrArap)
 
-  // The depth axis has detail + anchor only (A); the image axes add the
-  // photo term, a rank-#P update alpha S^T W S solved by Woodbury's identity
-  // on A's factor, so that one factorisation serves all three axes.
-  SparseCholesky global_solver;
-  bool global_analyzed = false;
-  Eigen::MatrixXd woodbury_Z;                    // A^-1 S^T (#V by #P)
-  Eigen::PartialPivLU<Eigen::MatrixXd> woodbury; // I + alpha W S Z
-  Eigen::VectorXd woodbury_scale;                // alpha W
-  Eigen::VectorXd global_weights; // the feature weights the global factor was built for
-  SparseCholesky local_solver;
-  bool local_analyzed = false;
+  // Caches that depend only on the rest shape, the settings and the constraint points.
+  SpMat A;                                      // (1 - alpha) detail + anchor M, the same for x, y, z
+  std::unique_ptr<LinearSolver> solver;         // A's factor
+  std::vector<SurfacePoint> z_points;           // the points of Z's columns, in order
+  Eigen::MatrixXd Z;                            // A^-1 S^T (#V by #points)
+  Eigen::MatrixXd G;                            // S A^-1 S^T (#points by #points)
+  SpMat S;                                      // #points by #V
 
   [[nodiscard]] Eigen::Index n() const { return V0.rows(); }
 
-  Eigen::MatrixXd arap_rhs() const {
+  void factor(const DeformSettings& s) {
+    if (solver && solver->is_factored()) return;
+    SpMat matrix = (1 - s.alpha) * detail;
+    for (Eigen::Index i = 0; i < n(); ++i) matrix.coeffRef(i, i) += s.anchor * mass(i);
+    fix_rows(matrix, movable);
+    auto fresh = make_linear_solver(s.linear_solver);
+    fresh->factor(matrix, false, "deformation");
+    A = std::move(matrix);
+    solver = std::move(fresh);
+  }
+
+  /// Z and G for the points of `terms`, reusing the columns of points seen last time.
+  void require_columns(const std::vector<ConstraintSet::Term>& terms) {
+    const bool same = terms.size() == z_points.size() &&
+                      std::equal(terms.begin(), terms.end(), z_points.begin(),
+                                 [](const ConstraintSet::Term& t, const SurfacePoint& p) { return t.point == p; });
+    if (same) return;
+    std::map<SurfacePoint, Eigen::Index, SurfacePointLess> known;
+    for (std::size_t k = 0; k < z_points.size(); ++k) known.emplace(z_points[k], static_cast<Eigen::Index>(k));
+    const Eigen::Index P = static_cast<Eigen::Index>(terms.size());
+    Eigen::MatrixXd fresh_Z(n(), P);
+    std::vector<Eigen::Index> missing;
+    for (Eigen::Index j = 0; j < P; ++j) {
+      if (auto it = known.find(terms[j].point); it != known.end()) fresh_Z.col(j) = Z.col(it->second);
+      else missing.push_back(j);
+    }
+    if (!missing.empty()) {
+      Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n(), static_cast<Eigen::Index>(missing.size()));
+      for (std::size_t m = 0; m < missing.size(); ++m) {
+        const SurfacePoint& p = terms[missing[m]].point;
+        for (int k = 0; k < 3; ++k) columns(p.vertices(k), static_cast<Eigen::Index>(m)) += p.bary(k);
+      }
+      const Eigen::MatrixXd solved = solver->solve(columns);
+      for (std::size_t m = 0; m < missing.size(); ++m) fresh_Z.col(missing[m]) = solved.col(static_cast<Eigen::Index>(m));
+    }
+    Z = std::move(fresh_Z);
+    S = selection_matrix(terms, n());
+    G = S * Z;
+    z_points.clear();
+    for (const auto& t : terms) z_points.push_back(t.point);
+  }
+
+  Eigen::MatrixXd arap_rhs(const std::vector<Eigen::Matrix3d>& rotations) const {
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n(), 3);
     if (lambda > 0) {
       Eigen::MatrixXd turned(n(), 3);
@@ -107,20 +197,7 @@ struct Deformer::Impl {
     return b;
   }
 
-  /// Local/global rounds per call: one for the Laplacian mode, which has no rotations.
-  [[nodiscard]] int rounds(const DeformSettings& s) const {
-    return s.mode == DeformMode::Laplacian ? 1 : std::max(1, s.arap_iterations);
-  }
-
-  /// The detail term's right-hand side at `current`: the local step (rotations
-  /// fitted to it) for the ARAP modes, the rest Laplacian coordinates otherwise.
-  Eigen::MatrixXd detail_rhs(const Eigen::MatrixXd& current, DeformMode mode) {
-    if (mode == DeformMode::Laplacian) return rest_laplacian;
-    fit_rotations(current);
-    return arap_rhs();
-  }
-
-  void fit_rotations(const Eigen::MatrixXd& V) {
+  void fit_rotations(const Eigen::MatrixXd& V, std::vector<Eigen::Matrix3d>& rotations) const {
     Eigen::MatrixXd normals;
     if (lambda > 0) normals = inv_mass.asDiagonal() * (cotan * V);
     if (gamma == 0) {
@@ -139,6 +216,7 @@ struct Deformer::Impl {
       }, 256);
       return;
     }
+    // SR-ARAP: a Gauss-Seidel sweep, colour by colour, reading the neighbours' rotations.
     for (const auto& group : colours)
       parallel_for(group.size(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t g = begin; g < end; ++g) {
@@ -157,18 +235,17 @@ struct Deformer::Impl {
   }
 };
 
-Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, std::vector<SurfacePoint> features,
+Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const ShapeOperators& operators,
                    std::vector<std::uint8_t> movable, const DeformSettings& settings)
     : impl_(std::make_unique<Impl>()), settings_(settings) {
+  (void)F; // the operators carry the connectivity
   auto& d = *impl_;
   d.V0 = V0;
-  d.F = F;
-  d.features = std::move(features);
   d.movable = std::move(movable);
-  d.mass = vertex_areas(V0, F);
+  d.mass = operators.mass;
   const Eigen::Index nv = V0.rows();
+  const SpMat& K = operators.cotan;
 
-  const SpMat K = cotan_stiffness(V0, F);
   // ARAP edge weights: cotangent weights clamped at zero keep every edge term convex.
   std::vector<Eigen::Triplet<double>> arap;
   d.adj_start.assign(nv + 1, 0);
@@ -208,7 +285,6 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, std::vec
 
   d.cotan = K;
   d.inv_mass = d.mass.cwiseInverse();
-  const double area = face_areas(V0, F).sum();
   if (settings.mode == DeformMode::Laplacian) {
     d.detail = K * d.inv_mass.asDiagonal() * K;
     d.rest_laplacian = d.detail * V0;
@@ -216,159 +292,147 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, std::vec
     d.detail.resize(nv, nv);
     d.detail.setFromTriplets(arap.begin(), arap.end());
     if (settings.mode == DeformMode::SrArap) {
-      d.gamma = settings.bending * area;
+      d.gamma = settings.bending * operators.area;
     } else if (settings.bending > 0) {
-      d.lambda = settings.bending * area;
+      d.lambda = settings.bending * operators.area;
       d.rest_normals = d.inv_mass.asDiagonal() * (K * V0);
       d.detail += d.lambda * SpMat(K * d.inv_mass.asDiagonal() * K);
     }
   }
-  d.rotations.assign(nv, Eigen::Matrix3d::Identity());
-
-  std::vector<Eigen::Triplet<double>> sel;
-  for (std::size_t j = 0; j < d.features.size(); ++j)
-    for (int k = 0; k < 3; ++k)
-      if (d.features[j].bary(k) != 0.0) sel.emplace_back(j, d.features[j].vertices(k), d.features[j].bary(k));
-  d.selection.resize(static_cast<Eigen::Index>(d.features.size()), nv);
-  d.selection.setFromTriplets(sel.begin(), sel.end());
 }
 
 Deformer::~Deformer() = default;
 
-Eigen::MatrixXd Deformer::deform_global(const Eigen::MatrixXd& V, const AffineCamera& camera,
-                                        const Eigen::MatrixXd& pixels, const Eigen::VectorXd& feature_weight) {
-  auto& d = *impl_;
-  const double alpha = settings_.alpha;
-  const SpMat& S = d.selection;
-
-  // The camera's frame: M = U diag(sigma) [a1 a2]^T; a3 completes it.
-  Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(camera.M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d Vs = svd.matrixV();
-  Eigen::Matrix3d frame; // rows a1, a2, a3
-  frame.row(0) = Vs.col(0).transpose();
-  frame.row(1) = Vs.col(1).transpose();
-  frame.row(2) = Vs.col(0).cross(Vs.col(1)).transpose();
-  const Eigen::Vector2d sigma = svd.singularValues().cwiseMax(1e-12);
-
-  // Targets in the frame's image axes; the photo says nothing about depth.
-  const Eigen::Index P = pixels.rows();
-  Eigen::MatrixXd target(P, 2);
-  for (Eigen::Index j = 0; j < P; ++j) {
-    const Eigen::Vector2d q = svd.matrixU().transpose() * (pixels.row(j).transpose() - camera.c);
-    target(j, 0) = q(0) / sigma(0);
-    target(j, 1) = q(1) / sigma(1);
-  }
-
-  if (!d.global_analyzed || d.global_weights.size() != feature_weight.size() ||
-      (d.global_weights - feature_weight).norm() > 1e-12 * feature_weight.norm()) {
-    if (!d.global_analyzed) {
-      SpMat A = (1 - alpha) * d.detail;
-      for (Eigen::Index i = 0; i < d.n(); ++i) A.coeffRef(i, i) += settings_.anchor * d.mass(i);
-      fix_rows(A, d.movable, 1);
-      d.global_solver.analyzePattern(A);
-      d.global_solver.factorize(A);
-      if (d.global_solver.info() != Eigen::Success)
-        throw SolverError("deformation: the system matrix is not positive definite");
-      d.woodbury_Z = d.global_solver.solve(Eigen::MatrixXd(S.transpose()));
-      d.global_analyzed = true;
-    }
-    d.woodbury_scale = alpha * feature_weight;
-    const Eigen::MatrixXd SZ = S * d.woodbury_Z;
-    d.woodbury.compute(Eigen::MatrixXd::Identity(SZ.rows(), SZ.cols()) + d.woodbury_scale.asDiagonal() * SZ);
-    d.global_weights = feature_weight;
-  }
-
-  const Eigen::MatrixXd photo_rhs = S.transpose() * (feature_weight.asDiagonal() * target);
-  Eigen::MatrixXd current = V;
-  for (int round = 0; round < d.rounds(settings_); ++round) {
-    const Eigen::MatrixXd detail_rhs = d.detail_rhs(current, settings_.mode);
-    const Eigen::MatrixXd current_frame = current * frame.transpose();
-    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs * frame.transpose() +
-                          settings_.anchor * (d.mass.asDiagonal() * current_frame);
-    rhs.leftCols<2>() += alpha * photo_rhs;
-    for (Eigen::Index i = 0; i < d.n(); ++i)
-      if (!d.movable[i]) rhs.row(i) = current_frame.row(i);
-    Eigen::MatrixXd solved = d.global_solver.solve(rhs);
-    if (alpha > 0) {
-      const Eigen::MatrixXd Sy = S * solved.leftCols<2>();
-      solved.leftCols<2>() -= d.woodbury_Z * d.woodbury.solve(d.woodbury_scale.asDiagonal() * Sy);
-    }
-    current = solved * frame;
-  }
-  return current;
+std::vector<Eigen::Matrix3d> Deformer::fit_rotations(const Eigen::MatrixXd& V,
+                                                     std::vector<Eigen::Matrix3d> rotations) const {
+  rotations.resize(impl_->n(), Eigen::Matrix3d::Identity());
+  if (settings_.mode != DeformMode::Laplacian) impl_->fit_rotations(V, rotations);
+  return rotations;
 }
 
-Eigen::MatrixXd Deformer::deform_local(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& Q,
-                                       const std::vector<Eigen::Vector3d>& r) {
+Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations,
+                                  const ConstraintSet& photo, std::stop_token stop) const {
   auto& d = *impl_;
   const double alpha = settings_.alpha;
   const Eigen::Index nv = d.n();
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(9 * d.detail.nonZeros() + 81 * d.features.size() + 3 * nv);
-  for (int k = 0; k < d.detail.outerSize(); ++k)
-    for (SpMat::InnerIterator it(d.detail, k); it; ++it)
-      for (int a = 0; a < 3; ++a) triplets.emplace_back(3 * it.row() + a, 3 * it.col() + a, (1 - alpha) * it.value());
-  Eigen::VectorXd photo_rhs = Eigen::VectorXd::Zero(3 * nv);
-  for (std::size_t j = 0; j < d.features.size(); ++j) {
-    const SurfacePoint& f = d.features[j];
-    for (int s = 0; s < 3; ++s)
-      for (int t = 0; t < 3; ++t) {
-        const double bb = f.bary(s) * f.bary(t);
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b)
-            triplets.emplace_back(3 * f.vertices(s) + a, 3 * f.vertices(t) + b, alpha * bb * Q[j](a, b));
-      }
-    for (int s = 0; s < 3; ++s) photo_rhs.segment<3>(3 * f.vertices(s)) += alpha * f.bary(s) * r[j];
-  }
-  for (Eigen::Index i = 0; i < nv; ++i)
-    for (int a = 0; a < 3; ++a) triplets.emplace_back(3 * i + a, 3 * i + a, settings_.anchor * d.mass(i));
-  SpMat A(3 * nv, 3 * nv);
-  A.setFromTriplets(triplets.begin(), triplets.end());
-  fix_rows(A, d.movable, 3);
-  if (!d.local_analyzed) d.local_solver.analyzePattern(A);
-  d.local_analyzed = true;
-  d.local_solver.factorize(A);
-  if (d.local_solver.info() != Eigen::Success)
-    throw SolverError("deformation (local cameras): the system matrix is not positive definite");
+  d.factor(settings_);
+  throw_if_cancelled(stop);
 
-  Eigen::MatrixXd current = V;
-  for (int round = 0; round < d.rounds(settings_); ++round) {
-    const Eigen::MatrixXd detail_rhs = d.detail_rhs(current, settings_.mode);
-    Eigen::VectorXd rhs(3 * nv);
-    for (Eigen::Index i = 0; i < nv; ++i) {
-      if (!d.movable[i]) {
-        rhs.segment<3>(3 * i) = current.row(i).transpose();
-        continue;
-      }
-      rhs.segment<3>(3 * i) = (1 - alpha) * detail_rhs.row(i).transpose() + photo_rhs.segment<3>(3 * i) +
-                              settings_.anchor * d.mass(i) * current.row(i).transpose();
+  // The photo term alpha sum_j x_j^T Q_j x_j - 2 r_j^T x_j, x_j = s_j^T X, is
+  // the rank-R update B B^T of the 3N system (I_3 (x) A), one block of
+  // columns L_j (x) s_j per point with alpha Q_j = L_j L_j^T. Woodbury:
+  //   (A3 + B B^T)^-1 = A3^-1 - A3^-1 B (I + B^T A3^-1 B)^-1 B^T A3^-1,
+  // where A3^-1 (L (x) s_j) = L (x) z_j and B^T A3^-1 B = (L_j^T L_l) G_jl.
+  const auto& terms = photo.terms();
+  const bool has_photo = alpha > 0 && !terms.empty();
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> L;
+  Eigen::PartialPivLU<Eigen::MatrixXd> capacitance;
+  std::vector<Eigen::Index> offset;
+  Eigen::MatrixXd photo_rhs = Eigen::MatrixXd::Zero(nv, 3);
+  if (has_photo) {
+    d.require_columns(terms);
+    throw_if_cancelled(stop);
+    const std::size_t P = terms.size();
+    L.resize(P);
+    offset.assign(P + 1, 0);
+    for (std::size_t j = 0; j < P; ++j) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(alpha * terms[j].Q);
+      const Eigen::Vector3d lambda = eig.eigenvalues();
+      const double top = std::max(lambda(2), 0.0);
+      int rank = 0;
+      for (int k = 0; k < 3; ++k) rank += lambda(k) > 1e-12 * top && top > 0;
+      L[j].resize(3, rank);
+      for (int k = 0, c = 0; k < 3; ++k)
+        if (lambda(k) > 1e-12 * top && top > 0) L[j].col(c++) = eig.eigenvectors().col(k) * std::sqrt(lambda(k));
+      offset[j + 1] = offset[j] + rank;
     }
-    const Eigen::VectorXd x = d.local_solver.solve(rhs);
-    for (Eigen::Index i = 0; i < nv; ++i) current.row(i) = x.segment<3>(3 * i).transpose();
+    const Eigen::Index R = offset[P];
+    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(R, R);
+    for (std::size_t j = 0; j < P; ++j)
+      for (std::size_t l = 0; l < P; ++l)
+        if (L[j].cols() && L[l].cols())
+          C.block(offset[j], offset[l], L[j].cols(), L[l].cols()) += d.G(j, l) * (L[j].transpose() * L[l]);
+    capacitance.compute(C);
+    for (std::size_t j = 0; j < P; ++j)
+      for (int k = 0; k < 3; ++k)
+        if (terms[j].point.bary(k) != 0)
+          photo_rhs.row(terms[j].point.vertices(k)) += alpha * terms[j].point.bary(k) * terms[j].r.transpose();
   }
-  return current;
+
+  Result result;
+  result.rotations = rotations;
+  result.rotations.resize(nv, Eigen::Matrix3d::Identity());
+  Eigen::MatrixXd current = V;
+  const int rounds = settings_.mode == DeformMode::Laplacian ? 1 : std::max(1, settings_.arap_iterations);
+  for (int round = 0; round < rounds; ++round) {
+    Eigen::MatrixXd detail_rhs;
+    if (settings_.mode == DeformMode::Laplacian) {
+      detail_rhs = d.rest_laplacian;
+    } else {
+      d.fit_rotations(current, result.rotations);
+      throw_if_cancelled(stop);
+      detail_rhs = d.arap_rhs(result.rotations);
+    }
+    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + settings_.anchor * (d.mass.asDiagonal() * current) + photo_rhs;
+    for (Eigen::Index i = 0; i < nv; ++i)
+      if (!d.movable[i]) rhs.row(i) = current.row(i);
+    // Solved for the update from `current`: the right-hand side is then the
+    // residual force, small near the solution, so that Woodbury's subtraction
+    // below does not cancel away digits when the photo term is stiff.
+    rhs -= d.A * current;
+    if (has_photo) {
+      const Eigen::MatrixXd X = d.S * current;
+      for (std::size_t j = 0; j < terms.size(); ++j) {
+        const Eigen::RowVector3d force = alpha * (terms[j].Q * X.row(j).transpose()).transpose();
+        for (int k = 0; k < 3; ++k)
+          if (terms[j].point.bary(k) != 0) rhs.row(terms[j].point.vertices(k)) -= terms[j].point.bary(k) * force;
+      }
+    }
+    Eigen::MatrixXd solved = d.solver->solve(rhs);
+    throw_if_cancelled(stop);
+    if (has_photo) {
+      // u = C^-1 B^T y, then X -= A3^-1 B u: per point, Z's column times L_j u_j.
+      const Eigen::MatrixXd SY = d.S * solved; // #P by 3: the points on the solve without the term
+      Eigen::VectorXd By(offset.back());
+      for (std::size_t j = 0; j < terms.size(); ++j)
+        if (L[j].cols()) By.segment(offset[j], L[j].cols()) = L[j].transpose() * SY.row(j).transpose();
+      const Eigen::VectorXd u = capacitance.solve(By);
+      Eigen::MatrixXd coefficients(static_cast<Eigen::Index>(terms.size()), 3);
+      coefficients.setZero();
+      for (std::size_t j = 0; j < terms.size(); ++j)
+        if (L[j].cols()) coefficients.row(j) = (L[j] * u.segment(offset[j], L[j].cols())).transpose();
+      solved -= d.Z * coefficients;
+    }
+    solved += current;
+    current = std::move(solved);
+  }
+  result.V = std::move(current);
+  result.detail = detail_energy(result.V, result.rotations);
+  return result;
 }
 
-double Deformer::detail_energy(const Eigen::MatrixXd& V) const {
+double Deformer::detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations) const {
   const auto& d = *impl_;
   if (settings_.mode == DeformMode::Laplacian) {
     const Eigen::MatrixXd U = V - d.V0;
     return (U.transpose() * (d.detail * U)).trace();
   }
+  const auto R = [&](Eigen::Index i) -> Eigen::Matrix3d {
+    return i < static_cast<Eigen::Index>(rotations.size()) ? rotations[i] : Eigen::Matrix3d::Identity();
+  };
   double energy = 0;
   if (d.lambda > 0) {
     const Eigen::MatrixXd normals = d.inv_mass.asDiagonal() * (d.cotan * V);
     for (Eigen::Index i = 0; i < d.n(); ++i)
-      energy += d.lambda * d.mass(i) *
-                (normals.row(i).transpose() - d.rotations[i] * d.rest_normals.row(i).transpose()).squaredNorm();
+      energy += d.lambda * d.mass(i) * (normals.row(i).transpose() - R(i) * d.rest_normals.row(i).transpose()).squaredNorm();
   }
   for (Eigen::Index i = 0; i < d.n(); ++i)
     for (int k = d.adj_start[i]; k < d.adj_start[i + 1]; ++k) {
       const int j = d.adj_index[k];
       const Eigen::Vector3d e = (V.row(i) - V.row(j)).transpose();
       const Eigen::Vector3d e0 = (d.V0.row(i) - d.V0.row(j)).transpose();
-      energy += 0.5 * d.adj_weight[k] *
-                ((e - d.rotations[i] * e0).squaredNorm() + d.gamma * (d.rotations[i] - d.rotations[j]).squaredNorm());
+      energy += 0.5 * d.adj_weight[k] * ((e - R(i) * e0).squaredNorm() + d.gamma * (R(i) - R(j)).squaredNorm());
     }
   return energy;
 }

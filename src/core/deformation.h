@@ -1,12 +1,14 @@
 #pragma once
 
 #include "core/cameras.h"
+#include "core/linear_solver.h"
 #include "core/surface_point.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include <memory>
+#include <stop_token>
 #include <vector>
 
 namespace morphotex::core {
@@ -28,39 +30,112 @@ struct DeformSettings {
   double bending = 0.01;
   double anchor = 1e-2;      ///< weak pull of every vertex to where it is (makes every alpha solvable)
   int arap_iterations = 2;   ///< local/global rounds per call
+  LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
+
+  [[nodiscard]] bool operator==(const DeformSettings&) const = default;
 };
 
-/// Detail-preserving deformation with a projection constraint (Huang et al.
-/// 2006): minimises (1 - alpha) E_detail(V') + alpha E_photo(V') where E_photo
-/// pulls each feature onto the ray of its pixel. All positions are in the
-/// solver's normalised units. The rest shape and features are fixed at
-/// construction; systems are factored once per feature weighting.
+/// One residual of the photo term on a surface point x of the shape:
+///   (M x + c - target)^T weight (M x + c - target).
+/// `weight` is a symmetric positive semi-definite 2x2 matrix: w I pulls the
+/// point onto its pixel's ray, w n n^T only across a line with normal n (a
+/// contour constraint). Any affine camera: the global one, a vertex's own, a
+/// second photo's.
+struct ProjectionConstraint {
+  SurfacePoint point;
+  AffineCamera camera;
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d weight = Eigen::Matrix2d::Identity();
+};
+
+/// The photo term as data: a sum of quadratics x^T Q x - 2 r^T x + constant in
+/// the positions x of surface points. Constraints on the same point are summed
+/// into one term, so that the deformation's low-rank update has at most rank 3
+/// per distinct point, whatever the number of constraints.
+class ConstraintSet {
+public:
+  struct Term {
+    SurfacePoint point;
+    Eigen::Matrix3d Q = Eigen::Matrix3d::Zero(); ///< symmetric positive semi-definite
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  };
+
+  void add(const ProjectionConstraint& constraint);
+  /// Adds x^T Q x - 2 r^T x + constant on the point's position x.
+  void add_quadratic(const SurfacePoint& point, const Eigen::Matrix3d& Q, const Eigen::Vector3d& r,
+                     double constant = 0);
+
+  [[nodiscard]] const std::vector<Term>& terms() const { return terms_; }
+  [[nodiscard]] bool empty() const { return terms_.empty(); }
+  /// The term's value on the shape V (#V by 3).
+  [[nodiscard]] double energy(const Eigen::MatrixXd& V) const;
+
+private:
+  Term& term_at(const SurfacePoint& point);
+  std::vector<Term> terms_;
+  double constant_ = 0;
+};
+
+/// The closest rotation R (det +1) to C in the Frobenius norm: the R maximising tr(R^T C).
+[[nodiscard]] Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& C);
+
+/// The shape operators of a rest shape that several parts of the solver
+/// need: built once per shape (the cotangent matrix is the costliest).
+struct ShapeOperators {
+  Eigen::SparseMatrix<double> cotan; ///< K, cotangents of sliver faces clamped
+  Eigen::VectorXd mass;              ///< lumped vertex areas
+  double area = 0;                   ///< total surface area
+  int clamped_faces = 0;             ///< faces whose cotangents were clamped
+
+  [[nodiscard]] static ShapeOperators build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+};
+
+/// Detail-preserving deformation with a photo term (Huang et al. 2006):
+/// minimises (1 - alpha) E_detail(V') + alpha E_photo(V') + anchor, where
+/// E_photo is a ConstraintSet given at each call. All positions are in the
+/// solver's normalised units.
+///
+/// What it caches, and what rebuilds it: the factor of A = (1 - alpha) detail
+/// + anchor (one matrix for the three axes) lives as long as the Deformer
+/// (rest shape, mode, alpha, bending); the columns A^-1 s_j of the constraint
+/// points are kept per point, so that a new point costs one back-substitution
+/// and a moved target nothing. The photo term is a low-rank update of the
+/// 3N x 3N system, solved by Woodbury's identity on A's factor: the image
+/// axes may be coupled (any camera, any 2x2 weight).
+///
+/// deform() changes no result-bearing state: rotations come in and go out,
+/// and the caches it fills depend only on the rest shape and the points.
 class Deformer {
 public:
   /// \param V0 #V by 3 rest shape, \param F #F by 3 faces
   /// \param movable #V flags: vertices that may move (components with features)
-  Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, std::vector<SurfacePoint> features,
+  Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const ShapeOperators& operators,
            std::vector<std::uint8_t> movable, const DeformSettings& settings);
   ~Deformer();
   Deformer(const Deformer&) = delete;
   Deformer& operator=(const Deformer&) = delete;
 
-  /// Deformation under one global camera. The projection term is measured in
-  /// the camera's own frame (pixel residuals divided by the camera's singular
-  /// values), so the three axes decouple and share one factorisation.
-  /// \param V current shape, \param pixels #P by 2, \param feature_weight #P (omega_j)
-  [[nodiscard]] Eigen::MatrixXd deform_global(const Eigen::MatrixXd& V, const AffineCamera& camera,
-                                              const Eigen::MatrixXd& pixels, const Eigen::VectorXd& feature_weight);
+  struct Result {
+    Eigen::MatrixXd V;                    ///< the deformed shape
+    /// The last local step's rotations, fitted to the shape its round started
+    /// from (identities in Laplacian mode); the next call starts from them.
+    std::vector<Eigen::Matrix3d> rotations;
+    double detail = 0; ///< E_detail of V with these rotations
+  };
 
-  /// Deformation under every vertex's own camera: the photo term is
-  /// sum_j x_j^T Q_j x_j - 2 r_j^T x_j for feature positions x_j (3N coupled system).
-  /// \param Q #P 3x3 blocks, \param r #P 3-vectors
-  [[nodiscard]] Eigen::MatrixXd deform_local(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& Q,
-                                             const std::vector<Eigen::Vector3d>& r);
+  /// arap_iterations local/global rounds from the shape V and the rotations
+  /// `rotations` (empty: identities). \throw Cancelled when stop is requested (checked within rounds)
+  [[nodiscard]] Result deform(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations,
+                              const ConstraintSet& photo, std::stop_token stop = {}) const;
 
-  /// E_detail of V with the current rotations (ARAP) or against the rest
+  /// E_detail of V with the given rotations (ARAP) or against the rest
   /// Laplacian coordinates (Laplacian mode). 0 at the rest shape.
-  [[nodiscard]] double detail_energy(const Eigen::MatrixXd& V) const;
+  [[nodiscard]] double detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations) const;
+
+  /// The rotations of the local step fitted to V, starting from `rotations`
+  /// (SR-ARAP's sweep reads its neighbours'). Laplacian mode: identities.
+  [[nodiscard]] std::vector<Eigen::Matrix3d> fit_rotations(const Eigen::MatrixXd& V,
+                                                           std::vector<Eigen::Matrix3d> rotations) const;
 
   [[nodiscard]] const DeformSettings& settings() const { return settings_; }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <stop_token>
 #include <string>
 
 namespace morphotex {
@@ -46,5 +47,16 @@ class GlError : public Error {
 public:
   using Error::Error;
 };
+
+/// A stop was requested inside a long phase. Not an Error: nobody reports it;
+/// the solver catches it and drops the step (whose work is all on copies).
+class Cancelled : public std::exception {
+public:
+  [[nodiscard]] const char* what() const noexcept override { return "cancelled"; }
+};
+
+inline void throw_if_cancelled(const std::stop_token& stop) {
+  if (stop.stop_requested()) throw Cancelled();
+}
 
 } // namespace morphotex

@@ -5,7 +5,6 @@
 #include "core/mesh.h"
 #include "core/operators.h"
 #include "core/parallel.h"
-#include "core/sparse_cholesky.h"
 
 #include <Eigen/Geometry>
 
@@ -15,14 +14,16 @@
 namespace morphotex::core {
 
 struct HeatGeodesics::Factors {
-  SparseCholesky heat;    // M + t K
-  SparseCholesky poisson; // K + tiny I
+  std::unique_ptr<LinearSolver> heat;    // M + t K
+  std::unique_ptr<LinearSolver> poisson; // K + tiny I
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> grad; // #F by 6: 2D gradients of the three hat functions
   Eigen::VectorXd area;   // #F
-  bool analyzed = false;
 };
 
-HeatGeodesics::HeatGeodesics() : factors_(std::make_unique<Factors>()) {}
+HeatGeodesics::HeatGeodesics(LinearSolverKind solver) : factors_(std::make_unique<Factors>()) {
+  factors_->heat = make_linear_solver(solver);
+  factors_->poisson = make_linear_solver(solver);
+}
 HeatGeodesics::~HeatGeodesics() = default;
 
 void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
@@ -51,15 +52,9 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   }
   auto& fac = *factors_;
   // Other flips give another sparsity pattern: analyse again.
-  if (!fac.analyzed || fac.heat.rows() != heat.rows() || !same_pattern) {
-    fac.heat.analyzePattern(heat);
-    fac.poisson.analyzePattern(poisson);
-    fac.analyzed = true;
-  }
-  fac.heat.factorize(heat);
-  fac.poisson.factorize(poisson);
-  if (fac.heat.info() != Eigen::Success || fac.poisson.info() != Eigen::Success)
-    throw SolverError("heat geodesics: the cotangent Laplacian could not be factored");
+  factored_ = false;
+  fac.heat->factor(heat, same_pattern, "heat geodesics (heat flow)");
+  fac.poisson->factor(poisson, same_pattern, "heat geodesics (the cotangent Laplacian)");
 
   // Gradients of the hat functions in each face's own plane (2D layout).
   fac.area = intrinsic.face_areas();
@@ -81,7 +76,7 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   factored_ = true;
 }
 
-Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& sources) const {
+Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& sources, std::stop_token stop) const {
   assert(factored_);
   const Eigen::Index nv = static_cast<Eigen::Index>(vertex_component_.size()), nf = F_.rows();
   const Eigen::Index ns = static_cast<Eigen::Index>(sources.size());
@@ -89,11 +84,12 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
   const auto& fac = *factors_;
   constexpr Eigen::Index chunk = 32; // bounds the temporary memory to 32 columns
   for (Eigen::Index begin = 0; begin < ns; begin += chunk) {
+    throw_if_cancelled(stop);
     const Eigen::Index cols = std::min(chunk, ns - begin);
     Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(nv, cols);
     for (Eigen::Index s = 0; s < cols; ++s)
       for (int k = 0; k < 3; ++k) delta(sources[begin + s].vertices(k), s) += sources[begin + s].bary(k);
-    const Eigen::MatrixXd u = fac.heat.solve(delta);
+    const Eigen::MatrixXd u = fac.heat->solve(delta);
 
     // Normalised negative gradient per face, integrated divergence per vertex.
     // Faces outside, sources inside: each face's data is read once per chunk,
@@ -130,7 +126,7 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
         },
         8);
     const Eigen::MatrixXd divergence = div_rows;
-    const Eigen::MatrixXd phi = fac.poisson.solve(divergence);
+    const Eigen::MatrixXd phi = fac.poisson->solve(divergence);
 
     parallel_for(
         cols,

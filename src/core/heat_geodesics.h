@@ -1,10 +1,12 @@
 #pragma once
 
+#include "core/linear_solver.h"
 #include "core/surface_point.h"
 
 #include <Eigen/Core>
 
 #include <memory>
+#include <stop_token>
 #include <vector>
 
 namespace morphotex::core {
@@ -19,7 +21,7 @@ namespace morphotex::core {
 /// distance from that face's corners.
 class HeatGeodesics {
 public:
-  HeatGeodesics();
+  explicit HeatGeodesics(LinearSolverKind solver = LinearSolverKind::Cholmod);
   ~HeatGeodesics();
   HeatGeodesics(const HeatGeodesics&) = delete;
   HeatGeodesics& operator=(const HeatGeodesics&) = delete;
@@ -32,7 +34,9 @@ public:
   /// Distances from every source to every vertex: #V by #sources, in the units
   /// of V, +infinity where a vertex is in another component than the source.
   /// \pre factor() was called
-  [[nodiscard]] Eigen::MatrixXd distances(const std::vector<SurfacePoint>& sources) const;
+  /// \throw Cancelled when stop is requested (checked between blocks of sources)
+  [[nodiscard]] Eigen::MatrixXd distances(const std::vector<SurfacePoint>& sources,
+                                          std::stop_token stop = {}) const;
 
   [[nodiscard]] bool is_factored() const { return factored_; }
 

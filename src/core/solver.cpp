@@ -1,10 +1,9 @@
 #include "core/solver.h"
 
-#include "core/nearest_pixel.h"
-
 #include "core/error.h"
 #include "core/heat_geodesics.h"
 #include "core/nearest_pixel.h"
+#include "core/visibility.h"
 #include "core/operators.h"
 #include "core/parallel.h"
 
@@ -16,7 +15,7 @@
 #include <unistd.h>
 #include <cmath>
 #include <limits>
-#include <set>
+#include <map>
 
 namespace morphotex::core {
 
@@ -50,7 +49,33 @@ Eigen::MatrixXd cameras_to_mesh_units(const Eigen::MatrixXd& cameras, const Eige
   return out;
 }
 
+
+/// Per face: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch.
+std::vector<float> face_stretch(const Snapshot& snap, const Eigen::MatrixXi& F) {
+  const Eigen::VectorXd area = face_areas(snap.V, F);
+  const double scale = snap.global_camera.scale();
+  std::vector<float> stretch(static_cast<std::size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector2d a = snap.uv.row(F(f, 1)) - snap.uv.row(F(f, 0));
+    const Eigen::Vector2d b = snap.uv.row(F(f, 2)) - snap.uv.row(F(f, 0));
+    const double ratio = 0.5 * std::abs(a.x() * b.y() - a.y() * b.x()) / std::max(1e-30, area(f) * scale * scale);
+    stretch[f] = static_cast<float>(0.5 * std::log2(std::max(ratio, 1e-6)));
+  }
+  return stretch;
+}
+
 } // namespace
+
+const char* to_string(Phase phase) {
+  switch (phase) {
+  case Phase::Geodesics: return "geodesics";
+  case Phase::Cameras: return "cameras";
+  case Phase::GlobalCamera: return "global camera";
+  case Phase::Deformation: return "deformation";
+  case Phase::Visibility: return "visibility";
+  }
+  return "?";
+}
 
 void check_weight_params(double beta, double epsilon) {
   if (!(beta > 0 && beta <= kMaxBeta))
@@ -86,9 +111,10 @@ void check_features(const Problem& problem) {
   if (features.size() > kMaxFeatures)
     throw InputError(std::to_string(features.size()) + " features: at most " + std::to_string(kMaxFeatures) +
                      " are supported (the solver keeps dense #V x #P and #P x #P matrices)");
-  // The dense distance, weight and Woodbury matrices, with room for copies.
+  // The dense distance, weight and Woodbury matrices, with room for copies
+  // (the capacitance matrix is up to 3P x 3P).
   const double count = static_cast<double>(features.size());
-  const double bytes = 8.0 * (4.0 * nv * count + 4.0 * count * count);
+  const double bytes = 8.0 * (4.0 * nv * count + 13.0 * count * count);
   const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
   if (memory > 0 && bytes > 0.75 * memory) {
     char text[256];
@@ -130,63 +156,144 @@ void check_features(const Problem& problem) {
   if (line_spread(P) < 1e-6) throw InputError("all feature pixels lie on one line in the photo: the camera is undetermined");
 }
 
+
+/// Distances from every feature point and everything derived from them.
+/// Immutable once made: a step builds a new one and commits it, so that a
+/// cancelled step leaves the committed one untouched.
+struct DistanceField {
+  std::vector<SurfacePoint> sources; // one column per source
+  Eigen::MatrixXd D, W;              // #V by #P distances (diagonals) and camera weights
+  Eigen::MatrixXd shape;             // the (normalised) shape D was computed on
+  Eigen::MatrixXd lengths;           // its face edge lengths
+  std::uint64_t shape_id = 0;        // which shape (see Solver::State::heat_shape_id)
+  double beta = 0, epsilon = 0;      // what W was derived with
+  Eigen::Index nearest = 0;          // least total distance to the features (the paper's camera)
+  Eigen::VectorXd omega;             // per-feature photo weight of the global-camera deformation
+};
+
 struct Solver::State {
   Problem problem;
   SolverParams params;
   std::uint64_t generation = 0;
   std::vector<std::string> warnings;
 
+  // The shape: fixed for the solver's life.
   Eigen::Vector3d centre;
   double diag = 1;
-  Eigen::MatrixXd V0;      // normalised rest shape: (V - centre) / diag
-  Eigen::MatrixXd V;       // normalised current shape
+  Eigen::MatrixXd V0; // normalised rest shape: (V - centre) / diag
   Components components;
-  std::vector<std::uint8_t> movable; // vertex lies in a component with a feature
-  std::vector<std::uint8_t> silhouette; // the photo's alpha grown by the margin, made at the first step
-  double silhouette_margin = 0;         // in pixels
-  std::vector<SurfacePoint> points;
-  Eigen::MatrixXd pixels;  // #P by 2
-  Eigen::SparseMatrix<double> selection;
+  ShapeOperators operators;
   Eigen::VectorXd mass_fraction; // vertex area / total area
 
-  HeatGeodesics heat;
-  /// Distances and everything derived from them; replaced as a whole, so that
-  /// a cancelled step can drop a fresh one without copying the old.
-  struct DistanceField {
-    Eigen::MatrixXd D, W;          // #V by #P distances (diagonals) and camera weights
-    Eigen::MatrixXd lengths;       // face edge lengths of the shape D was computed on
-    Eigen::Index nearest = 0;      // least total distance to the features (the paper's camera)
-    Eigen::VectorXd omega;         // per-feature photo weight of the global-camera deformation
-    [[nodiscard]] bool empty() const { return D.size() == 0; }
-  };
-  DistanceField field;
+  // The features (set_features).
+  std::vector<SurfacePoint> points;
+  Eigen::MatrixXd pixels; // #P by 2
+  Eigen::SparseMatrix<double> selection;
+  std::vector<std::uint8_t> movable; // vertex lies in a component with a feature
+  std::vector<std::string> component_warnings;
   AffineCamera prior; // all features, equal weights, on the rest shape (normalised units)
   double prior_scale = 1;
-  std::unique_ptr<Deformer> deformer;
 
+  // Caches, each with what invalidates it.
+  std::shared_ptr<const std::vector<std::uint8_t>> silhouette; // photo, margin
+  double silhouette_margin = 0;                                // in pixels
+  std::unique_ptr<HeatGeodesics> heat;                         // linear solver kind; factored on one shape
+  std::uint64_t heat_shape_id = 0, next_shape_id = 0;
+  std::shared_ptr<const DistanceField> field;                  // shape (edge lengths), features, beta/epsilon
+  std::unique_ptr<Deformer> deformer;                          // features' components, mode, alpha, bending
+  CacheCounters counters;
+  mutable std::vector<std::string> all_warnings;
+
+  // The solve.
+  Eigen::MatrixXd V; // normalised current shape
+  std::vector<Eigen::Matrix3d> rotations; // the deformation's last local step
   int iteration = 0;
   bool converged = false;
   double last_energy = std::numeric_limits<double>::quiet_NaN();
 
   Eigen::MatrixXd feature_positions(const Eigen::MatrixXd& shape) const { return selection * shape; }
 
-  /// Distances on the current shape, measured against the field in use.
-  DistanceField compute_distances(Snapshot& snap) {
-    heat.factor(V, problem.mesh.F, components.vertex_component);
-    DistanceField fresh;
-    fresh.D = heat.distances(points);
-    if (field.D.size() == fresh.D.size()) {
-      double err = 0;
-      for (Eigen::Index k = 0; k < fresh.D.size(); ++k)
-        if (std::isfinite(fresh.D(k)) && std::isfinite(field.D(k)))
-          err = std::max(err, std::abs(fresh.D(k) - field.D(k)));
-      snap.distance_error = err;
-    }
-    fresh.lengths = face_edge_lengths(V, problem.mesh.F);
-    derive_weights(fresh);
-    snap.geodesics_recomputed = true;
-    return fresh;
+  void restart() {
+    iteration = 0;
+    converged = false;
+    last_energy = std::numeric_limits<double>::quiet_NaN();
+    rotations.clear();
   }
+
+  // ---- set-up, each for what it depends on
+
+  void adopt_features(std::vector<Feature> features) {
+    const Mesh& mesh = problem.mesh;
+    problem.features = std::move(features);
+    const auto P = problem.features.size();
+    points.clear();
+    pixels.resize(static_cast<Eigen::Index>(P), 2);
+    for (std::size_t j = 0; j < P; ++j) {
+      points.push_back(problem.features[j].point);
+      pixels.row(static_cast<Eigen::Index>(j)) = problem.features[j].pixel.transpose();
+    }
+    std::vector<Eigen::Triplet<double>> sel;
+    for (std::size_t j = 0; j < P; ++j)
+      for (int k = 0; k < 3; ++k)
+        if (points[j].bary(k) != 0) sel.emplace_back(j, points[j].vertices(k), points[j].bary(k));
+    selection.resize(static_cast<Eigen::Index>(P), mesh.vertex_count());
+    selection.setFromTriplets(sel.begin(), sel.end());
+
+    std::vector<std::uint8_t> has_feature(components.count, 0);
+    for (const auto& p : points) has_feature[components.vertex_component[p.vertices(0)]] = 1;
+    std::vector<std::uint8_t> now(mesh.vertex_count());
+    for (int v = 0; v < mesh.vertex_count(); ++v) now[v] = has_feature[components.vertex_component[v]];
+    if (now != movable) deformer.reset(); // its system fixes the vertices of other components
+    movable = std::move(now);
+    // Count only components with faces (isolated vertices are not worth a warning).
+    std::vector<std::uint8_t> has_face(components.count, 0);
+    for (int f = 0; f < mesh.face_count(); ++f) has_face[components.vertex_component[mesh.F(f, 0)]] = 1;
+    int without = 0, with_faces = 0;
+    for (int c = 0; c < components.count; ++c) {
+      with_faces += has_face[c];
+      without += has_face[c] && !has_feature[c];
+    }
+    component_warnings.clear();
+    if (without > 0)
+      component_warnings.push_back(std::to_string(without) + " of " + std::to_string(with_faces) +
+                                   " mesh components have no feature: they keep their shape and stay untextured");
+
+    prior = fit_affine_camera(feature_positions(V0), pixels, Eigen::VectorXd::Ones(static_cast<Eigen::Index>(P)));
+    prior_scale = prior.scale();
+    if (!(prior_scale > 0)) throw InputError("the features do not determine a camera (degenerate configuration)");
+  }
+
+  void adopt_params(const SolverParams& next) {
+    const bool same_deformation = next.deform == params.deform && next.deform_mode == params.deform_mode &&
+                                  next.alpha == params.alpha && next.bending == params.bending &&
+                                  next.arap_iterations == params.arap_iterations &&
+                                  next.linear_solver == params.linear_solver;
+    if (!same_deformation) deformer.reset();
+    if (next.linear_solver != params.linear_solver || !heat) {
+      heat = std::make_unique<HeatGeodesics>(next.linear_solver);
+      heat_shape_id = 0; // factored on no shape
+    }
+    params = next;
+    const double margin = params.silhouette_margin >= 0
+                              ? params.silhouette_margin
+                              : 0.05 * std::hypot(problem.image_width, problem.image_height);
+    if (margin != silhouette_margin) silhouette.reset();
+    silhouette_margin = margin;
+  }
+
+  void require_deformer() {
+    if (deformer || !params.deform) return;
+    DeformSettings ds;
+    ds.mode = params.deform_mode;
+    ds.alpha = params.alpha;
+    ds.bending = params.bending;
+    ds.arap_iterations = params.arap_iterations;
+    ds.linear_solver = params.linear_solver;
+    deformer = std::make_unique<Deformer>(V0, problem.mesh.F, operators, movable, ds);
+    ++counters.deformation_factors;
+  }
+
+  // ---- the phases: inputs in, outputs out; only caches are written
 
   /// Camera weights, the vertex nearest all features and the feature weights, from D.
   void derive_weights(DistanceField& f) const {
@@ -199,6 +306,7 @@ struct Solver::State {
       f.W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
     }
     double best = std::numeric_limits<double>::infinity();
+    f.nearest = 0;
     for (Eigen::Index i = 0; i < D.rows(); ++i) {
       if (!movable[i]) continue;
       double sum = 0;
@@ -209,11 +317,13 @@ struct Solver::State {
       }
     }
     f.omega = f.W.transpose() * mass_fraction;
+    f.beta = beta;
+    f.epsilon = eps;
   }
 
   double edge_length_change() const {
-    const Eigen::MatrixXd& then = field.lengths;
-    if (then.size() == 0) return 0;
+    if (!field) return 0;
+    const Eigen::MatrixXd& then = field->lengths;
     const Eigen::MatrixXd now = face_edge_lengths(V, problem.mesh.F);
     double sum = 0;
     Eigen::Index count = 0;
@@ -224,6 +334,126 @@ struct Solver::State {
       }
     return count ? sum / count : 0;
   }
+
+  /// Phase 1: the distance field for the current features, recomputed in full
+  /// on the current shape when its edge lengths moved past the tolerance,
+  /// else the committed one, completed with columns for new feature points
+  /// (on the shape it was computed on) and re-weighted for a new beta/epsilon.
+  std::shared_ptr<const DistanceField> geodesics(Snapshot& snap, std::stop_token stop) {
+    const bool local_mode = params.deform_camera == DeformCamera::Local;
+    snap.edge_length_change = edge_length_change();
+    // Local mode holds the weights fixed so that the alternation is an exact descent.
+    const bool full = !field || (!local_mode && snap.edge_length_change > params.geodesic_tolerance);
+    if (full) {
+      auto fresh = std::make_shared<DistanceField>();
+      heat_shape_id = 0; // a failed or cancelled factorisation leaves no shape behind
+      heat->factor(V, problem.mesh.F, components.vertex_component);
+      heat_shape_id = ++next_shape_id;
+      fresh->shape_id = heat_shape_id;
+      fresh->shape = V;
+      fresh->sources = points;
+      fresh->D = heat->distances(points, stop);
+      if (field && field->sources == points) {
+        double err = 0;
+        for (Eigen::Index k = 0; k < fresh->D.size(); ++k)
+          if (std::isfinite(fresh->D(k)) && std::isfinite(field->D(k)))
+            err = std::max(err, std::abs(fresh->D(k) - field->D(k)));
+        snap.distance_error = err;
+      }
+      fresh->lengths = face_edge_lengths(V, problem.mesh.F);
+      derive_weights(*fresh);
+      snap.geodesics_recomputed = true;
+      ++counters.distance_fields;
+      counters.distance_columns += static_cast<int>(points.size());
+      return fresh;
+    }
+    if (field->sources == points) {
+      if (field->beta == params.beta && field->epsilon == params.epsilon) return field;
+      auto reweighted = std::make_shared<DistanceField>(*field);
+      derive_weights(*reweighted);
+      return reweighted;
+    }
+    // New features: keep the columns of the points that stayed.
+    std::map<SurfacePoint, Eigen::Index, SurfacePointLess> known;
+    for (std::size_t k = 0; k < field->sources.size(); ++k) known.emplace(field->sources[k], static_cast<Eigen::Index>(k));
+    auto edited = std::make_shared<DistanceField>();
+    edited->sources = points;
+    edited->shape = field->shape;
+    edited->lengths = field->lengths;
+    edited->shape_id = field->shape_id;
+    edited->D.resize(V.rows(), static_cast<Eigen::Index>(points.size()));
+    std::vector<SurfacePoint> missing;
+    std::vector<Eigen::Index> missing_at;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (auto it = known.find(points[j]); it != known.end()) {
+        edited->D.col(static_cast<Eigen::Index>(j)) = field->D.col(it->second);
+      } else {
+        missing.push_back(points[j]);
+        missing_at.push_back(static_cast<Eigen::Index>(j));
+      }
+    }
+    if (!missing.empty()) {
+      if (heat_shape_id != field->shape_id) {
+        // A cancelled step factored the heat systems on another shape since:
+        // factor them again on the field's own, so that all columns agree.
+        heat_shape_id = 0;
+        heat->factor(field->shape, problem.mesh.F, components.vertex_component);
+        heat_shape_id = field->shape_id;
+      }
+      const Eigen::MatrixXd columns = heat->distances(missing, stop);
+      for (std::size_t m = 0; m < missing.size(); ++m) edited->D.col(missing_at[m]) = columns.col(static_cast<Eigen::Index>(m));
+      counters.distance_columns += static_cast<int>(missing.size());
+    }
+    derive_weights(*edited);
+    return edited;
+  }
+
+  /// Phase 4's photo term under the one global camera: feature j pulled onto
+  /// its pixel's ray with weight omega_j (M M^T)^-1, i.e. its residual measured
+  /// in the camera's own frame (pixels over the camera's singular values).
+  ConstraintSet global_photo_term(const AffineCamera& camera, const DistanceField& f) const {
+    const Eigen::Matrix2d gram = camera.M * camera.M.transpose();
+    const Eigen::Matrix2d frame_metric =
+        gram.determinant() > 1e-24 * gram.squaredNorm() ? Eigen::Matrix2d(gram.inverse()) : Eigen::Matrix2d::Identity();
+    ConstraintSet set;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      ProjectionConstraint c;
+      c.point = points[j];
+      c.camera = camera;
+      c.target = pixels.row(static_cast<Eigen::Index>(j)).transpose();
+      c.weight = f.omega(static_cast<Eigen::Index>(j)) * frame_metric;
+      set.add(c);
+    }
+    return set;
+  }
+
+  /// Phase 4's photo term under every vertex's own camera (exact block
+  /// coordinate descent of Eq. 1): feature j's quadratic sum_i w'_ij
+  /// ||M_i x_j + c_i - p_j||^2 with w' = m_i w_ij / s0^2, i.e.
+  /// Q_j = sum_i w'_ij M_i^T M_i and r_j = sum_i w'_ij M_i^T (p_j - c_i).
+  ConstraintSet local_photo_term(const Eigen::MatrixXd& W, const Eigen::MatrixXd& cameras) const {
+    const Eigen::MatrixXd Wm = (mass_fraction.asDiagonal() * W) / (prior_scale * prior_scale);
+    Eigen::MatrixXd G(cameras.rows(), 18);
+    for (Eigen::Index i = 0; i < cameras.rows(); ++i) {
+      const AffineCamera cam = AffineCamera::unpack(cameras.row(i));
+      const Eigen::Matrix3d MtM = cam.M.transpose() * cam.M;
+      const Eigen::Vector3d Mtc = cam.M.transpose() * cam.c;
+      G.block<1, 9>(i, 0) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(MtM.data());
+      G.block<1, 3>(i, 9) = cam.M.row(0);
+      G.block<1, 3>(i, 12) = cam.M.row(1);
+      G.block<1, 3>(i, 15) = Mtc.transpose();
+    }
+    const Eigen::MatrixXd H = Wm.transpose() * G; // #P by 18
+    ConstraintSet set;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const auto row = H.row(static_cast<Eigen::Index>(j));
+      const Eigen::Matrix3d Q = Eigen::Map<const Eigen::Matrix3d>(row.segment<9>(0).eval().data());
+      const Eigen::Vector3d r = row.segment<3>(9).transpose() * pixels(j, 0) +
+                                row.segment<3>(12).transpose() * pixels(j, 1) - row.segment<3>(15).transpose();
+      set.add_quadratic(points[j], Q, r);
+    }
+    return set;
+  }
 };
 
 Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t generation)
@@ -233,8 +463,8 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   check_manifold(problem.mesh, "");
   check_features(problem);
   check_params(params);
+  std::vector<Feature> features = std::move(problem.features);
   s.problem = std::move(problem);
-  s.params = params;
   s.generation = generation;
   const Mesh& mesh = s.problem.mesh;
 
@@ -242,192 +472,167 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.diag = std::max(1e-300, bounding_box_diagonal(mesh.V));
   s.V0 = (mesh.V.rowwise() - s.centre.transpose()) / s.diag;
   s.V = s.V0;
-  s.silhouette_margin = params.silhouette_margin >= 0
-                            ? params.silhouette_margin
-                            : 0.05 * std::hypot(s.problem.image_width, s.problem.image_height);
-
-  int clamped = 0;
-  (void)cotan_stiffness(s.V0, mesh.F, &clamped);
-  if (clamped > 0)
-    s.warnings.push_back(std::to_string(clamped) +
-                         " degenerate or sliver faces: their cotangent weights were clamped");
-
-  const auto P = s.problem.features.size();
-  s.pixels.resize(P, 2);
-  for (std::size_t j = 0; j < P; ++j) {
-    s.points.push_back(s.problem.features[j].point);
-    s.pixels.row(j) = s.problem.features[j].pixel.transpose();
-  }
-  std::vector<Eigen::Triplet<double>> sel;
-  for (std::size_t j = 0; j < P; ++j)
-    for (int k = 0; k < 3; ++k)
-      if (s.points[j].bary(k) != 0) sel.emplace_back(j, s.points[j].vertices(k), s.points[j].bary(k));
-  s.selection.resize(P, mesh.vertex_count());
-  s.selection.setFromTriplets(sel.begin(), sel.end());
-
+  s.operators = ShapeOperators::build(s.V0, mesh.F);
+  s.mass_fraction = s.operators.mass / s.operators.mass.sum();
   s.components = connected_components(mesh);
-  std::vector<std::uint8_t> has_feature(s.components.count, 0);
-  for (const auto& p : s.points) has_feature[s.components.vertex_component[p.vertices(0)]] = 1;
-  s.movable.resize(mesh.vertex_count());
-  for (int v = 0; v < mesh.vertex_count(); ++v) s.movable[v] = has_feature[s.components.vertex_component[v]];
-  // Count only components with faces (isolated vertices are not worth a warning).
-  std::vector<std::uint8_t> has_face(s.components.count, 0);
-  for (int f = 0; f < mesh.face_count(); ++f) has_face[s.components.vertex_component[mesh.F(f, 0)]] = 1;
-  int without = 0, with_faces = 0;
-  for (int c = 0; c < s.components.count; ++c) {
-    with_faces += has_face[c];
-    without += has_face[c] && !has_feature[c];
-  }
-  if (without > 0)
-    s.warnings.push_back(std::to_string(without) + " of " + std::to_string(with_faces) +
-                         " mesh components have no feature: they keep their shape and stay untextured");
-
-  if (!s.problem.alpha.empty() &&
-      std::all_of(s.problem.alpha.begin(), s.problem.alpha.end(), [](std::uint8_t a) { return a < 128; }))
-    s.warnings.push_back("the photo's alpha channel is transparent everywhere: it shows no subject, so no face "
-                         "is textured");
-
-  const Eigen::VectorXd area = vertex_areas(s.V0, mesh.F);
-  s.mass_fraction = area / area.sum();
-
-  s.prior = fit_affine_camera(s.feature_positions(s.V0), s.pixels, Eigen::VectorXd::Ones(P));
-  s.prior_scale = s.prior.scale();
-  if (!(s.prior_scale > 0)) throw InputError("the features do not determine a camera (degenerate configuration)");
-
-  if (params.deform) {
-    DeformSettings ds;
-    ds.mode = params.deform_mode;
-    ds.alpha = params.alpha;
-    ds.bending = params.bending;
-    ds.arap_iterations = params.arap_iterations;
-    s.deformer = std::make_unique<Deformer>(s.V0, mesh.F, s.points, s.movable, ds);
-  }
+  if (s.operators.clamped_faces > 0)
+    s.warnings.push_back(std::to_string(s.operators.clamped_faces) +
+                         " degenerate or sliver faces: their cotangent weights were clamped");
+  s.params = params;
+  s.adopt_params(params);
+  s.adopt_features(std::move(features));
 }
 
 Solver::~Solver() = default;
 
-std::optional<Snapshot> Solver::step(std::stop_token stop) {
+void Solver::set_features(std::vector<Feature> features) {
+  auto& s = *state_;
+  Problem probe; // the checks read the mesh and the photo size
+  probe.image_width = s.problem.image_width;
+  probe.image_height = s.problem.image_height;
+  probe.features = features;
+  probe.mesh.V = s.problem.mesh.V;
+  probe.mesh.F.resize(0, 3);
+  check_features(probe);
+  s.adopt_features(std::move(features));
+  s.restart();
+}
+
+void Solver::set_params(const SolverParams& params) {
+  check_params(params);
+  state_->adopt_params(params);
+  state_->restart();
+}
+
+void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features) {
+  auto& s = *state_;
+  Problem probe;
+  probe.image_width = width;
+  probe.image_height = height;
+  probe.features = features;
+  probe.mesh.V = s.problem.mesh.V;
+  probe.mesh.F.resize(0, 3);
+  check_features(probe);
+  if (!alpha.empty() && alpha.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw InputError("the photo's alpha has " + std::to_string(alpha.size()) + " values, not " +
+                     std::to_string(width) + " x " + std::to_string(height));
+  const bool same = width == s.problem.image_width && height == s.problem.image_height && alpha == s.problem.alpha;
+  s.problem.image_width = width;
+  s.problem.image_height = height;
+  s.problem.alpha = std::move(alpha);
+  if (!same) {
+    s.silhouette.reset();
+    s.silhouette_margin = -1; // a default margin follows the photo's size
+    s.adopt_params(s.params);
+  }
+  s.adopt_features(std::move(features));
+  s.restart();
+}
+
+void Solver::set_generation(std::uint64_t generation) { state_->generation = generation; }
+
+std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& after_phase) {
   limit_blas_threads(); // the step may run on another thread than the constructor
   auto& s = *state_;
   const auto start = Clock::now();
   const Mesh& mesh = s.problem.mesh;
   Snapshot snap;
   snap.generation = s.generation;
-
-  // 1. Geodesic distances (kept while the shape's edge lengths barely changed).
-  auto phase = Clock::now();
   const bool local_mode = s.params.deform_camera == DeformCamera::Local;
-  snap.edge_length_change = s.edge_length_change();
-  // Local mode holds the weights fixed so that the alternation is an exact descent.
-  const bool need_distances =
-      s.field.empty() || (!local_mode && snap.edge_length_change > s.params.geodesic_tolerance);
-  // A fresh field is committed only with the step: a cancelled step leaves the state untouched.
-  std::optional<State::DistanceField> fresh;
-  if (need_distances) fresh = s.compute_distances(snap);
-  const State::DistanceField& field = fresh ? *fresh : s.field;
-  const Eigen::MatrixXd& W = field.W;
-  snap.ms.geodesic = ms_since(phase);
-  if (stop.stop_requested()) return std::nullopt;
+  const auto finish_phase = [&](Phase phase, double& ms, Clock::time_point began) {
+    ms = ms_since(began);
+    throw_if_cancelled(stop);
+    if (after_phase) after_phase(phase);
+    throw_if_cancelled(stop);
+  };
 
-  // 2. Local cameras; 3. the global camera.
-  phase = Clock::now();
-  const Eigen::MatrixXd X = s.feature_positions(s.V);
-  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov, s.V);
-  AffineCamera global;
-  if (s.params.known_camera) {
-    // Mesh units to the solver's normalised units: x = centre + diag * x_n.
-    global.M = s.params.known_camera->M * s.diag;
-    global.c = s.params.known_camera->c + s.params.known_camera->M * s.centre;
-  } else if (s.params.global_camera == GlobalCameraChoice::Paper) {
-    global = AffineCamera::unpack(cameras.row(field.nearest));
-  } else {
-    global = fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
-  }
-  snap.ms.cameras = ms_since(phase);
-  if (stop.stop_requested()) return std::nullopt;
+  try {
+    // 1. Geodesic distances (kept while the shape's edge lengths barely changed).
+    auto phase = Clock::now();
+    const std::shared_ptr<const DistanceField> field = s.geodesics(snap, stop);
+    const Eigen::MatrixXd& W = field->W;
+    finish_phase(Phase::Geodesics, snap.ms.geodesic, phase);
 
-  if (!cameras.allFinite() || !global.M.allFinite() || !global.c.allFinite())
-    throw SolverError("the camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1) +
-                      " (beta " + std::to_string(s.params.beta) + ", epsilon " + std::to_string(s.params.epsilon) +
-                      "): the weights 1 / (epsilon + D^beta) span too many orders of magnitude");
+    // 2. Local cameras.
+    phase = Clock::now();
+    const Eigen::MatrixXd X = s.feature_positions(s.V);
+    const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov, s.V);
+    if (!cameras.allFinite())
+      throw SolverError("the camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1) +
+                        " (beta " + std::to_string(s.params.beta) + ", epsilon " + std::to_string(s.params.epsilon) +
+                        "): the weights 1 / (epsilon + D^beta) span too many orders of magnitude");
+    finish_phase(Phase::Cameras, snap.ms.cameras, phase);
 
-  // 4. Deformation.
-  phase = Clock::now();
-  Eigen::MatrixXd V_next = s.V;
-  double detail = 0;
-  if (s.deformer) {
-    if (!local_mode) {
-      // Follows the distances; a change only refactors the #P x #P Woodbury matrix.
-      V_next = s.deformer->deform_global(s.V, global, s.pixels, field.omega);
+    // 3. The global camera.
+    phase = Clock::now();
+    AffineCamera global;
+    if (s.params.known_camera) {
+      // Mesh units to the solver's normalised units: x = centre + diag * x_n.
+      global.M = s.params.known_camera->M * s.diag;
+      global.c = s.params.known_camera->c + s.params.known_camera->M * s.centre;
+    } else if (s.params.global_camera == GlobalCameraChoice::Paper) {
+      global = AffineCamera::unpack(cameras.row(field->nearest));
     } else {
-      // Q_j = sum_i w'_ij M_i^T M_i, r_j = sum_i w'_ij M_i^T (p_j - c_i) with w' = m_i w_ij / s0^2.
-      const Eigen::MatrixXd Wm = (s.mass_fraction.asDiagonal() * W) / (s.prior_scale * s.prior_scale);
-      Eigen::MatrixXd G(cameras.rows(), 18);
-      for (Eigen::Index i = 0; i < cameras.rows(); ++i) {
-        const AffineCamera cam = AffineCamera::unpack(cameras.row(i));
-        const Eigen::Matrix3d MtM = cam.M.transpose() * cam.M;
-        const Eigen::Vector3d Mtc = cam.M.transpose() * cam.c;
-        G.block<1, 9>(i, 0) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(MtM.data());
-        G.block<1, 3>(i, 9) = cam.M.row(0);
-        G.block<1, 3>(i, 12) = cam.M.row(1);
-        G.block<1, 3>(i, 15) = Mtc.transpose();
-      }
-      const Eigen::MatrixXd H = Wm.transpose() * G; // #P by 18
-      std::vector<Eigen::Matrix3d> Q(s.points.size());
-      std::vector<Eigen::Vector3d> r(s.points.size());
-      for (std::size_t j = 0; j < s.points.size(); ++j) {
-        Q[j] = Eigen::Map<const Eigen::Matrix3d>(H.row(j).segment<9>(0).eval().data());
-        r[j] = H.row(j).segment<3>(9).transpose() * s.pixels(j, 0) + H.row(j).segment<3>(12).transpose() * s.pixels(j, 1) -
-               H.row(j).segment<3>(15).transpose();
-      }
-      V_next = s.deformer->deform_local(s.V, Q, r);
+      global = fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
     }
-    detail = s.deformer->detail_energy(V_next);
-  }
-  snap.ms.deform = ms_since(phase);
-  if (!V_next.allFinite())
-    throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(s.iteration + 1) +
-                      "; try a smaller alpha or --no-deform");
-  if (stop.stop_requested()) return std::nullopt;
+    if (!global.M.allFinite() || !global.c.allFinite())
+      throw SolverError("the global camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1));
+    double camera_ms = 0;
+    finish_phase(Phase::GlobalCamera, camera_ms, phase);
+    snap.ms.cameras += camera_ms;
 
-  // 5. Visibility, photo coordinates and Eq. 1 at the new shape.
-  phase = Clock::now();
-  const Eigen::VectorXd misfit =
-      local_camera_energies(W, s.feature_positions(V_next), s.pixels, cameras, s.prior, s.params.tikhonov);
-  const double photo = s.mass_fraction.dot(misfit) / (s.prior_scale * s.prior_scale);
-  snap.detail_term = detail;
-  snap.photo_term = photo;
-  snap.energy = (1 - s.params.alpha) * detail + s.params.alpha * photo;
-
-  snap.V = (V_next * s.diag).rowwise() + s.centre.transpose();
-  snap.cameras = cameras_to_mesh_units(cameras, s.centre, s.diag);
-  snap.global_camera = AffineCamera::unpack(cameras_to_mesh_units(global.packed(), s.centre, s.diag).row(0));
-  snap.uv = project_with_cameras(snap.cameras, snap.V);
-  VisibilitySettings vis;
-  vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
-  if (!s.problem.alpha.empty() && s.silhouette.empty())
-    s.silhouette = grow_silhouette(s.problem.alpha, s.problem.image_width, s.problem.image_height,
-                                   s.silhouette_margin);
-  snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
-                                 s.problem.image_height, vis, s.silhouette, s.movable);
-  snap.normals = vertex_normals(snap.V, mesh.F);
-  {
-    const Eigen::VectorXd area = face_areas(snap.V, mesh.F);
-    const double scale = snap.global_camera.scale();
-    snap.stretch.resize(mesh.F.rows());
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-      const Eigen::Vector2d a = snap.uv.row(mesh.F(f, 1)) - snap.uv.row(mesh.F(f, 0));
-      const Eigen::Vector2d b = snap.uv.row(mesh.F(f, 2)) - snap.uv.row(mesh.F(f, 0));
-      const double ratio = 0.5 * std::abs(a.x() * b.y() - a.y() * b.x()) / std::max(1e-30, area(f) * scale * scale);
-      snap.stretch[f] = static_cast<float>(0.5 * std::log2(std::max(ratio, 1e-6)));
+    // 4. Deformation.
+    phase = Clock::now();
+    Eigen::MatrixXd V_next = s.V;
+    std::vector<Eigen::Matrix3d> rotations = s.rotations;
+    double detail = 0;
+    s.require_deformer();
+    if (s.deformer) {
+      const ConstraintSet photo = local_mode ? s.local_photo_term(W, cameras) : s.global_photo_term(global, *field);
+      Deformer::Result deformed = s.deformer->deform(s.V, s.rotations, photo, stop);
+      V_next = std::move(deformed.V);
+      rotations = std::move(deformed.rotations);
+      detail = deformed.detail;
     }
-  }
-  snap.ms.visibility = ms_since(phase);
-  if (stop.stop_requested()) return std::nullopt;
+    if (!V_next.allFinite())
+      throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(s.iteration + 1) +
+                        "; try a smaller alpha or --no-deform");
+    finish_phase(Phase::Deformation, snap.ms.deform, phase);
 
-  // Commit.
-  if (fresh) s.field = std::move(*fresh);
-  s.V = V_next;
+    // 5. Visibility, photo coordinates and Eq. 1 at the new shape.
+    phase = Clock::now();
+    const Eigen::VectorXd misfit =
+        local_camera_energies(W, s.feature_positions(V_next), s.pixels, cameras, s.prior, s.params.tikhonov);
+    const double photo = s.mass_fraction.dot(misfit) / (s.prior_scale * s.prior_scale);
+    snap.detail_term = detail;
+    snap.photo_term = photo;
+    snap.energy = (1 - s.params.alpha) * detail + s.params.alpha * photo;
+
+    snap.V = (V_next * s.diag).rowwise() + s.centre.transpose();
+    snap.cameras = cameras_to_mesh_units(cameras, s.centre, s.diag);
+    snap.global_camera = AffineCamera::unpack(cameras_to_mesh_units(global.packed(), s.centre, s.diag).row(0));
+    snap.uv = project_with_cameras(snap.cameras, snap.V);
+    VisibilitySettings vis;
+    vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
+    std::shared_ptr<const std::vector<std::uint8_t>> silhouette = s.silhouette;
+    if (!s.problem.alpha.empty() && !silhouette)
+      silhouette = std::make_shared<const std::vector<std::uint8_t>>(grow_silhouette(
+          s.problem.alpha, s.problem.image_width, s.problem.image_height, s.silhouette_margin));
+    static const std::vector<std::uint8_t> no_silhouette;
+    snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
+                                   s.problem.image_height, vis, silhouette ? *silhouette : no_silhouette, s.movable);
+    snap.normals = vertex_normals(snap.V, mesh.F);
+    snap.stretch = face_stretch(snap, mesh.F);
+    finish_phase(Phase::Visibility, snap.ms.visibility, phase);
+
+    // Commit: nothing above changed the solve's state.
+    s.field = field;
+    s.silhouette = silhouette;
+    s.V = std::move(V_next);
+    s.rotations = std::move(rotations);
+  } catch (const Cancelled&) {
+    return std::nullopt;
+  }
   ++s.iteration;
   snap.iteration = s.iteration;
   const double previous = s.last_energy;
@@ -444,35 +649,22 @@ std::optional<Snapshot> Solver::step(std::stop_token stop) {
   return snap;
 }
 
-bool Solver::reuse_distances_from(const Solver& other) {
-  auto& s = *state_;
-  const auto& o = *other.state_;
-  if (o.field.empty() || o.problem.mesh.F.rows() != s.problem.mesh.F.rows() || o.V.rows() != s.V.rows() ||
-      o.points.size() != s.points.size() || o.problem.mesh.F != s.problem.mesh.F)
-    return false;
-  for (std::size_t j = 0; j < s.points.size(); ++j)
-    if (o.points[j].vertices != s.points[j].vertices || o.points[j].bary != s.points[j].bary) return false;
-  s.field.D = o.field.D;
-  s.field.lengths = o.field.lengths;
-  s.derive_weights(s.field); // this solver's beta and epsilon
-  return true;
-}
-
-bool Solver::reuse_silhouette_from(const Solver& other) {
-  auto& s = *state_;
-  const auto& o = *other.state_;
-  if (o.silhouette.empty() || o.silhouette_margin != s.silhouette_margin || o.problem.alpha != s.problem.alpha ||
-      o.problem.image_width != s.problem.image_width)
-    return false;
-  s.silhouette = o.silhouette;
-  return true;
-}
-
 bool Solver::converged() const { return state_->converged; }
 int Solver::iteration() const { return state_->iteration; }
 const SolverParams& Solver::params() const { return state_->params; }
 const Problem& Solver::problem() const { return state_->problem; }
-const std::vector<std::string>& Solver::warnings() const { return state_->warnings; }
+Solver::CacheCounters Solver::cache_counters() const { return state_->counters; }
+
+const std::vector<std::string>& Solver::warnings() const {
+  auto& s = *state_;
+  s.all_warnings = s.warnings;
+  s.all_warnings.insert(s.all_warnings.end(), s.component_warnings.begin(), s.component_warnings.end());
+  if (!s.problem.alpha.empty() &&
+      std::all_of(s.problem.alpha.begin(), s.problem.alpha.end(), [](std::uint8_t a) { return a < 128; }))
+    s.all_warnings.push_back("the photo's alpha channel is transparent everywhere: it shows no subject, so no face "
+                             "is textured");
+  return s.all_warnings;
+}
 
 Eigen::MatrixXd Solver::positions() const {
   return (state_->V * state_->diag).rowwise() + state_->centre.transpose();
@@ -482,9 +674,7 @@ void Solver::restart_from(const Eigen::MatrixXd& V) {
   auto& s = *state_;
   if (V.rows() != s.V.rows() || V.cols() != 3) throw InputError("restart shape has the wrong number of vertices");
   s.V = (V.rowwise() - s.centre.transpose()) / s.diag;
-  s.iteration = 0;
-  s.converged = false;
-  s.last_energy = std::numeric_limits<double>::quiet_NaN();
+  s.restart();
 }
 
 } // namespace morphotex::core

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stop_token>
@@ -65,6 +66,8 @@ struct SolverParams {
   /// A known global camera (mesh units to pixels), for instance from a
   /// calibration; when set it replaces the fitted one.
   std::optional<AffineCamera> known_camera;
+  /// The sparse solver behind the heat method and the deformation.
+  LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
 };
 
 /// The smallest epsilon: the camera weights 1 / (epsilon + D^beta) then span
@@ -78,6 +81,10 @@ inline constexpr std::size_t kMaxFeatures = 10000;
 
 /// \throw InputError when beta or epsilon are out of range, saying why
 void check_weight_params(double beta, double epsilon);
+
+/// The phases of one alternation step, in order.
+enum class Phase { Geodesics, Cameras, GlobalCamera, Deformation, Visibility };
+[[nodiscard]] const char* to_string(Phase phase);
 
 struct PhaseTimes {
   double geodesic = 0, cameras = 0, deform = 0, visibility = 0, total = 0; ///< milliseconds
@@ -103,9 +110,15 @@ struct Snapshot {
 };
 
 /// The alternating least-squares solver of "Texturing and Deforming Meshes with
-/// Casual Images" (Shen, Wang, Chen & Chen). Each step: geodesic distances,
-/// local cameras (FlexiStickers), the global camera, the deformation, then
-/// visibility and Eq. 1. Not thread-safe: one thread drives it.
+/// Casual Images" (Shen, Wang, Chen & Chen). Each step runs five phases:
+/// geodesic distances, local cameras (FlexiStickers), the global camera, the
+/// deformation, then visibility and Eq. 1 (docs/architecture.md).
+///
+/// The solver lives through edits: set_features, set_params and set_photo
+/// start a new solve from the current shape and drop only what the edit
+/// invalidates (distances of points that stayed are kept, the deformation's
+/// factor survives a feature edit, the weights are re-derived for a new beta).
+/// Not thread-safe: one thread drives it.
 class Solver {
 public:
   /// \throw InputError for a bad mesh or features (the message names them)
@@ -114,9 +127,23 @@ public:
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  /// One alternation step. Returns nothing (and changes nothing) if stop was
-  /// requested between two phases.
-  [[nodiscard]] std::optional<Snapshot> step(std::stop_token stop = {});
+  /// Called after each phase of a step that was not cancelled (tests cancel from it).
+  using PhaseObserver = std::function<void(Phase)>;
+
+  /// One alternation step. Returns nothing, and changes nothing, when stop is
+  /// requested: every phase works on copies and the step commits at its end;
+  /// long phases check stop inside (blocks of distance columns, ARAP rounds).
+  [[nodiscard]] std::optional<Snapshot> step(std::stop_token stop = {}, const PhaseObserver& after_phase = {});
+
+  /// New features on the same mesh. \throw InputError (and keeps the old ones) when they are bad
+  void set_features(std::vector<Feature> features);
+  /// New parameters. \throw InputError (and keeps the old ones) when they are out of range
+  void set_params(const SolverParams& params);
+  /// A new photo (its size and alpha silhouette) with its features, whose
+  /// pixels are in its frame. \throw InputError (and keeps the old ones) when they do not fit
+  void set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features);
+  /// The generation the next snapshots carry.
+  void set_generation(std::uint64_t generation);
 
   [[nodiscard]] bool converged() const;
   [[nodiscard]] int iteration() const;
@@ -129,16 +156,13 @@ public:
   /// Restarts from `V` (mesh units, same vertex count), keeping the features and parameters.
   void restart_from(const Eigen::MatrixXd& V);
 
-  /// Takes over the geodesic distances of another solver of the same mesh and
-  /// features (a parameter change in the viewer), so that the first step need
-  /// not recompute them; the edge-length tolerance still decides when they are
-  /// refreshed. Returns false (and takes nothing) when the meshes or features differ.
-  bool reuse_distances_from(const Solver& other);
-  /// Takes over the grown silhouette of another solver of the same photo and
-  /// margin (any edit in the viewer), instead of growing it again at the first
-  /// step (tens of milliseconds for a megapixel photo). Returns false (and
-  /// takes nothing) when the photo or margin differ or the other has not stepped.
-  bool reuse_silhouette_from(const Solver& other);
+  /// What the caches hold (for tests and the benchmarks).
+  struct CacheCounters {
+    int distance_fields = 0;      ///< distance fields computed in full
+    int distance_columns = 0;     ///< distance columns computed (full fields included)
+    int deformation_factors = 0;  ///< Deformers built (each factors A once)
+  };
+  [[nodiscard]] CacheCounters cache_counters() const;
 
 private:
   struct State;

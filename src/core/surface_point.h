@@ -17,6 +17,19 @@ struct SurfacePoint {
     return bary(0) * V.row(vertices(0)).transpose() + bary(1) * V.row(vertices(1)).transpose() +
            bary(2) * V.row(vertices(2)).transpose();
   }
+
+  [[nodiscard]] bool operator==(const SurfacePoint& o) const { return vertices == o.vertices && bary == o.bary; }
+};
+
+/// A strict weak order on surface points, for maps keyed by them.
+struct SurfacePointLess {
+  [[nodiscard]] bool operator()(const SurfacePoint& a, const SurfacePoint& b) const {
+    for (int k = 0; k < 3; ++k)
+      if (a.vertices(k) != b.vertices(k)) return a.vertices(k) < b.vertices(k);
+    for (int k = 0; k < 3; ++k)
+      if (a.bary(k) != b.bary(k)) return a.bary(k) < b.bary(k);
+    return false;
+  }
 };
 
 } // namespace morphotex::core

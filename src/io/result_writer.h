@@ -14,13 +14,26 @@ namespace morphotex::io {
 /// report.json's "format": tells an earlier result from any other report.json.
 inline constexpr const char* kReportFormat = "morphotex report 1";
 
+/// One step's statistics: what the report lists per iteration (the shape and
+/// cameras of a step are not kept; only the last step's are written).
+struct StepRecord {
+  int iteration = 0;
+  double energy = 0, detail_term = 0, photo_term = 0;
+  core::PhaseTimes ms;
+  bool geodesics_recomputed = false;
+  double edge_length_change = 0;
+  double distance_error = -1;
+
+  [[nodiscard]] static StepRecord of(const core::Snapshot& snap);
+};
+
 /// What a solve produced, for the report.
 struct SolveRecord {
   std::string scene_path;
   core::SolverParams params;
   int vertex_count = 0, feature_count = 0;
   bool converged = false;
-  std::vector<core::Snapshot> steps; ///< only energies and timings are read
+  std::vector<StepRecord> steps;
   std::vector<std::string> warnings;
   /// The features and their optional names, for the reprojection errors
   std::vector<core::Feature> features;

@@ -1,0 +1,48 @@
+#pragma once
+
+// The seam between the core and its sparse solvers: every symmetric positive
+// definite system (the heat method's two, the deformation's) goes through
+// LinearSolver, so that an iterative or reduced solve can stand in for the
+// direct factorisation without touching the callers.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <string_view>
+
+namespace morphotex::core {
+
+enum class LinearSolverKind {
+  Cholmod,      ///< CHOLMOD's supernodal Cholesky (SuiteSparse): BLAS-3 on many right-hand sides
+  SimplicialLdlt ///< Eigen's SimplicialLDLT with AMD ordering: no external library, slower
+};
+
+/// "cholmod" or "ldlt"; \throw InputError for another name
+[[nodiscard]] LinearSolverKind parse_linear_solver(std::string_view name);
+[[nodiscard]] const char* to_string(LinearSolverKind kind);
+
+/// Solves A X = B for a symmetric positive definite A (its lower triangle is read).
+class LinearSolver {
+public:
+  virtual ~LinearSolver() = default;
+  /// Orders and factors A. A later matrix of the same sparsity pattern needs
+  /// only factor(A, /*same_pattern=*/true), which skips the ordering.
+  /// \throw SolverError when A is not positive definite; `what` names the system
+  void factor(const Eigen::SparseMatrix<double>& A, bool same_pattern, const char* what);
+  [[nodiscard]] virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const = 0;
+  [[nodiscard]] bool is_factored() const { return factored_; }
+  [[nodiscard]] Eigen::Index rows() const { return rows_; }
+
+protected:
+  virtual void analyze(const Eigen::SparseMatrix<double>& A) = 0;
+  /// Returns false when A is not positive definite.
+  virtual bool factorize(const Eigen::SparseMatrix<double>& A) = 0;
+
+private:
+  bool analyzed_ = false, factored_ = false;
+  Eigen::Index rows_ = 0;
+};
+
+[[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
+
+} // namespace morphotex::core
