@@ -108,6 +108,158 @@ ShapeOperators ShapeOperators::build(const Eigen::MatrixXd& V, const Eigen::Matr
 
 // ---------------------------------------------------------------- deformer
 
+/// The photo term's part of the deformation's solve: the rank-R update
+/// B B^T of I_3 (x) A, one block of columns L_j (x) s_j per point with
+/// alpha Q_j = L_j L_j^T. Woodbury's identity:
+///   (A3 + B B^T)^-1 = A3^-1 - A3^-1 B (I + B^T A3^-1 B)^-1 B^T A3^-1,
+/// where A3^-1 (L (x) s_j) = L (x) z_j and (B^T A3^-1 B) = (L_j^T L_l) G_jl,
+/// G = S A^-1 S^T: only #points x #points work once Z = A^-1 S^T is known.
+class LowRankUpdate {
+public:
+  /// Prepares the capacitance matrix for these terms; G belongs to `version` of the columns.
+  void build(const std::vector<ConstraintSet::Term>& terms, double alpha, const Eigen::MatrixXd& G,
+             std::uint64_t version) {
+    if (build_shared(terms, alpha, G, version)) return;
+    shared_ = false;
+    const std::size_t P = terms.size();
+    L_.resize(P);
+    offset_.assign(P + 1, 0);
+    for (std::size_t j = 0; j < P; ++j) {
+      L_[j] = factor_term(alpha * terms[j].Q);
+      offset_[j + 1] = offset_[j] + L_[j].cols();
+    }
+    // The term's right-hand side alpha r_j = L_j w_j (r_j lies in Q_j's range).
+    w_.resize(offset_[P]);
+    for (std::size_t j = 0; j < P; ++j)
+      for (Eigen::Index k = 0; k < L_[j].cols(); ++k)
+        w_(offset_[j] + k) = L_[j].col(k).dot(alpha * terms[j].r) / L_[j].col(k).squaredNorm();
+    const Eigen::Index R = offset_[P];
+    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(R, R);
+    for (std::size_t j = 0; j < P; ++j)
+      for (std::size_t l = 0; l < P; ++l)
+        if (L_[j].cols() && L_[l].cols())
+          C.block(offset_[j], offset_[l], L_[j].cols(), L_[l].cols()) += G(j, l) * (L_[j].transpose() * L_[l]);
+    general_.compute(C);
+  }
+
+  /// The solution of (A3 + B B^T) x = b0 + B w, from y = A3^-1 b0 as S y
+  /// (#P by 3: the points after the solve without the term): x = y - Z c for
+  /// the per-point coefficients c returned. By the push-through identity,
+  /// (A3 + B B^T)^-1 B = A3^-1 B C^-1, so that c = L u with u = C^-1 (B^T y - w):
+  /// no large right-hand side is solved and cancelled again, however stiff the term.
+  [[nodiscard]] Eigen::MatrixXd coefficients(const Eigen::MatrixXd& SY) const {
+    const Eigen::Index P = SY.rows();
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(P, 3);
+    if (shared_) {
+      // Block k of L_ref = basis sqrt(lambda): u_k = C_k^-1 (sqrt(alpha c_j lambda_k) basis_k^T y_j - w_jk)_j.
+      for (Eigen::Index k = 0; k < basis_.cols(); ++k) {
+        const double root = std::sqrt(basis_lambda_(k));
+        const Eigen::VectorXd b = root * (scale_.asDiagonal() * (SY * basis_.col(k))) - shared_w_.col(k);
+        const Eigen::VectorXd u = blocks_[block_of_[k]].solve(b);
+        out += (root * (scale_.asDiagonal() * u)) * basis_.col(k).transpose();
+      }
+      return out;
+    }
+    Eigen::VectorXd By(offset_.back());
+    for (Eigen::Index j = 0; j < P; ++j)
+      if (L_[j].cols()) By.segment(offset_[j], L_[j].cols()) = L_[j].transpose() * SY.row(j).transpose();
+    const Eigen::VectorXd u = general_.solve(By - w_);
+    for (Eigen::Index j = 0; j < P; ++j)
+      if (L_[j].cols()) out.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
+    return out;
+  }
+
+private:
+  /// L with L L^T = Q: Q's eigenvectors scaled by the roots of its positive eigenvalues.
+  static Eigen::Matrix<double, 3, Eigen::Dynamic> factor_term(const Eigen::Matrix3d& Q) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(Q);
+    const Eigen::Vector3d lambda = eig.eigenvalues();
+    const double top = std::max(lambda(2), 0.0);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> L(3, 0);
+    if (!(top > 0)) return L;
+    for (int k = 0; k < 3; ++k)
+      if (lambda(k) > 1e-12 * top) {
+        L.conservativeResize(3, L.cols() + 1);
+        L.col(L.cols() - 1) = eig.eigenvectors().col(k) * std::sqrt(lambda(k));
+      }
+    return L;
+  }
+
+  /// The common case of one camera for all points (the global camera's term):
+  /// every Q_j = c_j Q_ref. Then C splits into one #P x #P block per basis
+  /// vector, I + lambda_k D G D with D = diag(sqrt(alpha c)), that does not
+  /// depend on the camera when Q_ref is a projection: cached across steps.
+  bool build_shared(const std::vector<ConstraintSet::Term>& terms, double alpha, const Eigen::MatrixXd& G,
+                    std::uint64_t version) {
+    std::size_t ref = 0;
+    for (std::size_t j = 1; j < terms.size(); ++j)
+      if (terms[j].Q.trace() > terms[ref].Q.trace()) ref = j;
+    const double ref_trace = terms[ref].Q.trace();
+    if (!(ref_trace > 0)) return false;
+    const Eigen::Matrix3d Q_ref = terms[ref].Q / ref_trace;
+    Eigen::VectorXd c(static_cast<Eigen::Index>(terms.size()));
+    for (std::size_t j = 0; j < terms.size(); ++j) {
+      c(j) = terms[j].Q.trace();
+      if ((terms[j].Q - c(j) * Q_ref).norm() > 1e-12 * std::max(terms[j].Q.norm(), 1e-300)) return false;
+    }
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> L = factor_term(Q_ref);
+    const Eigen::VectorXd lambda = L.colwise().squaredNorm().transpose();
+    const Eigen::VectorXd scale = (alpha * c).cwiseSqrt();
+    basis_lambda_ = lambda;
+    basis_.resize(3, L.cols());
+    for (Eigen::Index k = 0; k < L.cols(); ++k) basis_.col(k) = L.col(k) / std::sqrt(lambda(k));
+    // alpha r_j = sqrt(alpha c_j) sum_k sqrt(lambda_k) basis_k w_jk.
+    shared_w_.resize(static_cast<Eigen::Index>(terms.size()), L.cols());
+    for (std::size_t j = 0; j < terms.size(); ++j)
+      for (Eigen::Index k = 0; k < L.cols(); ++k)
+        shared_w_(j, k) = scale(j) > 0 ? basis_.col(k).dot(alpha * terms[j].r) / (scale(j) * std::sqrt(lambda(k))) : 0.0;
+    // Blocks of equal lambda (a projection's are all 1) share one factor.
+    std::vector<double> wanted;
+    block_of_.assign(static_cast<std::size_t>(L.cols()), 0);
+    for (Eigen::Index k = 0; k < L.cols(); ++k) {
+      std::size_t b = 0;
+      while (b < wanted.size() && std::abs(wanted[b] - lambda(k)) > 1e-12 * lambda(k)) ++b;
+      if (b == wanted.size()) wanted.push_back(lambda(k));
+      block_of_[k] = b;
+    }
+    const bool cached = shared_ && version == version_ && scale.size() == scale_.size() && scale == scale_ &&
+                        wanted.size() == block_lambda_.size() &&
+                        std::equal(wanted.begin(), wanted.end(), block_lambda_.begin(),
+                                   [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; });
+    if (!cached) {
+      blocks_.clear();
+      for (double l : wanted) {
+        Eigen::MatrixXd C = l * (scale.asDiagonal() * G * scale.asDiagonal());
+        C.diagonal().array() += 1.0;
+        blocks_.emplace_back(C);
+      }
+      block_lambda_ = wanted;
+      scale_ = scale;
+      version_ = version;
+    }
+    shared_ = true;
+    return true;
+  }
+
+  bool shared_ = false;
+  // General: one block of columns per point.
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> L_;
+  std::vector<Eigen::Index> offset_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> general_;
+  Eigen::VectorXd w_;
+  // Shared: the unit basis of Q_ref, sqrt(alpha c_j), and a factor per distinct lambda.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> basis_;
+  Eigen::VectorXd basis_lambda_;
+  Eigen::MatrixXd shared_w_; // #P by rank
+  Eigen::VectorXd scale_;
+  std::vector<std::size_t> block_of_;
+  std::vector<double> block_lambda_;
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> blocks_;
+  std::uint64_t version_ = 0;
+};
+
+
 struct Deformer::Impl {
   Eigen::MatrixXd V0;
   std::vector<std::uint8_t> movable;
@@ -125,12 +277,13 @@ struct Deformer::Impl {
   double gamma = 0;                      // rotation smoothness weight (SrArap)
 
   // Caches that depend only on the rest shape, the settings and the constraint points.
-  SpMat A;                                      // (1 - alpha) detail + anchor M, the same for x, y, z
-  std::unique_ptr<LinearSolver> solver;         // A's factor
+  std::unique_ptr<LinearSolver> solver;         // A = (1 - alpha) detail + anchor M, the same for x, y, z
   std::vector<SurfacePoint> z_points;           // the points of Z's columns, in order
   Eigen::MatrixXd Z;                            // A^-1 S^T (#V by #points)
   Eigen::MatrixXd G;                            // S A^-1 S^T (#points by #points)
   SpMat S;                                      // #points by #V
+  std::uint64_t columns_version = 0;            // changes with Z and G
+  LowRankUpdate update;                         // the photo term's capacitance matrix
 
   [[nodiscard]] Eigen::Index n() const { return V0.rows(); }
 
@@ -141,7 +294,6 @@ struct Deformer::Impl {
     fix_rows(matrix, movable);
     auto fresh = make_linear_solver(s.linear_solver);
     fresh->factor(matrix, false, "deformation");
-    A = std::move(matrix);
     solver = std::move(fresh);
   }
 
@@ -172,6 +324,7 @@ struct Deformer::Impl {
     Z = std::move(fresh_Z);
     S = selection_matrix(terms, n());
     G = S * Z;
+    ++columns_version;
     z_points.clear();
     for (const auto& t : terms) z_points.push_back(t.point);
   }
@@ -318,46 +471,13 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
   d.factor(settings_);
   throw_if_cancelled(stop);
 
-  // The photo term alpha sum_j x_j^T Q_j x_j - 2 r_j^T x_j, x_j = s_j^T X, is
-  // the rank-R update B B^T of the 3N system (I_3 (x) A), one block of
-  // columns L_j (x) s_j per point with alpha Q_j = L_j L_j^T. Woodbury:
-  //   (A3 + B B^T)^-1 = A3^-1 - A3^-1 B (I + B^T A3^-1 B)^-1 B^T A3^-1,
-  // where A3^-1 (L (x) s_j) = L (x) z_j and B^T A3^-1 B = (L_j^T L_l) G_jl.
+  // The photo term alpha sum_j x_j^T Q_j x_j - 2 r_j^T x_j, x_j = s_j^T X (LowRankUpdate).
   const auto& terms = photo.terms();
   const bool has_photo = alpha > 0 && !terms.empty();
-  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> L;
-  Eigen::PartialPivLU<Eigen::MatrixXd> capacitance;
-  std::vector<Eigen::Index> offset;
-  Eigen::MatrixXd photo_rhs = Eigen::MatrixXd::Zero(nv, 3);
   if (has_photo) {
     d.require_columns(terms);
     throw_if_cancelled(stop);
-    const std::size_t P = terms.size();
-    L.resize(P);
-    offset.assign(P + 1, 0);
-    for (std::size_t j = 0; j < P; ++j) {
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(alpha * terms[j].Q);
-      const Eigen::Vector3d lambda = eig.eigenvalues();
-      const double top = std::max(lambda(2), 0.0);
-      int rank = 0;
-      for (int k = 0; k < 3; ++k) rank += lambda(k) > 1e-12 * top && top > 0;
-      L[j].resize(3, rank);
-      for (int k = 0, c = 0; k < 3; ++k)
-        if (lambda(k) > 1e-12 * top && top > 0) L[j].col(c++) = eig.eigenvectors().col(k) * std::sqrt(lambda(k));
-      offset[j + 1] = offset[j] + rank;
-    }
-    const Eigen::Index R = offset[P];
-    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(R, R);
-    for (std::size_t j = 0; j < P; ++j)
-      for (std::size_t l = 0; l < P; ++l)
-        if (L[j].cols() && L[l].cols())
-          C.block(offset[j], offset[l], L[j].cols(), L[l].cols()) += d.G(j, l) * (L[j].transpose() * L[l]);
-    capacitance.compute(C);
-    for (std::size_t j = 0; j < P; ++j)
-      for (int k = 0; k < 3; ++k)
-        if (terms[j].point.bary(k) != 0)
-          photo_rhs.row(terms[j].point.vertices(k)) += alpha * terms[j].point.bary(k) * terms[j].r.transpose();
+    d.update.build(terms, alpha, d.G, d.columns_version);
   }
 
   Result result;
@@ -374,37 +494,13 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
       throw_if_cancelled(stop);
       detail_rhs = d.arap_rhs(result.rotations);
     }
-    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + settings_.anchor * (d.mass.asDiagonal() * current) + photo_rhs;
+    // The detail and anchor terms here; the photo term's right-hand side enters through the update.
+    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + settings_.anchor * (d.mass.asDiagonal() * current);
     for (Eigen::Index i = 0; i < nv; ++i)
       if (!d.movable[i]) rhs.row(i) = current.row(i);
-    // Solved for the update from `current`: the right-hand side is then the
-    // residual force, small near the solution, so that Woodbury's subtraction
-    // below does not cancel away digits when the photo term is stiff.
-    rhs -= d.A * current;
-    if (has_photo) {
-      const Eigen::MatrixXd X = d.S * current;
-      for (std::size_t j = 0; j < terms.size(); ++j) {
-        const Eigen::RowVector3d force = alpha * (terms[j].Q * X.row(j).transpose()).transpose();
-        for (int k = 0; k < 3; ++k)
-          if (terms[j].point.bary(k) != 0) rhs.row(terms[j].point.vertices(k)) -= terms[j].point.bary(k) * force;
-      }
-    }
     Eigen::MatrixXd solved = d.solver->solve(rhs);
     throw_if_cancelled(stop);
-    if (has_photo) {
-      // u = C^-1 B^T y, then X -= A3^-1 B u: per point, Z's column times L_j u_j.
-      const Eigen::MatrixXd SY = d.S * solved; // #P by 3: the points on the solve without the term
-      Eigen::VectorXd By(offset.back());
-      for (std::size_t j = 0; j < terms.size(); ++j)
-        if (L[j].cols()) By.segment(offset[j], L[j].cols()) = L[j].transpose() * SY.row(j).transpose();
-      const Eigen::VectorXd u = capacitance.solve(By);
-      Eigen::MatrixXd coefficients(static_cast<Eigen::Index>(terms.size()), 3);
-      coefficients.setZero();
-      for (std::size_t j = 0; j < terms.size(); ++j)
-        if (L[j].cols()) coefficients.row(j) = (L[j] * u.segment(offset[j], L[j].cols())).transpose();
-      solved -= d.Z * coefficients;
-    }
-    solved += current;
+    if (has_photo) solved -= d.Z * d.update.coefficients(d.S * solved);
     current = std::move(solved);
   }
   result.V = std::move(current);
