@@ -165,3 +165,50 @@ TEST(SnapshotAdoption, TakesOnlyANewSnapshotOfTheRequestedSolveAndMesh) {
   EXPECT_FALSE(app::should_adopt(make(5, mesh.V.rows() / 2, mesh.F.rows() / 2), nullptr, 5, mesh));
   EXPECT_FALSE(app::should_adopt(make(5, mesh.V.rows(), mesh.F.rows() + 1), nullptr, 5, mesh));
 }
+
+TEST(SolverWorker, AFeatureEditGoesToTheLivingSolverAndSolvesAsAFreshOne) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  core::SolverParams params;
+  worker.set_problem(problem, params, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() && worker.latest()->iteration == 1; }));
+  std::vector<core::Feature> edited = problem.features;
+  edited[2].pixel += Eigen::Vector2d(3, -2);
+  edited.erase(edited.begin() + 5);
+  worker.set_features(edited);
+  const std::uint64_t generation = worker.reset(); // the original shape, the edited features
+  for (int k = 0; k < 3; ++k) worker.step();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation && s->iteration == 3 && !worker.status().busy;
+  }));
+  EXPECT_TRUE(worker.status().error.empty()) << worker.status().error;
+
+  core::Problem fresh_problem = problem;
+  fresh_problem.features = edited;
+  core::Solver fresh(fresh_problem, params);
+  std::optional<core::Snapshot> want;
+  for (int k = 0; k < 3; ++k) want = fresh.step();
+  const double size = (problem.mesh.V.colwise().maxCoeff() - problem.mesh.V.colwise().minCoeff()).norm();
+  EXPECT_LT((worker.latest()->V - want->V).cwiseAbs().maxCoeff(), 1e-7 * size);
+}
+
+TEST(SolverWorker, ARefusedEditIsSaidAndTheNextGoodOneSolvesAgain) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  worker.set_problem(problem, core::SolverParams{}, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != nullptr; }));
+  worker.set_features({problem.features.begin(), problem.features.begin() + 3});
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return !worker.status().error.empty(); }));
+  EXPECT_NE(worker.status().error.find("at least 4 features"), std::string::npos);
+  const std::uint64_t generation = worker.set_features(problem.features);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation;
+  }));
+  EXPECT_TRUE(worker.status().error.empty()) << worker.status().error;
+}
