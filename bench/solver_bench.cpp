@@ -18,6 +18,9 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <chrono>
+#include <thread>
+#include <stop_token>
 
 using namespace morphotex;
 
@@ -152,12 +155,115 @@ void BM_DemoSolve(benchmark::State& state) {
   state.counters["later_ms"] = later;
 }
 
+/// A solver of the lion that has made its first step (factorisations and distances done), kept per size.
+core::Solver& stepped_solver(int levels) {
+  static std::map<int, std::unique_ptr<core::Solver>> solvers;
+  auto& solver = solvers[levels];
+  if (!solver) {
+    solver = std::make_unique<core::Solver>(lion_problem(levels), core::SolverParams{});
+    (void)solver->step();
+  }
+  return *solver;
+}
+
+/// An edit in the viewer: one feature moved to a neighbouring vertex and
+/// another's pixel dragged, then the worker's first new step (the living
+/// solver keeps both factorisations and the other distances). Alternates
+/// between two feature sets, so that every edit has one new distance column.
+void BM_FeatureEditRestart(benchmark::State& state) {
+  core::set_thread_count(1);
+  const int levels = static_cast<int>(state.range(0));
+  const core::Problem& problem = lion_problem(levels);
+  core::Solver& solver = stepped_solver(levels);
+  std::vector<core::Feature> edited = problem.features;
+  const core::Mesh& mesh = problem.mesh;
+  const int v = edited[10].point.vertices(0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) // a neighbour of v
+    if (mesh.F(f, 0) == v) {
+      edited[10].point = core::SurfacePoint::at_vertex(mesh.F(f, 1));
+      break;
+    }
+  edited[20].pixel += Eigen::Vector2d(6, -4);
+  std::vector<double> ms;
+  bool flip = false;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    solver.set_features((flip = !flip) ? edited : problem.features);
+    const auto snap = solver.step();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    benchmark::DoNotOptimize(snap);
+  }
+  state.counters["restart_ms"] = *std::max_element(ms.begin(), ms.end());
+  state.counters["N"] = static_cast<double>(mesh.vertex_count());
+}
+
+/// A beta or epsilon slider move: the weights are derived again, nothing refactored.
+void BM_WeightEditRestart(benchmark::State& state) {
+  core::set_thread_count(1);
+  const int levels = static_cast<int>(state.range(0));
+  core::Solver& solver = stepped_solver(levels);
+  core::SolverParams params = solver.params();
+  std::vector<double> ms;
+  int k = 0;
+  for (auto _ : state) {
+    params.beta = ++k % 2 ? 1.8 : 2.0;
+    params.epsilon = k % 2 ? 0.02 : 0.01;
+    const auto start = std::chrono::steady_clock::now();
+    solver.set_params(params);
+    const auto snap = solver.step();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    benchmark::DoNotOptimize(snap);
+  }
+  state.counters["restart_ms"] = *std::max_element(ms.begin(), ms.end());
+  state.counters["N"] = static_cast<double>(lion_problem(levels).mesh.vertex_count());
+}
+
+/// How long a step takes to return after a stop is requested at a point in
+/// it (spread over the step): the worst and the mean, over steps that keep
+/// their distances and steps that recompute them.
+void BM_CancelLatency(benchmark::State& state) {
+  core::set_thread_count(1);
+  const int levels = static_cast<int>(state.range(0));
+  core::Solver& solver = stepped_solver(levels);
+  std::vector<double> latency;
+  double step_ms = 0;
+  for (auto _ : state) {
+    // Time an uncancelled step, then cancel at 8 points spread over such a step.
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)solver.step();
+    step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    for (int k = 1; k <= 8; ++k) {
+      std::stop_source stop;
+      std::chrono::steady_clock::time_point requested;
+      std::thread canceller([&] {
+        std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(step_ms * k / 9.0));
+        requested = std::chrono::steady_clock::now();
+        stop.request_stop();
+      });
+      const auto snap = solver.step(stop.get_token());
+      const auto returned = std::chrono::steady_clock::now();
+      canceller.join();
+      if (!snap) latency.push_back(std::chrono::duration<double, std::milli>(returned - requested).count());
+    }
+  }
+  double mean = 0;
+  for (double l : latency) mean += l / static_cast<double>(latency.size());
+  state.counters["cancel_max_ms"] = latency.empty() ? 0 : *std::max_element(latency.begin(), latency.end());
+  state.counters["cancel_mean_ms"] = mean;
+  state.counters["cancelled"] = static_cast<double>(latency.size());
+  state.counters["step_ms"] = step_ms;
+  state.counters["N"] = static_cast<double>(lion_problem(levels).mesh.vertex_count());
+}
+
 } // namespace
 
 // The first step runs first, in a fresh process, as a solve from the command line does.
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_FeatureEditRestart)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(4);
+BENCHMARK(BM_WeightEditRestart)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(4);
+BENCHMARK(BM_CancelLatency)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_DemoSolve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 int main(int argc, char** argv) {

@@ -493,6 +493,7 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
       d.fit_rotations(current, result.rotations);
       throw_if_cancelled(stop);
       detail_rhs = d.arap_rhs(result.rotations);
+      throw_if_cancelled(stop);
     }
     // The detail and anchor terms here; the photo term's right-hand side enters through the update.
     Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + settings_.anchor * (d.mass.asDiagonal() * current);

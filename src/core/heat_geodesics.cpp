@@ -18,6 +18,9 @@ struct HeatGeodesics::Factors {
   std::unique_ptr<LinearSolver> poisson; // K + tiny I
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> grad; // #F by 6: 2D gradients of the three hat functions
   Eigen::VectorXd area;   // #F
+  /// The union of the sparsity patterns factored so far (values 0): a shape
+  /// whose triangulation flips edges seen before keeps CHOLMOD's ordering.
+  Eigen::SparseMatrix<double> pattern;
 };
 
 HeatGeodesics::HeatGeodesics(LinearSolverKind solver) : factors_(std::make_unique<Factors>()) {
@@ -35,7 +38,6 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   // that the heat and the Poisson solve have no negative lobes, and zero-area
   // faces (mollified) are harmless.
   const IntrinsicTriangulation intrinsic = IntrinsicTriangulation::build(V, F);
-  const bool same_pattern = F_.rows() == intrinsic.F.rows() && F_ == intrinsic.F;
   F_ = intrinsic.F;
   const Eigen::Index nv = V.rows();
   const Eigen::SparseMatrix<double> K = intrinsic.cotan_stiffness(nv);
@@ -43,15 +45,28 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   const double h = intrinsic.lengths.mean();
   const double t = h * h;
 
-  Eigen::SparseMatrix<double> heat = t * K;
-  Eigen::SparseMatrix<double> poisson = K;
+  // Another shape flips other edges: its pattern is laid over the union of
+  // the earlier ones (explicit zeros), so that only an edge never seen
+  // before asks for a new ordering; the union is dropped when it grows 25 %
+  // past the pattern itself (fill the factor would pay for on every solve).
+  auto& fac = *factors_;
+  Eigen::SparseMatrix<double> structure = K;
+  structure.coeffs().setZero();
+  bool same_pattern = false;
+  if (fac.pattern.rows() == nv) {
+    Eigen::SparseMatrix<double> grown = fac.pattern + structure;
+    same_pattern = grown.nonZeros() == fac.pattern.nonZeros();
+    if (!same_pattern) fac.pattern = grown.nonZeros() <= 1.25 * structure.nonZeros() ? grown : structure;
+  } else {
+    fac.pattern = structure;
+  }
+  Eigen::SparseMatrix<double> heat = fac.pattern + t * K;
+  Eigen::SparseMatrix<double> poisson = fac.pattern + K;
   const double shift = 1e-10 * std::max(1e-300, K.diagonal().mean());
   for (Eigen::Index v = 0; v < nv; ++v) {
     heat.coeffRef(v, v) += mass(v);
     poisson.coeffRef(v, v) += shift + (mass(v) <= 1e-200 ? 1.0 : 0.0);
   }
-  auto& fac = *factors_;
-  // Other flips give another sparsity pattern: analyse again.
   factored_ = false;
   fac.heat->factor(heat, same_pattern, "heat geodesics (heat flow)");
   fac.poisson->factor(poisson, same_pattern, "heat geodesics (the cotangent Laplacian)");

@@ -208,12 +208,14 @@ struct Solver::State {
   Eigen::MatrixXd V; // normalised current shape
   std::vector<Eigen::Matrix3d> rotations; // the deformation's last local step
   int iteration = 0;
+  bool answering_edit = false; // the next step is the first after an edit
   bool converged = false;
   double last_energy = std::numeric_limits<double>::quiet_NaN();
 
   Eigen::MatrixXd feature_positions(const Eigen::MatrixXd& shape) const { return selection * shape; }
 
   void restart() {
+    answering_edit = true;
     iteration = 0;
     converged = false;
     last_energy = std::numeric_limits<double>::quiet_NaN();
@@ -298,13 +300,10 @@ struct Solver::State {
   /// Camera weights, the vertex nearest all features and the feature weights, from D.
   void derive_weights(DistanceField& f) const {
     const Eigen::MatrixXd& D = f.D;
-    f.W.resize(D.rows(), D.cols());
     const double beta = params.beta, eps = params.epsilon;
-    const bool square = beta == 2.0; // the default: skip pow
-    for (Eigen::Index k = 0; k < D.size(); ++k) {
-      const double d = D(k);
-      f.W(k) = std::isfinite(d) ? 1.0 / (eps + (square ? d * d : std::pow(d, beta))) : 0.0;
-    }
+    // D^beta as exp(beta log D), vectorised: D = 0 gives 1 / epsilon, D = inf gives 0.
+    if (beta == 2.0) f.W = (eps + D.array().square()).inverse().matrix();
+    else f.W = (eps + (beta * D.array().log()).exp()).inverse().matrix();
     double best = std::numeric_limits<double>::infinity();
     f.nearest = 0;
     for (Eigen::Index i = 0; i < D.rows(); ++i) {
@@ -343,7 +342,9 @@ struct Solver::State {
     const bool local_mode = params.deform_camera == DeformCamera::Local;
     snap.edge_length_change = edge_length_change();
     // Local mode holds the weights fixed so that the alternation is an exact descent.
-    const bool full = !field || (!local_mode && snap.edge_length_change > params.geodesic_tolerance);
+    // The first step after an edit keeps the field (completed for new features),
+    // so that an edit is answered at once; the next step recomputes if needed.
+    const bool full = !field || (!local_mode && !answering_edit && snap.edge_length_change > params.geodesic_tolerance);
     if (full) {
       auto fresh = std::make_shared<DistanceField>();
       heat_shape_id = 0; // a failed or cancelled factorisation leaves no shape behind
@@ -612,6 +613,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     snap.cameras = cameras_to_mesh_units(cameras, s.centre, s.diag);
     snap.global_camera = AffineCamera::unpack(cameras_to_mesh_units(global.packed(), s.centre, s.diag).row(0));
     snap.uv = project_with_cameras(snap.cameras, snap.V);
+    throw_if_cancelled(stop);
     VisibilitySettings vis;
     vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
     std::shared_ptr<const std::vector<std::uint8_t>> silhouette = s.silhouette;
@@ -621,6 +623,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     static const std::vector<std::uint8_t> no_silhouette;
     snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
                                    s.problem.image_height, vis, silhouette ? *silhouette : no_silhouette, s.movable);
+    throw_if_cancelled(stop);
     snap.normals = vertex_normals(snap.V, mesh.F);
     snap.stretch = face_stretch(snap, mesh.F);
     finish_phase(Phase::Visibility, snap.ms.visibility, phase);
@@ -630,6 +633,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     s.silhouette = silhouette;
     s.V = std::move(V_next);
     s.rotations = std::move(rotations);
+    s.answering_edit = false;
   } catch (const Cancelled&) {
     return std::nullopt;
   }
@@ -675,6 +679,7 @@ void Solver::restart_from(const Eigen::MatrixXd& V) {
   if (V.rows() != s.V.rows() || V.cols() != 3) throw InputError("restart shape has the wrong number of vertices");
   s.V = (V.rowwise() - s.centre.transpose()) / s.diag;
   s.restart();
+  s.answering_edit = false; // another shape: its distances are due as the tolerance says
 }
 
 } // namespace morphotex::core

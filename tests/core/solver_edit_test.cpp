@@ -17,6 +17,16 @@ const SyntheticScene& bent_tube() {
   return scene;
 }
 
+/// The tube's bounding-box diagonal: results agree to a fraction of it.
+double tube_size() {
+  const Eigen::MatrixXd& V = bent_tube().problem.mesh.V;
+  return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+/// Rounding: a factor of another sparsity pattern (the heat method keeps the
+/// union of the patterns it has seen) or columns solved beside others.
+const double kRounding = 1e-8;
+
 std::vector<Snapshot> steps(Solver& solver, int count) {
   std::vector<Snapshot> out;
   for (int k = 0; k < count; ++k) out.push_back(*solver.step());
@@ -81,7 +91,8 @@ TEST(SolverEdits, EditedParamsGiveTheResultOfAFreshSolver) {
   auto edited = steps(living, 2);
   Solver fresh(problem, params);
   auto want = steps(fresh, 2);
-  for (int k = 0; k < 2; ++k) expect_same(edited[k], want[k], 1e-9, "beta/epsilon, step " + std::to_string(k + 1));
+  for (int k = 0; k < 2; ++k)
+    expect_same(edited[k], want[k], kRounding * tube_size(), "beta/epsilon, step " + std::to_string(k + 1));
   EXPECT_EQ(living.cache_counters().deformation_factors, 1);
 
   params.alpha = 0.7; // the deformation's matrix changes: factored again
@@ -91,7 +102,8 @@ TEST(SolverEdits, EditedParamsGiveTheResultOfAFreshSolver) {
   edited = steps(living, 2);
   Solver fresh_alpha(problem, params);
   want = steps(fresh_alpha, 2);
-  for (int k = 0; k < 2; ++k) expect_same(edited[k], want[k], 1e-9, "alpha/mode, step " + std::to_string(k + 1));
+  for (int k = 0; k < 2; ++k)
+    expect_same(edited[k], want[k], kRounding * tube_size(), "alpha/mode, step " + std::to_string(k + 1));
   EXPECT_EQ(living.cache_counters().deformation_factors, 2);
 }
 
@@ -184,7 +196,7 @@ TEST(SolverEdits, AFeatureEditAfterACancelledRecomputationUsesTheKeptDistances) 
   straight.set_params(keep);
   straight.set_features(more);
   const auto want = steps(straight, 2);
-  for (int k = 0; k < 2; ++k) expect_same(got[k], want[k], 1e-12, "step " + std::to_string(k + 1));
+  for (int k = 0; k < 2; ++k) expect_same(got[k], want[k], kRounding * tube_size(), "step " + std::to_string(k + 1));
 }
 
 TEST(SolverEdits, LinearSolversAgree) {
