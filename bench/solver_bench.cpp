@@ -185,14 +185,15 @@ void BM_FeatureEditRestart(benchmark::State& state) {
     }
   edited[20].pixel += Eigen::Vector2d(6, -4);
   std::vector<double> ms;
+  std::vector<core::Snapshot> steps;
   bool flip = false;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     solver.set_features((flip = !flip) ? edited : problem.features);
-    const auto snap = solver.step();
+    steps.push_back(*solver.step());
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    benchmark::DoNotOptimize(snap);
   }
+  report(state, steps);
   state.counters["restart_ms"] = *std::max_element(ms.begin(), ms.end());
   state.counters["N"] = static_cast<double>(mesh.vertex_count());
 }
@@ -204,16 +205,17 @@ void BM_WeightEditRestart(benchmark::State& state) {
   core::Solver& solver = stepped_solver(levels);
   core::SolverParams params = solver.params();
   std::vector<double> ms;
+  std::vector<core::Snapshot> steps;
   int k = 0;
   for (auto _ : state) {
     params.beta = ++k % 2 ? 1.8 : 2.0;
     params.epsilon = k % 2 ? 0.02 : 0.01;
     const auto start = std::chrono::steady_clock::now();
     solver.set_params(params);
-    const auto snap = solver.step();
+    steps.push_back(*solver.step());
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    benchmark::DoNotOptimize(snap);
   }
+  report(state, steps);
   state.counters["restart_ms"] = *std::max_element(ms.begin(), ms.end());
   state.counters["N"] = static_cast<double>(lion_problem(levels).mesh.vertex_count());
 }

@@ -162,7 +162,8 @@ void check_features(const Problem& problem) {
 /// cancelled step leaves the committed one untouched.
 struct DistanceField {
   std::vector<SurfacePoint> sources; // one column per source
-  Eigen::MatrixXd D, W;              // #V by #P distances (diagonals) and camera weights
+  std::shared_ptr<const Eigen::MatrixXd> D; // #V by #P distances (diagonals), shared by re-weighted fields
+  Eigen::MatrixXd W;                 // #V by #P camera weights
   Eigen::MatrixXd shape;             // the (normalised) shape D was computed on
   Eigen::MatrixXd lengths;           // its face edge lengths
   std::uint64_t shape_id = 0;        // which shape (see Solver::State::heat_shape_id)
@@ -297,24 +298,34 @@ struct Solver::State {
 
   // ---- the phases: inputs in, outputs out; only caches are written
 
-  /// Camera weights, the vertex nearest all features and the feature weights, from D.
-  void derive_weights(DistanceField& f) const {
-    const Eigen::MatrixXd& D = f.D;
-    const double beta = params.beta, eps = params.epsilon;
-    // D^beta as exp(beta log D), vectorised: D = 0 gives 1 / epsilon, D = inf gives 0.
-    if (beta == 2.0) f.W = (eps + D.array().square()).inverse().matrix();
-    else f.W = (eps + (beta * D.array().log()).exp()).inverse().matrix();
+  /// The vertex with the least total distance to the features (the paper's global camera), from D.
+  void find_nearest(DistanceField& f) const {
+    const Eigen::MatrixXd& D = *f.D;
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(D.rows());
+    for (Eigen::Index j = 0; j < D.cols(); ++j) // column by column: D is column-major
+      sum += D.col(j).unaryExpr([](double d) { return std::isfinite(d) ? d : 1e3; });
     double best = std::numeric_limits<double>::infinity();
     f.nearest = 0;
-    for (Eigen::Index i = 0; i < D.rows(); ++i) {
-      if (!movable[i]) continue;
-      double sum = 0;
-      for (Eigen::Index j = 0; j < D.cols(); ++j) sum += std::isfinite(D(i, j)) ? D(i, j) : 1e3;
-      if (sum < best) {
-        best = sum;
+    for (Eigen::Index i = 0; i < D.rows(); ++i)
+      if (movable[i] && sum(i) < best) {
+        best = sum(i);
         f.nearest = i;
       }
-    }
+  }
+
+  /// Camera weights and the feature weights, from D, beta and epsilon.
+  void derive_weights(DistanceField& f) const {
+    const Eigen::MatrixXd& D = *f.D;
+    const double beta = params.beta, eps = params.epsilon;
+    f.W.resize(D.rows(), D.cols());
+    parallel_for(static_cast<std::size_t>(D.size()), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const double d = D(static_cast<Eigen::Index>(k));
+        // exp(beta log d): a fifth faster than pow; d = 0 gives 1 / epsilon, d = inf gives 0.
+        const double power = beta == 2.0 ? d * d : std::exp(beta * std::log(d));
+        f.W(static_cast<Eigen::Index>(k)) = std::isfinite(d) ? 1.0 / (eps + power) : 0.0;
+      }
+    }, 1 << 16);
     f.omega = f.W.transpose() * mass_fraction;
     f.beta = beta;
     f.epsilon = eps;
@@ -353,15 +364,16 @@ struct Solver::State {
       fresh->shape_id = heat_shape_id;
       fresh->shape = V;
       fresh->sources = points;
-      fresh->D = heat->distances(points, stop);
+      fresh->D = std::make_shared<const Eigen::MatrixXd>(heat->distances(points, stop));
       if (field && field->sources == points) {
+        const Eigen::MatrixXd &now = *fresh->D, &then = *field->D;
         double err = 0;
-        for (Eigen::Index k = 0; k < fresh->D.size(); ++k)
-          if (std::isfinite(fresh->D(k)) && std::isfinite(field->D(k)))
-            err = std::max(err, std::abs(fresh->D(k) - field->D(k)));
+        for (Eigen::Index k = 0; k < now.size(); ++k)
+          if (std::isfinite(now(k)) && std::isfinite(then(k))) err = std::max(err, std::abs(now(k) - then(k)));
         snap.distance_error = err;
       }
       fresh->lengths = face_edge_lengths(V, problem.mesh.F);
+      find_nearest(*fresh);
       derive_weights(*fresh);
       snap.geodesics_recomputed = true;
       ++counters.distance_fields;
@@ -370,7 +382,13 @@ struct Solver::State {
     }
     if (field->sources == points) {
       if (field->beta == params.beta && field->epsilon == params.epsilon) return field;
-      auto reweighted = std::make_shared<DistanceField>(*field);
+      auto reweighted = std::make_shared<DistanceField>();
+      reweighted->sources = field->sources;
+      reweighted->D = field->D; // shared, not copied
+      reweighted->shape = field->shape;
+      reweighted->lengths = field->lengths;
+      reweighted->shape_id = field->shape_id;
+      reweighted->nearest = field->nearest;
       derive_weights(*reweighted);
       return reweighted;
     }
@@ -382,12 +400,12 @@ struct Solver::State {
     edited->shape = field->shape;
     edited->lengths = field->lengths;
     edited->shape_id = field->shape_id;
-    edited->D.resize(V.rows(), static_cast<Eigen::Index>(points.size()));
+    auto D = std::make_shared<Eigen::MatrixXd>(V.rows(), static_cast<Eigen::Index>(points.size()));
     std::vector<SurfacePoint> missing;
     std::vector<Eigen::Index> missing_at;
     for (std::size_t j = 0; j < points.size(); ++j) {
       if (auto it = known.find(points[j]); it != known.end()) {
-        edited->D.col(static_cast<Eigen::Index>(j)) = field->D.col(it->second);
+        D->col(static_cast<Eigen::Index>(j)) = field->D->col(it->second);
       } else {
         missing.push_back(points[j]);
         missing_at.push_back(static_cast<Eigen::Index>(j));
@@ -402,9 +420,11 @@ struct Solver::State {
         heat_shape_id = field->shape_id;
       }
       const Eigen::MatrixXd columns = heat->distances(missing, stop);
-      for (std::size_t m = 0; m < missing.size(); ++m) edited->D.col(missing_at[m]) = columns.col(static_cast<Eigen::Index>(m));
+      for (std::size_t m = 0; m < missing.size(); ++m) D->col(missing_at[m]) = columns.col(static_cast<Eigen::Index>(m));
       counters.distance_columns += static_cast<int>(missing.size());
     }
+    edited->D = std::move(D);
+    find_nearest(*edited);
     derive_weights(*edited);
     return edited;
   }
