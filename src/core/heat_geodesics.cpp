@@ -91,6 +91,8 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   factored_ = true;
 }
 
+int HeatGeodesics::pattern_analyses() const { return factors_->heat->analyses(); }
+
 Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& sources, std::stop_token stop) const {
   assert(factored_);
   const Eigen::Index nv = static_cast<Eigen::Index>(vertex_component_.size()), nf = F_.rows();

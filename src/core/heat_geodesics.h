@@ -15,8 +15,8 @@ namespace morphotex::core {
 /// "Geodesics in Heat", 2013) on the cotangent Laplacian of the intrinsic
 /// Delaunay triangulation (IntrinsicTriangulation: no negative weights, zero-area
 /// faces mollified), with t = h^2 for the mean edge length h. The two systems
-/// are factored once per shape; a new shape whose triangulation flips the same
-/// edges reuses the symbolic analysis. All sources are solved as one
+/// are factored once per shape; a new shape whose triangulation flips only
+/// edges seen before reuses the symbolic analysis (the union of the patterns is kept). All sources are solved as one
 /// multi-column right-hand side. A source inside a face is at its straight
 /// distance from that face's corners.
 class HeatGeodesics {
@@ -39,6 +39,8 @@ public:
                                           std::stop_token stop = {}) const;
 
   [[nodiscard]] bool is_factored() const { return factored_; }
+  /// How many times the heat system's sparsity pattern was ordered (see factor()).
+  [[nodiscard]] int pattern_analyses() const;
 
 private:
   struct Factors;

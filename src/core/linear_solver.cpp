@@ -47,6 +47,7 @@ void LinearSolver::factor(const SpMat& A, bool same_pattern, const char* what) {
   factored_ = false;
   if (!analyzed_ || !same_pattern || A.rows() != rows_) {
     analyze(A);
+    ++analyses_;
     analyzed_ = true;
     rows_ = A.rows();
   }

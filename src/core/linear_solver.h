@@ -32,6 +32,8 @@ public:
   [[nodiscard]] virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const = 0;
   [[nodiscard]] bool is_factored() const { return factored_; }
   [[nodiscard]] Eigen::Index rows() const { return rows_; }
+  /// How many times a sparsity pattern was ordered (analysed) so far.
+  [[nodiscard]] int analyses() const { return analyses_; }
 
 protected:
   virtual void analyze(const Eigen::SparseMatrix<double>& A) = 0;
@@ -40,6 +42,7 @@ protected:
 
 private:
   bool analyzed_ = false, factored_ = false;
+  int analyses_ = 0;
   Eigen::Index rows_ = 0;
 };
 

@@ -92,3 +92,23 @@ TEST(HeatGeodesics, AFacePointIsAtItsStraightDistanceFromItsOwnCorners) {
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(D(p.vertices(k), 0), (plane.V.row(p.vertices(k)).transpose() - x).norm(), 1e-12) << "corner " << k;
 }
+
+TEST(HeatGeodesics, ShapesThatFlipOtherEdgesKeepOneOrderingOnceSeen) {
+  // A sphere and the same sphere stretched threefold: the intrinsic Delaunay
+  // triangulations flip different edges, so their patterns differ.
+  const Mesh sphere = icosphere(3);
+  Eigen::MatrixXd stretched = sphere.V;
+  stretched.col(0) *= 3.0;
+  std::vector<int> one_component(sphere.V.rows(), 0);
+  HeatGeodesics heat;
+  for (int round = 0; round < 3; ++round)
+    for (const Eigen::MatrixXd* V : std::vector<const Eigen::MatrixXd*>{&sphere.V, &stretched}) {
+      heat.factor(*V, sphere.F, one_component);
+      const Eigen::MatrixXd D = heat.distances({SurfacePoint::at_vertex(5)});
+      // The same distances as a solver that never saw the other shape.
+      const Eigen::MatrixXd fresh = heat_geodesic_distances(*V, sphere.F, {SurfacePoint::at_vertex(5)});
+      ASSERT_LT((D - fresh).cwiseAbs().maxCoeff(), 1e-9 * fresh.maxCoeff()) << "round " << round;
+    }
+  // One ordering for the sphere, one for the union with the stretched one; none after.
+  EXPECT_EQ(heat.pattern_analyses(), 2);
+}
