@@ -429,6 +429,82 @@ struct Solver::State {
     return edited;
   }
 
+  /// Phase 2: the per-vertex cameras (FlexiStickers) on the current shape.
+  Eigen::MatrixXd local_cameras(const DistanceField& f) const {
+    Eigen::MatrixXd cameras = fit_local_cameras(f.W, feature_positions(V), pixels, prior, params.tikhonov, V);
+    if (!cameras.allFinite())
+      throw SolverError("the camera fit gave non-finite values at iteration " + std::to_string(iteration + 1) +
+                        " (beta " + std::to_string(params.beta) + ", epsilon " + std::to_string(params.epsilon) +
+                        "): the weights 1 / (epsilon + D^beta) span too many orders of magnitude");
+    return cameras;
+  }
+
+  /// Phase 3: the one camera of the deformation and of visibility (normalised units to pixels).
+  AffineCamera global_camera(const Eigen::MatrixXd& cameras, const DistanceField& f) const {
+    AffineCamera global;
+    if (params.known_camera) {
+      // Mesh units to the solver's normalised units: x = centre + diag * x_n.
+      global.M = params.known_camera->M * diag;
+      global.c = params.known_camera->c + params.known_camera->M * centre;
+    } else if (params.global_camera == GlobalCameraChoice::Paper) {
+      global = AffineCamera::unpack(cameras.row(f.nearest));
+    } else {
+      global = fit_robust_camera(feature_positions(V), pixels, CameraModel::ScaledOrthographic).camera;
+    }
+    if (!global.M.allFinite() || !global.c.allFinite())
+      throw SolverError("the global camera fit gave non-finite values at iteration " + std::to_string(iteration + 1));
+    return global;
+  }
+
+  /// Phase 4: the new shape and rotations under the photo term (the current shape without a deformer).
+  Deformer::Result deformation(const Eigen::MatrixXd& cameras, const AffineCamera& global, const DistanceField& f,
+                               std::stop_token stop) {
+    require_deformer();
+    if (!deformer) return {V, rotations, 0.0};
+    const bool local_mode = params.deform_camera == DeformCamera::Local;
+    const ConstraintSet photo = local_mode ? local_photo_term(f.W, cameras) : global_photo_term(global, f);
+    Deformer::Result result = deformer->deform(V, rotations, photo, stop);
+    if (!result.V.allFinite())
+      throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(iteration + 1) +
+                        "; try a smaller alpha or --no-deform");
+    return result;
+  }
+
+  /// Phase 5: Eq. 1 at the new shape, photo coordinates, visibility, and the
+  /// snapshot's shape, cameras, normals and stretch in mesh units. Returns the
+  /// grown silhouette (made at the first step, kept after).
+  std::shared_ptr<const std::vector<std::uint8_t>> visibility(const Deformer::Result& deformed,
+                                                              const Eigen::MatrixXd& cameras,
+                                                              const AffineCamera& global, const DistanceField& f,
+                                                              Snapshot& snap, std::stop_token stop) const {
+    const Mesh& mesh = problem.mesh;
+    const Eigen::VectorXd misfit =
+        local_camera_energies(f.W, feature_positions(deformed.V), pixels, cameras, prior, params.tikhonov);
+    const double photo = mass_fraction.dot(misfit) / (prior_scale * prior_scale);
+    snap.detail_term = deformed.detail;
+    snap.photo_term = photo;
+    snap.energy = (1 - params.alpha) * deformed.detail + params.alpha * photo;
+
+    snap.V = (deformed.V * diag).rowwise() + centre.transpose();
+    snap.cameras = cameras_to_mesh_units(cameras, centre, diag);
+    snap.global_camera = AffineCamera::unpack(cameras_to_mesh_units(global.packed(), centre, diag).row(0));
+    snap.uv = project_with_cameras(snap.cameras, snap.V);
+    throw_if_cancelled(stop);
+    VisibilitySettings vis;
+    vis.grazing_angle_degrees = params.grazing_angle_degrees;
+    std::shared_ptr<const std::vector<std::uint8_t>> grown = silhouette;
+    if (!problem.alpha.empty() && !grown)
+      grown = std::make_shared<const std::vector<std::uint8_t>>(
+          grow_silhouette(problem.alpha, problem.image_width, problem.image_height, silhouette_margin));
+    static const std::vector<std::uint8_t> no_silhouette;
+    snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, problem.image_width,
+                                   problem.image_height, vis, grown ? *grown : no_silhouette, movable);
+    throw_if_cancelled(stop);
+    snap.normals = vertex_normals(snap.V, mesh.F);
+    snap.stretch = face_stretch(snap, mesh.F);
+    return grown;
+  }
+
   /// Phase 4's photo term under the one global camera: feature j pulled onto
   /// its pixel's ray with weight omega_j (M M^T)^-1, i.e. its residual measured
   /// in the camera's own frame (pixels over the camera's singular values).
@@ -556,103 +632,33 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
   limit_blas_threads(); // the step may run on another thread than the constructor
   auto& s = *state_;
   const auto start = Clock::now();
-  const Mesh& mesh = s.problem.mesh;
   Snapshot snap;
   snap.generation = s.generation;
-  const bool local_mode = s.params.deform_camera == DeformCamera::Local;
-  const auto finish_phase = [&](Phase phase, double& ms, Clock::time_point began) {
-    ms = ms_since(began);
+  auto began = Clock::now();
+  const auto finish = [&](Phase phase, double& ms) {
+    ms += ms_since(began);
     throw_if_cancelled(stop);
     if (after_phase) after_phase(phase);
     throw_if_cancelled(stop);
+    began = Clock::now();
   };
-
   try {
-    // 1. Geodesic distances (kept while the shape's edge lengths barely changed).
-    auto phase = Clock::now();
     const std::shared_ptr<const DistanceField> field = s.geodesics(snap, stop);
-    const Eigen::MatrixXd& W = field->W;
-    finish_phase(Phase::Geodesics, snap.ms.geodesic, phase);
-
-    // 2. Local cameras.
-    phase = Clock::now();
-    const Eigen::MatrixXd X = s.feature_positions(s.V);
-    const Eigen::MatrixXd cameras = fit_local_cameras(W, X, s.pixels, s.prior, s.params.tikhonov, s.V);
-    if (!cameras.allFinite())
-      throw SolverError("the camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1) +
-                        " (beta " + std::to_string(s.params.beta) + ", epsilon " + std::to_string(s.params.epsilon) +
-                        "): the weights 1 / (epsilon + D^beta) span too many orders of magnitude");
-    finish_phase(Phase::Cameras, snap.ms.cameras, phase);
-
-    // 3. The global camera.
-    phase = Clock::now();
-    AffineCamera global;
-    if (s.params.known_camera) {
-      // Mesh units to the solver's normalised units: x = centre + diag * x_n.
-      global.M = s.params.known_camera->M * s.diag;
-      global.c = s.params.known_camera->c + s.params.known_camera->M * s.centre;
-    } else if (s.params.global_camera == GlobalCameraChoice::Paper) {
-      global = AffineCamera::unpack(cameras.row(field->nearest));
-    } else {
-      global = fit_robust_camera(X, s.pixels, CameraModel::ScaledOrthographic).camera;
-    }
-    if (!global.M.allFinite() || !global.c.allFinite())
-      throw SolverError("the global camera fit gave non-finite values at iteration " + std::to_string(s.iteration + 1));
-    double camera_ms = 0;
-    finish_phase(Phase::GlobalCamera, camera_ms, phase);
-    snap.ms.cameras += camera_ms;
-
-    // 4. Deformation.
-    phase = Clock::now();
-    Eigen::MatrixXd V_next = s.V;
-    std::vector<Eigen::Matrix3d> rotations = s.rotations;
-    double detail = 0;
-    s.require_deformer();
-    if (s.deformer) {
-      const ConstraintSet photo = local_mode ? s.local_photo_term(W, cameras) : s.global_photo_term(global, *field);
-      Deformer::Result deformed = s.deformer->deform(s.V, s.rotations, photo, stop);
-      V_next = std::move(deformed.V);
-      rotations = std::move(deformed.rotations);
-      detail = deformed.detail;
-    }
-    if (!V_next.allFinite())
-      throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(s.iteration + 1) +
-                        "; try a smaller alpha or --no-deform");
-    finish_phase(Phase::Deformation, snap.ms.deform, phase);
-
-    // 5. Visibility, photo coordinates and Eq. 1 at the new shape.
-    phase = Clock::now();
-    const Eigen::VectorXd misfit =
-        local_camera_energies(W, s.feature_positions(V_next), s.pixels, cameras, s.prior, s.params.tikhonov);
-    const double photo = s.mass_fraction.dot(misfit) / (s.prior_scale * s.prior_scale);
-    snap.detail_term = detail;
-    snap.photo_term = photo;
-    snap.energy = (1 - s.params.alpha) * detail + s.params.alpha * photo;
-
-    snap.V = (V_next * s.diag).rowwise() + s.centre.transpose();
-    snap.cameras = cameras_to_mesh_units(cameras, s.centre, s.diag);
-    snap.global_camera = AffineCamera::unpack(cameras_to_mesh_units(global.packed(), s.centre, s.diag).row(0));
-    snap.uv = project_with_cameras(snap.cameras, snap.V);
-    throw_if_cancelled(stop);
-    VisibilitySettings vis;
-    vis.grazing_angle_degrees = s.params.grazing_angle_degrees;
-    std::shared_ptr<const std::vector<std::uint8_t>> silhouette = s.silhouette;
-    if (!s.problem.alpha.empty() && !silhouette)
-      silhouette = std::make_shared<const std::vector<std::uint8_t>>(grow_silhouette(
-          s.problem.alpha, s.problem.image_width, s.problem.image_height, s.silhouette_margin));
-    static const std::vector<std::uint8_t> no_silhouette;
-    snap.textured = textured_faces(snap.V, mesh.F, snap.cameras, snap.uv, snap.global_camera, s.problem.image_width,
-                                   s.problem.image_height, vis, silhouette ? *silhouette : no_silhouette, s.movable);
-    throw_if_cancelled(stop);
-    snap.normals = vertex_normals(snap.V, mesh.F);
-    snap.stretch = face_stretch(snap, mesh.F);
-    finish_phase(Phase::Visibility, snap.ms.visibility, phase);
+    finish(Phase::Geodesics, snap.ms.geodesic);
+    const Eigen::MatrixXd cameras = s.local_cameras(*field);
+    finish(Phase::Cameras, snap.ms.cameras);
+    const AffineCamera global = s.global_camera(cameras, *field);
+    finish(Phase::GlobalCamera, snap.ms.cameras);
+    Deformer::Result deformed = s.deformation(cameras, global, *field, stop);
+    finish(Phase::Deformation, snap.ms.deform);
+    std::shared_ptr<const std::vector<std::uint8_t>> silhouette = s.visibility(deformed, cameras, global, *field, snap, stop);
+    finish(Phase::Visibility, snap.ms.visibility);
 
     // Commit: nothing above changed the solve's state.
     s.field = field;
-    s.silhouette = silhouette;
-    s.V = std::move(V_next);
-    s.rotations = std::move(rotations);
+    s.silhouette = std::move(silhouette);
+    s.V = std::move(deformed.V);
+    s.rotations = std::move(deformed.rotations);
     s.answering_edit = false;
   } catch (const Cancelled&) {
     return std::nullopt;
