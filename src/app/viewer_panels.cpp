@@ -97,9 +97,14 @@ void Viewer::build_solver_panel() {
   if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
   bool changed = false;
   float alpha = float(params_.alpha), beta = float(params_.beta), epsilon = float(params_.epsilon);
+  float outline = float(params_.silhouette);
   changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
   changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
   changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
+  changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
+                      "1 weighs the outline as much as all features together, 0 turns it off");
   changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
   int mode = static_cast<int>(params_.deform_mode);
   const char* modes[] = {"laplacian", "arap", "sr-arap"};
@@ -109,6 +114,7 @@ void Viewer::build_solver_panel() {
     params_.alpha = alpha;
     params_.beta = beta;
     params_.epsilon = epsilon;
+    params_.silhouette = outline;
     params_.deform_mode = static_cast<core::DeformMode>(mode);
     history_.clear();
     requested_generation_ = worker_.set_params(params_);

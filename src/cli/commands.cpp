@@ -12,6 +12,18 @@
 
 namespace morphotex::cli {
 
+namespace {
+
+/// ", outline E (K pairs)" when the silhouette term is on.
+std::string outline_text(const core::Snapshot& snap) {
+  if (snap.silhouette_pairs == 0) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, ", outline %.4e over %d pairs", snap.silhouette_term, snap.silhouette_pairs);
+  return text;
+}
+
+} // namespace
+
 int run_solve(const SolveOptions& options, const std::function<void(const std::string&)>& print) {
   if (options.threads > 0) core::set_thread_count(options.threads);
   const io::Scene scene = io::load_scene(options.scene);
@@ -26,6 +38,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.epsilon_set) params.epsilon = from_scene.epsilon;
   if (!options.iterations_set) params.iterations = from_scene.iterations;
   if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
+  if (!options.silhouette_set) params.silhouette = from_scene.silhouette;
   if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
 
   try {
@@ -49,9 +62,10 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     auto snap = solver.step();
     if (!snap) break;
     std::snprintf(line, sizeof line,
-                  "iteration %2d  E %.6e  (detail %.4e, photo %.4e)  %.1f ms  [geodesic %.1f, cameras %.1f, "
+                  "iteration %2d  E %.6e  (detail %.4e, photo %.4e%s)  %.1f ms  [geodesic %.1f, cameras %.1f, "
                   "deform %.1f, visibility %.1f]%s",
-                  snap->iteration, snap->energy, snap->detail_term, snap->photo_term, snap->ms.total,
+                  snap->iteration, snap->energy, snap->detail_term, snap->photo_term, outline_text(*snap).c_str(),
+                  snap->ms.total,
                   snap->ms.geodesic, snap->ms.cameras, snap->ms.deform, snap->ms.visibility,
                   snap->converged ? "  converged" : "");
     print(line);

@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   solve_cmd->add_option("--silhouette-margin", solve.params.silhouette_margin,
                         "Pixels around the photo's alpha silhouette that still give texture (default: 5% of the "
                         "photo's diagonal)");
+  auto* silhouette = solve_cmd->add_option(
+      "--silhouette", solve.params.silhouette,
+      "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
+      "relative to all features together; 0 (default) turns it off");
   std::string linear_solver = "cholmod";
   solve_cmd->add_option("--linear-solver", linear_solver,
                         "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")
@@ -94,6 +98,7 @@ int main(int argc, char** argv) {
       solve.epsilon_set = epsilon->count() > 0;
       solve.iterations_set = iterations->count() > 0;
       solve.tolerance_set = tolerance->count() > 0;
+      solve.silhouette_set = silhouette->count() > 0;
       solve.global_camera_set = global_camera_option->count() > 0;
       return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });
     }

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/heat_geodesics.h"
 #include "core/nearest_pixel.h"
+#include "core/raster.h"
 #include "core/visibility.h"
 #include "core/operators.h"
 #include "core/parallel.h"
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 
 namespace morphotex::core {
 
@@ -49,6 +51,30 @@ Eigen::MatrixXd cameras_to_mesh_units(const Eigen::MatrixXd& cameras, const Eige
   return out;
 }
 
+
+/// Every edge once: its two vertices, the face on one side and the face on the other (-1 on a boundary).
+std::vector<Eigen::Vector4i> edge_faces(const Eigen::MatrixXi& F) {
+  std::vector<std::tuple<int, int, int>> halves; // (min, max, face)
+  halves.reserve(static_cast<std::size_t>(3 * F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      halves.emplace_back(std::min(a, b), std::max(a, b), static_cast<int>(f));
+    }
+  std::sort(halves.begin(), halves.end());
+  std::vector<Eigen::Vector4i> edges;
+  for (std::size_t k = 0; k < halves.size();) {
+    const auto [a, b, f] = halves[k];
+    if (k + 1 < halves.size() && std::get<0>(halves[k + 1]) == a && std::get<1>(halves[k + 1]) == b) {
+      edges.emplace_back(a, b, f, std::get<2>(halves[k + 1]));
+      k += 2;
+    } else {
+      edges.emplace_back(a, b, f, -1);
+      k += 1;
+    }
+  }
+  return edges;
+}
 
 /// Per face: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch.
 std::vector<float> face_stretch(const Snapshot& snap, const Eigen::MatrixXi& F) {
@@ -101,6 +127,10 @@ void check_params(const SolverParams& params) {
   if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
     throw InputError("the grazing angle must be in (0, 90] degrees");
   if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
+  if (!(params.silhouette >= 0) || !std::isfinite(params.silhouette))
+    throw InputError("silhouette must be a number >= 0 (0 turns the outline term off)");
+  if (!(params.silhouette_reach > 0 && params.silhouette_reach <= 1))
+    throw InputError("the silhouette reach must be in (0, 1] (a fraction of the photo's diagonal)");
 }
 
 void check_features(const Problem& problem) {
@@ -172,6 +202,52 @@ struct DistanceField {
   Eigen::VectorXd omega;             // per-feature photo weight of the global-camera deformation
 };
 
+/// The photo subject's outline, for the silhouette term: for every pixel the
+/// nearest outline pixel (a subject pixel beside a background one) and, per
+/// outline pixel, the outward normal (minus the alpha gradient).
+struct Outline {
+  NearestPixels nearest;
+  std::vector<Eigen::Vector2f> normal; // per pixel; meaningful on outline pixels
+  int width = 0, height = 0;
+
+  static Outline build(const std::vector<std::uint8_t>& alpha, int width, int height) {
+    Outline o;
+    o.width = width;
+    o.height = height;
+    const auto inside = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < width && y < height && alpha[static_cast<std::size_t>(y) * width + x] >= 128;
+    };
+    std::vector<std::uint8_t> border(alpha.size(), 0);
+    o.normal.assign(alpha.size(), Eigen::Vector2f::Zero());
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!inside(x, y)) continue;
+        if (inside(x - 1, y) && inside(x + 1, y) && inside(x, y - 1) && inside(x, y + 1)) continue;
+        border[static_cast<std::size_t>(y) * width + x] = 1;
+        // Sobel on the silhouette: the outward normal points to where it is not.
+        float gx = 0, gy = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const float v = inside(x + dx, y + dy) ? 1.f : 0.f;
+            const float w = (dx == 0 || dy == 0) ? 2.f : 1.f;
+            gx += static_cast<float>(dx) * w * v;
+            gy += static_cast<float>(dy) * w * v;
+          }
+        const Eigen::Vector2f n(-gx, -gy);
+        if (n.norm() > 0) o.normal[static_cast<std::size_t>(y) * width + x] = n.normalized();
+      }
+    o.nearest = nearest_inside_pixels(border, width, height);
+    return o;
+  }
+};
+
+/// Contour vertices matched to the outline: the silhouette term's data.
+struct OutlinePairs {
+  std::vector<int> vertex;
+  std::vector<Eigen::Vector2d> target, normal;
+  std::vector<double> weight;
+};
+
 struct Solver::State {
   Problem problem;
   SolverParams params;
@@ -202,6 +278,8 @@ struct Solver::State {
   std::uint64_t heat_shape_id = 0, next_shape_id = 0;
   std::shared_ptr<const DistanceField> field;                  // shape (edge lengths), features, beta/epsilon
   std::unique_ptr<Deformer> deformer;                          // features' components, mode, alpha, bending
+  std::shared_ptr<const Outline> outline;                      // photo
+  std::vector<Eigen::Vector4i> edges;                          // v0, v1, face, other face (-1: boundary); the mesh
   CacheCounters counters;
   mutable std::vector<std::string> all_warnings;
 
@@ -458,11 +536,23 @@ struct Solver::State {
 
   /// Phase 4: the new shape and rotations under the photo term (the current shape without a deformer).
   Deformer::Result deformation(const Eigen::MatrixXd& cameras, const AffineCamera& global, const DistanceField& f,
-                               std::stop_token stop) {
+                               OutlinePairs& pairs, std::stop_token stop) {
     require_deformer();
     if (!deformer) return {V, rotations, 0.0};
     const bool local_mode = params.deform_camera == DeformCamera::Local;
-    const ConstraintSet photo = local_mode ? local_photo_term(f.W, cameras) : global_photo_term(global, f);
+    ConstraintSet photo = local_mode ? local_photo_term(f.W, cameras) : global_photo_term(global, f);
+    if (!local_mode && params.silhouette > 0 && !problem.alpha.empty()) {
+      pairs = outline_pairs(global, f);
+      for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
+        ProjectionConstraint c;
+        c.point = SurfacePoint::at_vertex(pairs.vertex[k]);
+        c.camera = global;
+        c.target = pairs.target[k];
+        c.weight = pairs.weight[k] * pairs.normal[k] * pairs.normal[k].transpose(); // across the outline only
+        photo.add(c);
+      }
+    }
+    throw_if_cancelled(stop);
     Deformer::Result result = deformer->deform(V, rotations, photo, stop);
     if (!result.V.allFinite())
       throw SolverError("the deformation gave non-finite positions at iteration " + std::to_string(iteration + 1) +
@@ -476,14 +566,18 @@ struct Solver::State {
   std::shared_ptr<const std::vector<std::uint8_t>> visibility(const Deformer::Result& deformed,
                                                               const Eigen::MatrixXd& cameras,
                                                               const AffineCamera& global, const DistanceField& f,
-                                                              Snapshot& snap, std::stop_token stop) const {
+                                                              const OutlinePairs& pairs, Snapshot& snap,
+                                                              std::stop_token stop) const {
     const Mesh& mesh = problem.mesh;
     const Eigen::VectorXd misfit =
         local_camera_energies(f.W, feature_positions(deformed.V), pixels, cameras, prior, params.tikhonov);
     const double photo = mass_fraction.dot(misfit) / (prior_scale * prior_scale);
     snap.detail_term = deformed.detail;
     snap.photo_term = photo;
-    snap.energy = (1 - params.alpha) * deformed.detail + params.alpha * photo;
+    // The outline pairs are re-found every step (an ICP-style correspondence): the term is measured on this step's.
+    snap.silhouette_term = outline_energy(pairs, global, deformed.V);
+    snap.silhouette_pairs = static_cast<int>(pairs.vertex.size());
+    snap.energy = (1 - params.alpha) * deformed.detail + params.alpha * (photo + snap.silhouette_term);
 
     snap.V = (deformed.V * diag).rowwise() + centre.transpose();
     snap.cameras = cameras_to_mesh_units(cameras, centre, diag);
@@ -503,6 +597,84 @@ struct Solver::State {
     snap.normals = vertex_normals(snap.V, mesh.F);
     snap.stretch = face_stretch(snap, mesh.F);
     return grown;
+  }
+
+  /// The silhouette term's pairs on the current shape: the contour under the
+  /// global camera (edges between a face turned towards it and one turned
+  /// away, and boundary edges), the vertices of it that the camera sees
+  /// (a depth buffer), each matched to the nearest outline pixel of the
+  /// subject and pulled across the outline's tangent there (point to line).
+  /// Pairs farther apart than the reach are outliers and left out.
+  OutlinePairs outline_pairs(const AffineCamera& global, const DistanceField& f) {
+    if (!outline) outline = std::make_shared<const Outline>(Outline::build(problem.alpha, problem.image_width, problem.image_height));
+    const Mesh& mesh = problem.mesh;
+    const Eigen::Vector3d view = global.view_direction();
+    const Eigen::MatrixXd N = face_normals(V, mesh.F);
+    std::vector<std::uint8_t> rim(static_cast<std::size_t>(V.rows()), 0);
+    for (const auto& e : edges) {
+      const bool contour = e(3) < 0 || (N.row(e(2)).dot(view) < 0) != (N.row(e(3)).dot(view) < 0);
+      if (contour) rim[e(0)] = rim[e(1)] = 1;
+    }
+    // Which rim vertices the camera sees: a coarse depth buffer (at most 512 pixels across).
+    const int W = problem.image_width, H = problem.image_height;
+    const double coarse = std::min(1.0, 512.0 / std::max(W, H));
+    const int cw = std::max(1, static_cast<int>(W * coarse)), ch = std::max(1, static_cast<int>(H * coarse));
+    Eigen::MatrixXd P(V.rows(), 2);
+    Eigen::VectorXd depth(V.rows());
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const Eigen::Vector3d x = V.row(i).transpose();
+      P.row(i) = global.project(x).transpose();
+      depth(i) = view.dot(x);
+    }
+    DepthBuffer buffer(cw, ch);
+    for (Eigen::Index t = 0; t < mesh.F.rows(); ++t)
+      buffer.draw(coarse * P.row(mesh.F(t, 0)).transpose(), coarse * P.row(mesh.F(t, 1)).transpose(),
+                  coarse * P.row(mesh.F(t, 2)).transpose(),
+                  Eigen::Vector3d(depth(mesh.F(t, 0)), depth(mesh.F(t, 1)), depth(mesh.F(t, 2))));
+    const double slack = 2.0 * mean_edge_length(V, mesh.F);
+    const double reach = params.silhouette_reach * std::hypot(W, H);
+    OutlinePairs pairs;
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      if (!rim[i] || !movable[i]) continue;
+      const Eigen::Vector2d p = P.row(i).transpose();
+      if (!(p.x() >= 0 && p.y() >= 0 && p.x() < W && p.y() < H)) continue;
+      const int bx = std::min(cw - 1, static_cast<int>(p.x() * coarse)), by = std::min(ch - 1, static_cast<int>(p.y() * coarse));
+      // Hidden behind another part: never pulled (the nearest depth around it, for pixel-wide contours).
+      float nearest_depth = std::numeric_limits<float>::infinity();
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = bx + dx, y = by + dy;
+          if (x >= 0 && y >= 0 && x < cw && y < ch) nearest_depth = std::min(nearest_depth, buffer.at(x, y));
+        }
+      if (depth(i) > nearest_depth + slack) continue;
+      const std::size_t pixel = static_cast<std::size_t>(static_cast<int>(p.y())) * W + static_cast<int>(p.x());
+      const int source = outline->nearest.source[pixel];
+      if (source < 0) continue;
+      const Eigen::Vector2d q((source % W) + 0.5, (source / W) + 0.5);
+      if ((p - q).norm() > reach) continue;
+      const Eigen::Vector2f n = outline->normal[static_cast<std::size_t>(source)];
+      if (n.squaredNorm() == 0) continue;
+      pairs.vertex.push_back(static_cast<int>(i));
+      pairs.target.push_back(q);
+      pairs.normal.push_back(n.cast<double>());
+    }
+    // Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
+    const double scale = std::max(global.scale(), 1e-300);
+    const double each = pairs.vertex.empty() ? 0.0
+                                             : params.silhouette * f.omega.sum() /
+                                                   (static_cast<double>(pairs.vertex.size()) * scale * scale);
+    pairs.weight.assign(pairs.vertex.size(), each);
+    return pairs;
+  }
+
+  /// The silhouette term of `pairs` at the shape V (normalised units).
+  static double outline_energy(const OutlinePairs& pairs, const AffineCamera& global, const Eigen::MatrixXd& shape) {
+    double e = 0;
+    for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
+      const double r = pairs.normal[k].dot(global.project(shape.row(pairs.vertex[k]).transpose()) - pairs.target[k]);
+      e += pairs.weight[k] * r * r;
+    }
+    return e;
   }
 
   /// Phase 4's photo term under the one global camera: feature j pulled onto
@@ -572,6 +744,7 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.operators = ShapeOperators::build(s.V0, mesh.F);
   s.mass_fraction = s.operators.mass / s.operators.mass.sum();
   s.components = connected_components(mesh);
+  s.edges = edge_faces(mesh.F);
   if (s.operators.clamped_faces > 0)
     s.warnings.push_back(std::to_string(s.operators.clamped_faces) +
                          " degenerate or sliver faces: their cotangent weights were clamped");
@@ -619,6 +792,7 @@ void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, s
   s.problem.alpha = std::move(alpha);
   if (!same) {
     s.silhouette.reset();
+    s.outline.reset();
     s.silhouette_margin = -1; // a default margin follows the photo's size
     s.adopt_params(s.params);
   }
@@ -649,9 +823,11 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     finish(Phase::Cameras, snap.ms.cameras);
     const AffineCamera global = s.global_camera(cameras, *field);
     finish(Phase::GlobalCamera, snap.ms.cameras);
-    Deformer::Result deformed = s.deformation(cameras, global, *field, stop);
+    OutlinePairs outline;
+    Deformer::Result deformed = s.deformation(cameras, global, *field, outline, stop);
     finish(Phase::Deformation, snap.ms.deform);
-    std::shared_ptr<const std::vector<std::uint8_t>> silhouette = s.visibility(deformed, cameras, global, *field, snap, stop);
+    std::shared_ptr<const std::vector<std::uint8_t>> silhouette =
+        s.visibility(deformed, cameras, global, *field, outline, snap, stop);
     finish(Phase::Visibility, snap.ms.visibility);
 
     // Commit: nothing above changed the solve's state.

@@ -66,6 +66,14 @@ struct SolverParams {
   /// A known global camera (mesh units to pixels), for instance from a
   /// calibration; when set it replaces the fitted one.
   std::optional<AffineCamera> known_camera;
+  /// Weight of the outline term (0: off): the mesh's visible contour under the
+  /// global camera is pulled onto the photo subject's outline (its alpha
+  /// silhouette), relative to all features together (1: as much as they).
+  /// Used by the global-camera deformation; ignored without an alpha channel
+  /// and by `deform_camera = Local`.
+  double silhouette = 0;
+  /// Outline pairs farther apart than this fraction of the photo's diagonal are ignored (outliers).
+  double silhouette_reach = 0.05;
   /// The sparse solver behind the heat method and the deformation.
   LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
 };
@@ -102,6 +110,8 @@ struct Snapshot {
   std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets the photo
   AffineCamera global_camera;  ///< mesh units to pixels
   double energy = 0, detail_term = 0, photo_term = 0;
+  double silhouette_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units
+  int silhouette_pairs = 0;      ///< contour vertices pulled onto the outline
   PhaseTimes ms;
   bool converged = false;
   bool geodesics_recomputed = false;

@@ -48,6 +48,8 @@ StepRecord StepRecord::of(const core::Snapshot& snap) {
   r.energy = snap.energy;
   r.detail_term = snap.detail_term;
   r.photo_term = snap.photo_term;
+  r.silhouette_term = snap.silhouette_term;
+  r.silhouette_pairs = snap.silhouette_pairs;
   r.ms = snap.ms;
   r.geodesics_recomputed = snap.geodesics_recomputed;
   r.edge_length_change = snap.edge_length_change;
@@ -83,6 +85,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       {"bending", r.params.bending},
       {"grazing_angle", r.params.grazing_angle_degrees},
       {"silhouette_margin", r.params.silhouette_margin},
+      {"silhouette", r.params.silhouette},
   };
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;
@@ -101,6 +104,10 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
                  {"geodesics_recomputed", s.geodesics_recomputed},
                  {"edge_length_change", s.edge_length_change}};
     if (s.distance_error >= 0) step["distance_error"] = s.distance_error;
+    if (r.params.silhouette > 0) {
+      step["silhouette_term"] = s.silhouette_term;
+      step["silhouette_pairs"] = s.silhouette_pairs;
+    }
     steps.push_back(step);
   }
   report["iterations"] = steps;

@@ -123,6 +123,7 @@ Scene parse_scene(const std::string& path, std::string_view text) {
     if (p.contains("beta")) scene.params.beta = finite_number(p["beta"], name + "params.beta");
     if (p.contains("epsilon")) scene.params.epsilon = finite_number(p["epsilon"], name + "params.epsilon");
     if (p.contains("tolerance")) scene.params.tolerance = finite_number(p["tolerance"], name + "params.tolerance");
+    if (p.contains("silhouette")) scene.params.silhouette = finite_number(p["silhouette"], name + "params.silhouette");
     if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
   }
 
@@ -246,6 +247,7 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.beta) params["beta"] = *scene.params.beta;
   if (scene.params.epsilon) params["epsilon"] = *scene.params.epsilon;
   if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
+  if (scene.params.silhouette) params["silhouette"] = *scene.params.silhouette;
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
   if (!params.empty()) doc["params"] = params;
   if (const auto& cam = scene.params.camera)
@@ -268,6 +270,7 @@ void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
   if (params.beta) solver.beta = *params.beta;
   if (params.epsilon) solver.epsilon = *params.epsilon;
   if (params.tolerance) solver.tolerance = *params.tolerance;
+  if (params.silhouette) solver.silhouette = *params.silhouette;
   if (params.iterations) solver.iterations = *params.iterations;
   if (params.camera) solver.known_camera = *params.camera;
 }

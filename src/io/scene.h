@@ -33,6 +33,7 @@ struct FeatureSpec {
 /// The "params" object of a scene; every field optional.
 struct SceneParams {
   std::optional<double> alpha, beta, epsilon, tolerance;
+  std::optional<double> silhouette; ///< weight of the outline term (core::SolverParams::silhouette)
   std::optional<int> iterations;
   /// The scene's "camera": the photo's viewpoint where it is known (for
   /// instance measured from a circle in the photo); replaces the fitted global camera.

@@ -1,0 +1,112 @@
+// The outline term: a bar whose photo shows one end bent, with features only
+// on its middle. The features alone leave the end straight; the outline
+// pulls it into the photo's silhouette.
+#include "core/operators.h"
+#include "core/raster.h"
+#include "core/shapes.h"
+#include "core/solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace morphotex::core;
+
+namespace {
+
+constexpr int kWidth = 400, kHeight = 300;
+
+AffineCamera photo_camera() {
+  AffineCamera camera; // x right, y up, looking along -z
+  camera.M << 120, 0, 0, 0, -120, 0;
+  camera.c = Eigen::Vector2d(200, 150);
+  return camera;
+}
+
+Eigen::MatrixXd project(const AffineCamera& camera, const Eigen::MatrixXd& V) {
+  Eigen::MatrixXd P(V.rows(), 2);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) P.row(i) = camera.project(V.row(i).transpose()).transpose();
+  return P;
+}
+
+struct BentEnd {
+  Problem problem;
+  std::vector<std::uint8_t> subject; // 0 / 1, the photo's silhouette
+};
+
+BentEnd bent_end_scene() {
+  BentEnd scene;
+  const Mesh bar = capsule(1.0, 0.25, 32, 24);
+  const Eigen::MatrixXd posed = bend_about_z(bar.V, 0.7, 0.5, 0.1); // the right end turned by 40 degrees
+  scene.subject = covered_pixels(bar.F, project(photo_camera(), posed), {}, kWidth, kHeight);
+  Problem& p = scene.problem;
+  p.mesh = bar;
+  p.image_width = kWidth;
+  p.image_height = kHeight;
+  p.alpha.resize(scene.subject.size());
+  for (std::size_t k = 0; k < p.alpha.size(); ++k) p.alpha[k] = scene.subject[k] ? 255 : 0;
+  // Features on the middle only, where the pose did not move the bar.
+  std::vector<int> middle;
+  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
+    if (std::abs(bar.V(v, 0)) < 0.35 && bar.V(v, 2) > 0.1) middle.push_back(static_cast<int>(v));
+  for (int v : farthest_point_samples(bar.V, middle, 8))
+    p.features.push_back({SurfacePoint::at_vertex(v), photo_camera().project(posed.row(v).transpose())});
+  return scene;
+}
+
+/// Intersection over union of the result seen by its global camera and the photo's subject.
+double iou(const BentEnd& scene, const Snapshot& snap) {
+  const auto seen = covered_pixels(scene.problem.mesh.F, project(snap.global_camera, snap.V), {}, kWidth, kHeight);
+  long both = 0, either = 0;
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    both += seen[k] && scene.subject[k];
+    either += seen[k] || scene.subject[k];
+  }
+  return static_cast<double>(both) / static_cast<double>(either);
+}
+
+Snapshot solve(const Problem& problem, const SolverParams& params) {
+  Solver solver(problem, params);
+  std::optional<Snapshot> last;
+  while (!solver.converged() && solver.iteration() < params.iterations) last = solver.step();
+  return *last;
+}
+
+} // namespace
+
+TEST(Silhouette, TheOutlinePullsAPartWithoutFeaturesIntoThePhotosSilhouette) {
+  const BentEnd scene = bent_end_scene();
+  SolverParams params;
+  params.iterations = 40;
+  const Snapshot without = solve(scene.problem, params);
+  params.silhouette = 1.0;
+  const Snapshot with = solve(scene.problem, params);
+  const double before = iou(scene, without), after = iou(scene, with);
+  EXPECT_LT(before, 0.93) << "the features alone should leave the end straight";
+  EXPECT_GT(after, 0.96) << "IoU " << before << " without the outline term, " << after << " with it";
+  EXPECT_GT(with.silhouette_pairs, 20);
+  EXPECT_GT(with.silhouette_term, 0.0);
+  EXPECT_EQ(without.silhouette_pairs, 0);
+  // The bent end's tip follows: the vertex farthest along +x lands where the pose put it.
+  Eigen::Index tip = 0;
+  scene.problem.mesh.V.col(0).maxCoeff(&tip);
+  const Eigen::MatrixXd posed = bend_about_z(scene.problem.mesh.V, 0.7, 0.5, 0.1);
+  const Eigen::Vector2d want = photo_camera().project(posed.row(tip).transpose());
+  const double error_with = (with.global_camera.project(with.V.row(tip).transpose()) - want).norm();
+  const double error_without = (without.global_camera.project(without.V.row(tip).transpose()) - want).norm();
+  EXPECT_LT(error_with, 0.35 * error_without) << error_with << " px with, " << error_without << " px without";
+  std::printf("IoU %.3f -> %.3f with the outline; tip %.1f -> %.1f px; %d pairs\n", before, after, error_without,
+              error_with, with.silhouette_pairs);
+}
+
+TEST(Silhouette, IsOffByDefaultAndWithoutAnAlphaChannel) {
+  BentEnd scene = bent_end_scene();
+  SolverParams params;
+  params.iterations = 2;
+  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
+  params.silhouette = 1.0;
+  scene.problem.alpha.clear();
+  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
+  params.silhouette = -1;
+  EXPECT_THROW(Solver(scene.problem, params), std::exception);
+}
