@@ -4,6 +4,7 @@
 #include "core/heat_geodesics.h"
 #include "core/nearest_pixel.h"
 #include "core/raster.h"
+#include "core/shapes.h"
 #include "core/visibility.h"
 #include "core/operators.h"
 #include "core/parallel.h"
@@ -240,6 +241,9 @@ struct Outline {
     return o;
   }
 };
+
+/// The most contour vertices the silhouette term pulls per step.
+constexpr std::size_t kMaxOutlinePairs = 64;
 
 /// Contour vertices matched to the outline: the silhouette term's data.
 struct OutlinePairs {
@@ -657,6 +661,22 @@ struct Solver::State {
       pairs.vertex.push_back(static_cast<int>(i));
       pairs.target.push_back(q);
       pairs.normal.push_back(n.cast<double>());
+    }
+    // At most kMaxOutlinePairs, spread along the contour (farthest points in
+    // the photo): each new contour vertex costs the deformation one
+    // back-substitution and one row of its capacitance matrix.
+    if (pairs.vertex.size() > kMaxOutlinePairs) {
+      Eigen::MatrixXd at(static_cast<Eigen::Index>(pairs.vertex.size()), 3);
+      for (std::size_t k = 0; k < pairs.vertex.size(); ++k) at.row(k) << pairs.target[k].transpose(), 0.0;
+      std::vector<int> all(pairs.vertex.size());
+      for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+      OutlinePairs kept;
+      for (int k : farthest_point_samples(at, all, static_cast<int>(kMaxOutlinePairs))) {
+        kept.vertex.push_back(pairs.vertex[k]);
+        kept.target.push_back(pairs.target[k]);
+        kept.normal.push_back(pairs.normal[k]);
+      }
+      pairs = std::move(kept);
     }
     // Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
     const double scale = std::max(global.scale(), 1e-300);

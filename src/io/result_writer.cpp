@@ -1,5 +1,7 @@
 #include "io/result_writer.h"
 
+#include "core/raster.h"
+
 #include "core/error.h"
 #include "core/quality.h"
 #include "io/atomic_output.h"
@@ -66,6 +68,12 @@ SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
   record.features = to_features(scene);
   for (const auto& f : scene.features) record.feature_names.push_back(f.name);
   record.faces = scene.mesh.F;
+  record.photo_width = scene.image.width;
+  record.photo_height = scene.image.height;
+  if (scene.image.has_alpha) {
+    record.subject = scene.image.alpha();
+    for (auto& a : record.subject) a = a >= 128 ? 1 : 0;
+  }
   return record;
 }
 
@@ -115,6 +123,19 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   for (auto t : last.textured) textured += t;
   report["textured_faces"] = textured;
   report["faces"] = last.textured.size();
+  if (!r.subject.empty()) {
+    // How well the result's outline under the global camera matches the photo subject's.
+    Eigen::MatrixXd projected(last.V.rows(), 2);
+    for (Eigen::Index i = 0; i < last.V.rows(); ++i)
+      projected.row(i) = last.global_camera.project(last.V.row(i).transpose()).transpose();
+    const auto seen = core::covered_pixels(r.faces, projected, {}, r.photo_width, r.photo_height);
+    std::size_t both = 0, either = 0;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      both += seen[k] && r.subject[k];
+      either += seen[k] || r.subject[k];
+    }
+    report["silhouette_iou"] = either ? static_cast<double>(both) / static_cast<double>(either) : 0.0;
+  }
   const auto& cam = last.global_camera;
   report["global_camera"] = {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
                              {"c", {cam.c(0), cam.c(1)}}};

@@ -40,6 +40,9 @@ struct SolveRecord {
   std::vector<core::Feature> features;
   std::vector<std::string> feature_names;
   Eigen::MatrixXi faces; ///< for the folds in the texture
+  /// The photo subject's silhouette (alpha >= 128, 0 / 1, row-major), empty when the photo has no alpha.
+  std::vector<std::uint8_t> subject;
+  int photo_width = 0, photo_height = 0;
 };
 
 /// A record of what the scene brings: its path, the counts, the features (as
