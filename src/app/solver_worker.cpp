@@ -55,6 +55,11 @@ std::uint64_t SolverWorker::set_params(const core::SolverParams& params) {
   return ++generation_;
 }
 
+void SolverWorker::set_on_publish(std::function<void()> callback) {
+  std::lock_guard lock(mutex_);
+  on_publish_ = std::move(callback);
+}
+
 void SolverWorker::run() {
   std::lock_guard lock(mutex_);
   running_ = true;
@@ -200,19 +205,24 @@ void SolverWorker::loop(std::stop_token stop) {
     } catch (const std::exception& e) {
       error = e.what();
     }
-    std::lock_guard lock(mutex_);
-    status_.busy = false;
-    if (!error.empty()) {
-      status_.error = error;
-      running_ = false;
+    std::function<void()> notify;
+    {
+      std::lock_guard lock(mutex_);
+      status_.busy = false;
+      if (!error.empty()) {
+        status_.error = error;
+        running_ = false;
+      }
+      // A command since the step began bumped the generation: the step is stale.
+      if (snap && snap->generation == generation_) {
+        status_.iteration = snap->iteration;
+        status_.converged = snap->converged;
+        latest_ = std::make_shared<const core::Snapshot>(std::move(*snap));
+        if (solver->converged() || solver->iteration() >= params_.iterations) running_ = false;
+      }
+      notify = on_publish_;
     }
-    // A command since the step began bumped the generation: the step is stale.
-    if (snap && snap->generation == generation_) {
-      status_.iteration = snap->iteration;
-      status_.converged = snap->converged;
-      latest_ = std::make_shared<const core::Snapshot>(std::move(*snap));
-      if (solver->converged() || solver->iteration() >= params_.iterations) running_ = false;
-    }
+    if (notify) notify(); // outside the lock: the callback may read the worker
   }
 }
 

@@ -3,6 +3,7 @@
 #include "core/solver.h"
 
 #include <condition_variable>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -35,6 +36,9 @@ public:
   /// New features on the current problem's mesh and photo: restart from the current shape.
   std::uint64_t set_features(std::vector<core::Feature> features);
   std::uint64_t set_params(const core::SolverParams& params);
+  /// Called on the worker's thread after each published step or failure, for
+  /// instance to wake a UI that sleeps until something changes. Set it before run().
+  void set_on_publish(std::function<void()> callback);
   void run();   ///< step until converged or the iteration limit
   void pause();
   void step();  ///< one step, then pause
@@ -80,6 +84,7 @@ private:
   std::stop_source step_stop_;
   // Published, under mutex_.
   std::shared_ptr<const core::Snapshot> latest_;
+  std::function<void()> on_publish_;
   Status status_;
   std::uint64_t generation_ = 0;
   std::jthread thread_; // last: starts after everything above exists

@@ -130,15 +130,34 @@ int run_view(const ViewerOptions& options) {
         viewer.worker().set_params(viewer.mutable_params());
         viewer.worker().run();
       }
+      // Idle is free: when nothing moved for a few frames the loop sleeps until
+      // an event, or a step the worker publishes (glfwPostEmptyEvent wakes it).
+      viewer.worker().set_on_publish([] { glfwPostEmptyEvent(); });
       auto frame_start = std::chrono::steady_clock::now();
       int frame = 0;
+      int busy_frames = 3; // frames to draw before sleeping: ImGui settles in a few
       while (!glfwWindowShouldClose(window)) { // the quit dialog clears the flag while edits are unsaved
-        glfwPollEvents();
+        const auto status = viewer.worker().status();
+        const bool solving = status.running || status.busy;
+        bool quiet = false; // woken by the timeout alone
+        if (bench > 0 || solving || busy_frames > 0) {
+          glfwPollEvents();
+          if (busy_frames > 0) --busy_frames;
+        } else {
+          constexpr double kIdleWait = 0.5; // seconds: a safety net; events and new steps wake it at once
+          const auto before = std::chrono::steady_clock::now();
+          glfwWaitEventsTimeout(kIdleWait);
+          const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+          quiet = waited >= 0.9 * kIdleWait;
+          if (!quiet) busy_frames = 3; // an event: draw until ImGui has settled
+        }
+        if (solving) busy_frames = 3; // the last steps' snapshots are still to be drawn
         if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
           glfwWaitEventsTimeout(0.1);
           continue;
         }
-        viewer.poll_solver();
+        if (viewer.poll_solver()) busy_frames = 3;
+        else if (quiet) continue; // nothing changed: the last frame is still on screen
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();

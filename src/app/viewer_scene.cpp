@@ -84,9 +84,10 @@ void Viewer::restart(bool from_original) {
   history_.clear();
 }
 
-void Viewer::poll_solver() {
+bool Viewer::poll_solver() {
   auto latest = worker_.latest();
-  if (should_adopt(latest, snapshot_, requested_generation_, scene_.mesh)) {
+  const bool adopt = should_adopt(latest, snapshot_, requested_generation_, scene_.mesh);
+  if (adopt) {
     if (!snapshot_ && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
     snapshot_ = latest;
     if (history_.empty() || snapshot_->iteration <= static_cast<int>(history_.size())) history_.clear();
@@ -95,6 +96,7 @@ void Viewer::poll_solver() {
   }
   const auto status = worker_.status();
   if (!status.error.empty()) message_ = status.error;
+  return adopt;
 }
 
 void Viewer::upload_original() {

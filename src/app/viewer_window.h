@@ -43,7 +43,8 @@ public:
   }
 
   // One frame: take the newest snapshot, handle keys, build the panels, draw.
-  void poll_solver(); ///< picks up the newest snapshot without waiting for the solver
+  /// Picks up the newest snapshot without waiting for the solver; true when it took one.
+  bool poll_solver();
   void handle_shortcuts();
   void build_ui();
   void draw_3d(int fb_width, int fb_height, float scale_x, float scale_y);
