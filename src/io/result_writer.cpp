@@ -1,5 +1,6 @@
 #include "io/result_writer.h"
 
+#include "core/operators.h"
 #include "core/raster.h"
 
 #include "core/error.h"
@@ -188,6 +189,12 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
     std::snprintf(line, sizeof line, "vt %.9g %.9g\n", uv(v, 0) / width, 1.0 - uv(v, 1) / height);
     out << line;
   }
+  // One normal per vertex, in the same order, so that Blender and MeshLab shade it smooth.
+  const Eigen::MatrixXd N = core::vertex_normals(V, F);
+  for (Eigen::Index v = 0; v < N.rows(); ++v) {
+    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
+    out << line;
+  }
   // Faces keep the input order; the material switches where it changes.
   int current = -1;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -197,7 +204,7 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
       current = material;
     }
     const int a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
-    std::snprintf(line, sizeof line, "f %d/%d %d/%d %d/%d\n", a, a, b, b, c, c);
+    std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
     out << line;
   }
 }

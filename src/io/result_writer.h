@@ -67,7 +67,9 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
 /// \throw InputError or EnvironmentError naming the folder
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs);
 
-/// Writes the OBJ text of a result (texture coordinates u = x / W, v = 1 - y / H).
+/// Writes the OBJ text of a result: v, vt (u = x / W, v = 1 - y / H) and vn
+/// (area-weighted vertex normals) one per vertex in input order, faces
+/// `f a/a/a b/b/b c/c/c` under "photo" or "untextured".
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib);
 

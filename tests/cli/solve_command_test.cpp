@@ -38,7 +38,7 @@ TEST_F(SolveCommand, WritesResultWithVertexCountAndOrder) {
   std::ifstream obj(out / "result.obj");
   std::string line;
   std::vector<Eigen::Vector3d> output;
-  int vt = 0, faces = 0, photo_groups = 0;
+  int vt = 0, vn = 0, faces = 0, photo_groups = 0;
   while (std::getline(obj, line)) {
     std::istringstream ls(line);
     std::string tag;
@@ -49,13 +49,20 @@ TEST_F(SolveCommand, WritesResultWithVertexCountAndOrder) {
       output.push_back(p);
     } else if (tag == "vt") {
       ++vt;
+    } else if (tag == "vn") {
+      Eigen::Vector3d n;
+      ls >> n.x() >> n.y() >> n.z();
+      EXPECT_NEAR(n.norm(), 1.0, 1e-4) << line;
+      ++vn;
     } else if (tag == "f") {
       ++faces;
       std::string corner;
-      ls >> corner;
-      const auto slash = corner.find('/');
-      ASSERT_NE(slash, std::string::npos);
-      EXPECT_EQ(corner.substr(0, slash), corner.substr(slash + 1)) << "vt index must equal v index";
+      while (ls >> corner) { // v/vt/vn, all three the same index
+        const auto first = corner.find('/'), second = corner.rfind('/');
+        ASSERT_NE(first, second) << corner;
+        EXPECT_EQ(corner.substr(0, first), corner.substr(first + 1, second - first - 1)) << "vt index must equal v index";
+        EXPECT_EQ(corner.substr(0, first), corner.substr(second + 1)) << "vn index must equal v index";
+      }
     } else if (tag == "usemtl") {
       std::string name;
       ls >> name;
@@ -64,6 +71,7 @@ TEST_F(SolveCommand, WritesResultWithVertexCountAndOrder) {
   }
   ASSERT_EQ(static_cast<int>(output.size()), nv);
   EXPECT_EQ(vt, nv);
+  EXPECT_EQ(vn, nv);
   EXPECT_EQ(faces, nf);
   EXPECT_GE(photo_groups, 1);
   for (int v = 0; v < nv; ++v) ASSERT_LT((output[v] - input[v]).norm(), 1e-5) << "vertex " << v;

@@ -25,7 +25,8 @@ TEST(ResultWriter, ObjTextureCoordinatesAndMaterials) {
   EXPECT_NE(text.find("vt 0 1\n"), std::string::npos);   // top-left pixel corner -> v = 1
   EXPECT_NE(text.find("vt 1 1\n"), std::string::npos);
   EXPECT_NE(text.find("vt 0 0\n"), std::string::npos);   // bottom edge -> v = 0
-  EXPECT_NE(text.find("usemtl photo\nf 1/1 2/2 3/3"), std::string::npos);
+  EXPECT_NE(text.find("vn 0 0 1\n"), std::string::npos);  // the triangle faces +z: a smooth normal per vertex
+  EXPECT_NE(text.find("usemtl photo\nf 1/1/1 2/2/2 3/3/3"), std::string::npos);
 }
 
 TEST(AtomicOutput, FailedFillLeavesNothing) {
