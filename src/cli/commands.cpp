@@ -89,7 +89,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
                                  last.global_camera, pixels);
   }
   io::write_result(options.out, scene.mesh.F, last, scene.image_path, scene.image, report,
-                   options.preview ? &preview : nullptr);
+                   options.preview ? &preview : nullptr, options.glb);
   std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
                 record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
                 last.textured.size(), options.out.c_str());

@@ -17,6 +17,7 @@ struct SolveOptions {
   bool global_camera_set = false; ///< --global-camera given: fit even where the scene has a camera
   int threads = 0;
   bool preview = true;
+  bool glb = false; ///< also write result.glb
 };
 
 /// `morphotex solve`: loads the scene, alternates to convergence printing a

@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"cholmod", "ldlt"}));
   bool no_preview = false;
   solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");
+  solve_cmd->add_flag("--glb", solve.glb, "Also write DIR/result.glb (binary glTF, the photo embedded)");
 
   std::string demo_dir;
   auto* demo_cmd = app.add_subcommand("demo", "Write the generated default scene (bent tube + photo) into DIR");

@@ -1,4 +1,5 @@
 #include "io/result_writer.h"
+#include "io/gltf_writer.h"
 
 #include "core/operators.h"
 #include "core/raster.h"
@@ -225,7 +226,8 @@ void check_result_folder(const std::string& dir, const std::vector<std::string>&
 }
 
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
-                  const std::string& photo_path, const Image& photo, const json& report, const Image* preview) {
+                  const std::string& photo_path, const Image& photo, const json& report, const Image* preview,
+                  bool glb) {
   check_result_folder(dir, {photo_path});
   // The photo keeps its own bytes where its format is one every tool reads;
   // a photo with alpha is written as loaded (its background takes the
@@ -252,6 +254,7 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
       write_text(folder / photo_name, photo_bytes);
     write_text(folder / "report.json", report_text);
     if (preview) save_png((folder / "preview.png").string(), *preview);
+    if (glb) write_glb((folder / "result.glb").string(), F, last, photo);
   });
 }
 

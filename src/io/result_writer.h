@@ -57,9 +57,10 @@ struct SolveRecord {
 /// the photo, report.json and preview.png into `dir`, atomically: either the
 /// whole folder appears or nothing changes.
 /// \throw IoError naming the folder
+/// With `glb`, also result.glb (write_glb: the same result as one binary glTF with the photo embedded).
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const nlohmann::json& report,
-                  const Image* preview);
+                  const Image* preview, bool glb = false);
 
 /// Refuses, before any work, an output folder that would lose something when
 /// replaced or cannot be written: one that contains any of the inputs, a file,

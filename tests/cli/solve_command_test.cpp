@@ -105,6 +105,25 @@ TEST_F(SolveCommand, DeformedResultKeepsCountAndReplacesEarlierResult) {
   EXPECT_DOUBLE_EQ(json::parse(slurp(out / "report.json"))["params"]["alpha"].get<double>(), 0.6);
 }
 
+TEST_F(SolveCommand, GlbFlagWritesABinaryGltfBesideTheObjAndTheOutlineTermIsReported) {
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "scene.json").string();
+  const Outcome r =
+      run("solve " + scene + " --out " + out.string() + " --glb --silhouette 0.5 --iterations 3 --no-preview", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string glb = slurp(out / "result.glb");
+  ASSERT_GE(glb.size(), 20u);
+  EXPECT_EQ(glb.substr(0, 4), "glTF"); // the binary glTF magic
+  EXPECT_TRUE(fs::exists(out / "result.obj"));
+  const json report = json::parse(slurp(out / "report.json"));
+  EXPECT_DOUBLE_EQ(report["params"]["silhouette"].get<double>(), 0.5);
+  EXPECT_TRUE(report.contains("silhouette_iou"));
+  EXPECT_GT(report["iterations"][0]["silhouette_pairs"].get<int>(), 0);
+  // The folder, glb included, is ours: a later run replaces it.
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --iterations 1 --no-preview", work_).code, 0);
+  EXPECT_FALSE(fs::exists(out / "result.glb"));
+}
+
 TEST_F(SolveCommand, RefusesMissingFiles) {
   expect_refused(work_ / "nope.json", "nope.json: scene file not found");
   json doc = scene_;
