@@ -86,7 +86,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     Eigen::MatrixXd pixels(scene.features.size(), 2);
     for (std::size_t j = 0; j < scene.features.size(); ++j) pixels.row(j) = scene.features[j].pixel.transpose();
     preview = io::render_preview(scene.mesh.V, last.V, scene.mesh.F, last.uv, last.textured, scene.image,
-                                 last.global_camera, pixels);
+                                 last.global_camera, pixels, options.preview_width, options.preview_height);
   }
   io::write_result(options.out, scene.mesh.F, last, scene.image_path, scene.image, report,
                    options.preview ? &preview : nullptr, options.glb);

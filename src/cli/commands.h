@@ -18,6 +18,7 @@ struct SolveOptions {
   int threads = 0;
   bool preview = true;
   bool glb = false; ///< also write result.glb
+  int preview_width = 0, preview_height = 0; ///< 0: the default size
 };
 
 /// `morphotex solve`: loads the scene, alternates to convergence printing a

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <cstdio>
 #include <iostream>
 #include <new>
 
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
   bool no_preview = false;
   solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");
   solve_cmd->add_flag("--glb", solve.glb, "Also write DIR/result.glb (binary glTF, the photo embedded)");
+  std::string preview_size;
+  solve_cmd->add_option("--preview-size", preview_size, "Size of DIR/preview.png, WxH (default: panels 400 pixels high)");
 
   std::string demo_dir;
   auto* demo_cmd = app.add_subcommand("demo", "Write the generated default scene (bent tube + photo) into DIR");
@@ -94,6 +97,15 @@ int main(int argc, char** argv) {
           global_camera == "paper" ? core::GlobalCameraChoice::Paper : core::GlobalCameraChoice::Robust;
       solve.params.linear_solver = core::parse_linear_solver(linear_solver);
       solve.preview = !no_preview;
+      if (!preview_size.empty()) {
+        int w = 0, h = 0;
+        char x = 0, rest = 0;
+        if (std::sscanf(preview_size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+            w < 64 || h < 32 || w > 16384 || h > 16384)
+          throw InputError("--preview-size: expected WxH between 64x32 and 16384x16384, got '" + preview_size + "'");
+        solve.preview_width = w;
+        solve.preview_height = h;
+      }
       solve.alpha_set = alpha->count() > 0;
       solve.beta_set = beta->count() > 0;
       solve.epsilon_set = epsilon->count() > 0;

@@ -120,9 +120,12 @@ core::AffineCamera framing_camera(const Eigen::MatrixXd& V, const Eigen::Vector3
 
 Image render_preview(const Eigen::MatrixXd& rest, const Eigen::MatrixXd& result, const Eigen::MatrixXi& F,
                      const Eigen::MatrixXd& uv, const std::vector<std::uint8_t>& textured, const Image& photo,
-                     const core::AffineCamera& global_camera, const Eigen::MatrixXd& feature_pixels) {
-  // Panels at the photo's aspect, at most 400 pixels high.
-  const double zoom = std::min(1.0, 400.0 / photo.height);
+                     const core::AffineCamera& global_camera, const Eigen::MatrixXd& feature_pixels, int width,
+                     int height) {
+  // Panels at the photo's aspect, at most 400 pixels high, or as large as the asked size allows.
+  const bool sized = width > 0 && height > 0;
+  const double zoom = sized ? std::max(1e-3, std::min((width - 30.0) / (4.0 * photo.width), (height - 20.0) / photo.height))
+                            : std::min(1.0, 400.0 / photo.height);
   const int w = std::max(1, static_cast<int>(photo.width * zoom)), h = std::max(1, static_cast<int>(photo.height * zoom));
   core::AffineCamera as_photo = global_camera;
   as_photo.M *= zoom;
@@ -147,11 +150,12 @@ Image render_preview(const Eigen::MatrixXd& rest, const Eigen::MatrixXd& result,
   const Image side_panel =
       render_mesh(result, F, uv, textured, photo, framing_camera(result, side, -down, w, h), w, h);
 
-  Image canvas = blank(4 * w + 30, h + 20);
-  paste(canvas, photo_panel, 6, 10);
-  paste(canvas, input_panel, w + 12, 10);
-  paste(canvas, result_panel, 2 * w + 18, 10);
-  paste(canvas, side_panel, 3 * w + 24, 10);
+  Image canvas = blank(sized ? width : 4 * w + 30, sized ? height : h + 20);
+  const int ox = std::max(0, (canvas.width - (4 * w + 30)) / 2), oy = std::max(0, (canvas.height - (h + 20)) / 2);
+  paste(canvas, photo_panel, ox + 6, oy + 10);
+  paste(canvas, input_panel, ox + w + 12, oy + 10);
+  paste(canvas, result_panel, ox + 2 * w + 18, oy + 10);
+  paste(canvas, side_panel, ox + 3 * w + 24, oy + 10);
   return canvas;
 }
 

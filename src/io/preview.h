@@ -24,9 +24,13 @@ namespace morphotex::io {
 
 /// One picture of a result: the photo with its feature pixels, the input
 /// mesh and the result as the photo sees them, and the result from the side.
+/// Panels at the photo's aspect: at most 400 pixels high by default; with a
+/// `width` x `height` given (both > 0), as large as fit and the picture
+/// exactly that size.
 [[nodiscard]] Image render_preview(const Eigen::MatrixXd& rest, const Eigen::MatrixXd& result,
                                    const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                                    const std::vector<std::uint8_t>& textured, const Image& photo,
-                                   const core::AffineCamera& global_camera, const Eigen::MatrixXd& feature_pixels);
+                                   const core::AffineCamera& global_camera, const Eigen::MatrixXd& feature_pixels,
+                                   int width = 0, int height = 0);
 
 } // namespace morphotex::io

@@ -124,6 +124,23 @@ TEST_F(SolveCommand, GlbFlagWritesABinaryGltfBesideTheObjAndTheOutlineTermIsRepo
   EXPECT_FALSE(fs::exists(out / "result.glb"));
 }
 
+TEST_F(SolveCommand, PreviewSizeIsThePictureSize) {
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "scene.json").string();
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --no-deform --preview-size 640x200", work_).code, 0);
+  const std::string png = slurp(out / "preview.png");
+  ASSERT_GE(png.size(), 24u);
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(png[at]) << 24) | (static_cast<unsigned char>(png[at + 1]) << 16) |
+           (static_cast<unsigned char>(png[at + 2]) << 8) | static_cast<unsigned char>(png[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 640); // IHDR width
+  EXPECT_EQ(be32(20), 200); // IHDR height
+  const Outcome bad = run("solve " + scene + " --out " + out.string() + " --preview-size 640", work_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--preview-size"), std::string::npos) << bad.err;
+}
+
 TEST_F(SolveCommand, RefusesMissingFiles) {
   expect_refused(work_ / "nope.json", "nope.json: scene file not found");
   json doc = scene_;
