@@ -21,7 +21,10 @@ void Viewer::load(const std::string& path) {
   io::Scene scene = io::load_scene(path, false); // fewer than 4 features is a scene being authored
   scene_ = std::move(scene);
   editor_.reset(scene_.features);
-  params_.known_camera.reset(); // a camera belongs to its scene; the sliders carry over
+  // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
+  const bool deform = params_.deform;
+  params_ = core::SolverParams{};
+  params_.deform = deform; // a view option (--no-deform), not a scene's
   io::apply_scene_params(scene_.params, params_);
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
@@ -122,6 +125,7 @@ void Viewer::upload() {
 
 void Viewer::save_scene() {
   scene_.features = editor_.features();
+  scene_.params = io::scene_params_of(params_, scene_.params); // what the sliders say is kept with the scene
   try {
     io::save_scene(scene_.path, scene_);
     editor_.mark_saved();

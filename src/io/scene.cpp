@@ -265,6 +265,18 @@ void save_scene(const std::string& path, const Scene& scene) {
   });
 }
 
+SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene) {
+  SceneParams out;
+  out.alpha = params.alpha;
+  out.beta = params.beta;
+  out.epsilon = params.epsilon;
+  out.tolerance = params.tolerance;
+  out.iterations = params.iterations;
+  out.silhouette = params.silhouette;
+  out.camera = scene.camera;
+  return out;
+}
+
 void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
   if (params.alpha) solver.alpha = *params.alpha;
   if (params.beta) solver.beta = *params.beta;

@@ -89,6 +89,10 @@ void check_scene_features(Scene& scene, bool solvable);
 void save_scene(const std::string& path, const Scene& scene);
 
 /// Applies the scene's params over the defaults.
+/// The scene params that keep what a user tuned (alpha, beta, epsilon,
+/// tolerance, iterations, silhouette), for saving; `camera` is the scene's own.
+[[nodiscard]] SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene);
+
 void apply_scene_params(const SceneParams& params, core::SolverParams& solver);
 
 } // namespace morphotex::io

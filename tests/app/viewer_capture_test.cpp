@@ -139,6 +139,11 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
   EXPECT_TRUE(f.contains("face") && f.contains("bary")) << f.dump();
   EXPECT_NEAR(f["bary"][0].get<double>() + f["bary"][1].get<double>() + f["bary"][2].get<double>(), 1.0, 1e-9);
   EXPECT_EQ(u["features"].size(), 12u);
+  // The save keeps the parameters with the scene (the generated scene had none: the defaults).
+  ASSERT_TRUE(a.contains("params")) << a.dump();
+  EXPECT_DOUBLE_EQ(a["params"]["alpha"].get<double>(), core::SolverParams{}.alpha);
+  EXPECT_DOUBLE_EQ(a["params"]["epsilon"].get<double>(), core::SolverParams{}.epsilon);
+  EXPECT_EQ(a["params"]["iterations"].get<int>(), core::SolverParams{}.iterations);
   std::ifstream autosave(dir / "autosave.json");
   EXPECT_EQ(nlohmann::json::parse(autosave)["features"].size(), 13u);
   EXPECT_FALSE(fs::exists(dir / "scene" / "scene.autosave.json")) << "a save removes the autosave";

@@ -59,7 +59,13 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   scene.image_entry = "p.png";
   for (const auto& f : synthetic.problem.features) scene.features.push_back({f.point.vertices(0), {}, {1, 0, 0}, f.pixel, ""});
   scene.features[1] = {{}, 3, Eigen::Vector3d(0.25, 0.25, 0.5), Eigen::Vector2d(100.5, 120.25), "left eye"};
-  scene.params.alpha = 0.7;
+  core::SolverParams tuned;
+  tuned.alpha = 0.7;
+  tuned.beta = 1.5;
+  tuned.epsilon = 0.003;
+  tuned.iterations = 33;
+  tuned.silhouette = 0.8;
+  scene.params = io::scene_params_of(tuned, scene.params); // what the viewer's save keeps
   io::save_scene((dir / "s.json").string(), scene);
   const io::Scene back = io::load_scene((dir / "s.json").string());
   ASSERT_EQ(back.features.size(), scene.features.size());
@@ -70,6 +76,12 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_EQ(back.features[1].name, "left eye");
   EXPECT_EQ(back.features[0].name, "");
   EXPECT_DOUBLE_EQ(*back.params.alpha, 0.7);
+  core::SolverParams restored;
+  io::apply_scene_params(back.params, restored);
+  EXPECT_DOUBLE_EQ(restored.beta, 1.5);
+  EXPECT_DOUBLE_EQ(restored.epsilon, 0.003);
+  EXPECT_EQ(restored.iterations, 33);
+  EXPECT_DOUBLE_EQ(restored.silhouette, 0.8);
   EXPECT_TRUE(back.image.has_alpha);
   const core::Problem problem = io::to_problem(back);
   EXPECT_EQ(problem.alpha.size(), 320u * 240u);
