@@ -144,29 +144,30 @@ public:
 
   /// The solution of (A3 + B B^T) x = b0 + B w, from y = A3^-1 b0 as S y
   /// (#P by 3: the points after the solve without the term): x = y - Z c for
-  /// the per-point coefficients c returned. By the push-through identity,
+  /// the correction Z c returned. By the push-through identity,
   /// (A3 + B B^T)^-1 B = A3^-1 B C^-1, so that c = L u with u = C^-1 (B^T y - w):
   /// no large right-hand side is solved and cancelled again, however stiff the term.
-  [[nodiscard]] Eigen::MatrixXd coefficients(const Eigen::MatrixXd& SY) const {
+  [[nodiscard]] Eigen::MatrixXd correction(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& SY) const {
     const Eigen::Index P = SY.rows();
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(P, 3);
     if (shared_) {
       // Block k of L_ref = basis sqrt(lambda): u_k = C_k^-1 (sqrt(alpha c_j lambda_k) basis_k^T y_j - w_jk)_j.
+      // The correction lies in the basis' span: Z times one column per basis vector, not three.
+      Eigen::MatrixXd U(P, basis_.cols());
       for (Eigen::Index k = 0; k < basis_.cols(); ++k) {
         const double root = std::sqrt(basis_lambda_(k));
         const Eigen::VectorXd b = root * (scale_.asDiagonal() * (SY * basis_.col(k))) - shared_w_.col(k);
-        const Eigen::VectorXd u = blocks_[block_of_[k]].solve(b);
-        out += (root * (scale_.asDiagonal() * u)) * basis_.col(k).transpose();
+        U.col(k) = root * (scale_.asDiagonal() * blocks_[block_of_[k]].solve(b));
       }
-      return out;
+      return (Z * U) * basis_.transpose();
     }
     Eigen::VectorXd By(offset_.back());
     for (Eigen::Index j = 0; j < P; ++j)
       if (L_[j].cols()) By.segment(offset_[j], L_[j].cols()) = L_[j].transpose() * SY.row(j).transpose();
     const Eigen::VectorXd u = general_.solve(By - w_);
+    Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(P, 3);
     for (Eigen::Index j = 0; j < P; ++j)
-      if (L_[j].cols()) out.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
-    return out;
+      if (L_[j].cols()) coefficients.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
+    return Z * coefficients;
   }
 
 private:
@@ -501,7 +502,7 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
       if (!d.movable[i]) rhs.row(i) = current.row(i);
     Eigen::MatrixXd solved = d.solver->solve(rhs);
     throw_if_cancelled(stop);
-    if (has_photo) solved -= d.Z * d.update.coefficients(d.S * solved);
+    if (has_photo) solved -= d.update.correction(d.Z, d.S * solved);
     current = std::move(solved);
   }
   result.V = std::move(current);
@@ -515,21 +516,24 @@ double Deformer::detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen
     const Eigen::MatrixXd U = V - d.V0;
     return (U.transpose() * (d.detail * U)).trace();
   }
-  const auto R = [&](Eigen::Index i) -> Eigen::Matrix3d {
-    return i < static_cast<Eigen::Index>(rotations.size()) ? rotations[i] : Eigen::Matrix3d::Identity();
-  };
+  // Missing rotations are identities (a shape never deformed).
+  std::vector<Eigen::Matrix3d> identities;
+  if (static_cast<Eigen::Index>(rotations.size()) < d.n()) identities.assign(d.n(), Eigen::Matrix3d::Identity());
+  const std::vector<Eigen::Matrix3d>& R = identities.empty() ? rotations : identities;
   double energy = 0;
   if (d.lambda > 0) {
     const Eigen::MatrixXd normals = d.inv_mass.asDiagonal() * (d.cotan * V);
     for (Eigen::Index i = 0; i < d.n(); ++i)
-      energy += d.lambda * d.mass(i) * (normals.row(i).transpose() - R(i) * d.rest_normals.row(i).transpose()).squaredNorm();
+      energy += d.lambda * d.mass(i) * (normals.row(i).transpose() - R[i] * d.rest_normals.row(i).transpose()).squaredNorm();
   }
   for (Eigen::Index i = 0; i < d.n(); ++i)
     for (int k = d.adj_start[i]; k < d.adj_start[i + 1]; ++k) {
       const int j = d.adj_index[k];
       const Eigen::Vector3d e = (V.row(i) - V.row(j)).transpose();
       const Eigen::Vector3d e0 = (d.V0.row(i) - d.V0.row(j)).transpose();
-      energy += 0.5 * d.adj_weight[k] * ((e - R(i) * e0).squaredNorm() + d.gamma * (R(i) - R(j)).squaredNorm());
+      double term = (e - R[i] * e0).squaredNorm();
+      if (d.gamma > 0) term += d.gamma * (R[i] - R[j]).squaredNorm();
+      energy += 0.5 * d.adj_weight[k] * term;
     }
   return energy;
 }
