@@ -171,7 +171,7 @@ core::Solver& stepped_solver(int levels) {
 /// solver keeps both factorisations and the other distances). Alternates
 /// between two feature sets, so that every edit has one new distance column.
 void BM_FeatureEditRestart(benchmark::State& state) {
-  core::set_thread_count(1);
+  core::set_thread_count(static_cast<int>(state.range(1))); // the viewer's worker uses every core
   const int levels = static_cast<int>(state.range(0));
   const core::Problem& problem = lion_problem(levels);
   core::Solver& solver = stepped_solver(levels);
@@ -200,7 +200,7 @@ void BM_FeatureEditRestart(benchmark::State& state) {
 
 /// A beta or epsilon slider move: the weights are derived again, nothing refactored.
 void BM_WeightEditRestart(benchmark::State& state) {
-  core::set_thread_count(1);
+  core::set_thread_count(static_cast<int>(state.range(1)));
   const int levels = static_cast<int>(state.range(0));
   core::Solver& solver = stepped_solver(levels);
   core::SolverParams params = solver.params();
@@ -263,8 +263,9 @@ void BM_CancelLatency(benchmark::State& state) {
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_FeatureEditRestart)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(4);
-BENCHMARK(BM_WeightEditRestart)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(4);
+// {mesh size, threads}: one thread as every row here, and two as the viewer's worker on this machine.
+BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
+BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_CancelLatency)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_DemoSolve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
