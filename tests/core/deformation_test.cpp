@@ -206,7 +206,8 @@ TEST(Deformation, ConstraintsOnOnePointAddUpToOneTermOfTheirEnergy) {
   std::mt19937 rng(2);
   std::vector<ProjectionConstraint> constraints;
   ConstraintSet set = random_constraints(rng, 3, &constraints);
-  for (auto c : constraints) { // again, on the same points: no new terms
+  const std::vector<ProjectionConstraint> first = constraints;
+  for (auto c : first) { // again, on the same points: no new terms
     c.target.x() += 1;
     set.add(c);
     constraints.push_back(c);
