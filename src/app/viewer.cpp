@@ -46,12 +46,29 @@ namespace {
 
 Viewer* dropped_target = nullptr;
 
+/// Set by every input callback: the render loop draws until ImGui has settled, then sleeps.
+bool input_seen = false;
+
 void on_drop(GLFWwindow*, int count, const char** paths) {
+  input_seen = true;
   if (dropped_target && count > 0) dropped_target->drop(paths[0]);
 }
 
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
+  input_seen = true;
   if (dropped_target && action == GLFW_PRESS) dropped_target->key_pressed(key, mods);
+}
+
+/// Installed before ImGui's backend, which chains to them: they only note that something happened.
+void note_input(GLFWwindow* window) {
+  glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) { input_seen = true; });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow*, int, int, int) { input_seen = true; });
+  glfwSetScrollCallback(window, [](GLFWwindow*, double, double) { input_seen = true; });
+  glfwSetCharCallback(window, [](GLFWwindow*, unsigned int) { input_seen = true; });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow*, int) { input_seen = true; });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow*, int) { input_seen = true; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow*) { input_seen = true; });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { input_seen = true; });
 }
 
 bool parse_size(const std::string& text, int& w, int& h) {
@@ -86,6 +103,7 @@ int run_view(const ViewerOptions& options) {
   glfwSwapInterval(1);
 
   glfwSetKeyCallback(window, on_key); // before ImGui's backend, which chains it
+  note_input(window);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
@@ -139,18 +157,16 @@ int run_view(const ViewerOptions& options) {
       while (!glfwWindowShouldClose(window)) { // the quit dialog clears the flag while edits are unsaved
         const auto status = viewer.worker().status();
         const bool solving = status.running || status.busy;
-        bool quiet = false; // woken by the timeout alone
+        bool quiet = false; // woken with no input (the timeout, or a step that was not taken)
+        input_seen = false;
         if (bench > 0 || solving || busy_frames > 0) {
           glfwPollEvents();
           if (busy_frames > 0) --busy_frames;
         } else {
-          constexpr double kIdleWait = 0.5; // seconds: a safety net; events and new steps wake it at once
-          const auto before = std::chrono::steady_clock::now();
-          glfwWaitEventsTimeout(kIdleWait);
-          const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
-          quiet = waited >= 0.9 * kIdleWait;
-          if (!quiet) busy_frames = 3; // an event: draw until ImGui has settled
+          glfwWaitEventsTimeout(0.5); // a safety net: input and new steps wake it at once
+          quiet = !input_seen;
         }
+        if (input_seen) busy_frames = 3; // draw until ImGui has settled
         if (solving) busy_frames = 3; // the last steps' snapshots are still to be drawn
         if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
           glfwWaitEventsTimeout(0.1);
