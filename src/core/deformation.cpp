@@ -389,10 +389,9 @@ struct Deformer::Impl {
   }
 };
 
-Deformer::Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const ShapeOperators& operators,
+Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
                    std::vector<std::uint8_t> movable, const DeformSettings& settings)
     : impl_(std::make_unique<Impl>()), settings_(settings) {
-  (void)F; // the operators carry the connectivity
   auto& d = *impl_;
   d.V0 = V0;
   d.movable = std::move(movable);

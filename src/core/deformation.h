@@ -107,9 +107,9 @@ struct ShapeOperators {
 /// and the caches it fills depend only on the rest shape and the points.
 class Deformer {
 public:
-  /// \param V0 #V by 3 rest shape, \param F #F by 3 faces
+  /// \param V0 #V by 3 rest shape, \param operators its cotangent matrix and masses
   /// \param movable #V flags: vertices that may move (components with features)
-  Deformer(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const ShapeOperators& operators,
+  Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
            std::vector<std::uint8_t> movable, const DeformSettings& settings);
   ~Deformer();
   Deformer(const Deformer&) = delete;

@@ -374,7 +374,7 @@ struct Solver::State {
     ds.bending = params.bending;
     ds.arap_iterations = params.arap_iterations;
     ds.linear_solver = params.linear_solver;
-    deformer = std::make_unique<Deformer>(V0, problem.mesh.F, operators, movable, ds);
+    deformer = std::make_unique<Deformer>(V0, operators, movable, ds);
     ++counters.deformation_factors;
   }
 

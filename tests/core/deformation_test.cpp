@@ -115,7 +115,7 @@ TEST(Deformation, DetailTermIsInvariantUnderRigidMotions) {
   for (DeformMode mode : {DeformMode::Arap, DeformMode::SrArap}) {
     DeformSettings settings;
     settings.mode = mode;
-    const Deformer deformer(s.V0, s.F, s.operators, all_movable(), settings);
+    const Deformer deformer(s.V0, s.operators, all_movable(), settings);
     // SR-ARAP's sweep reads its neighbours' rotations: R everywhere must be its fixed point.
     const auto rotations = mode == DeformMode::Arap ? deformer.fit_rotations(moved, {})
                                                     : deformer.fit_rotations(moved, std::vector<Eigen::Matrix3d>(s.V0.rows(), R));
@@ -126,7 +126,7 @@ TEST(Deformation, DetailTermIsInvariantUnderRigidMotions) {
   }
   DeformSettings laplacian;
   laplacian.mode = DeformMode::Laplacian;
-  const Deformer deformer(s.V0, s.F, s.operators, all_movable(), laplacian);
+  const Deformer deformer(s.V0, s.operators, all_movable(), laplacian);
   const Eigen::MatrixXd shifted = s.V0.rowwise() + Eigen::RowVector3d(1, 2, 3);
   EXPECT_NEAR(deformer.detail_energy(shifted, {}), 0.0, 1e-9); // Laplacian coordinates: translations only
 }
@@ -139,7 +139,7 @@ TEST_P(DeformationSolvers, LowRankUpdateMatchesADenseSolveOfTheWhole3NSystem) {
     settings.mode = DeformMode::Laplacian;
     settings.alpha = trial == 0 ? 0.2 : 0.7;
     settings.linear_solver = GetParam();
-    const Deformer deformer(s.V0, s.F, s.operators, all_movable(), settings);
+    const Deformer deformer(s.V0, s.operators, all_movable(), settings);
     const ConstraintSet photo = random_constraints(rng, 5 + 9 * trial);
     const Eigen::MatrixXd got = deformer.deform(s.V, {}, photo).V;
     const Eigen::MatrixXd want = dense_laplacian_deformation(s.V, photo, settings);
@@ -154,7 +154,7 @@ TEST_P(DeformationSolvers, EditedConstraintSetsReuseColumnsAndStayExact) {
   DeformSettings settings;
   settings.mode = DeformMode::Laplacian;
   settings.linear_solver = GetParam();
-  const Deformer deformer(s.V0, s.F, s.operators, all_movable(), settings);
+  const Deformer deformer(s.V0, s.operators, all_movable(), settings);
   std::vector<ProjectionConstraint> constraints;
   (void)random_constraints(rng, 12, &constraints);
   for (int edit = 0; edit < 4; ++edit) {
@@ -181,7 +181,7 @@ TEST(Deformation, APointToLineConstraintMovesThePointOnlyAcrossTheLine) {
   DeformSettings settings;
   settings.mode = DeformMode::Laplacian;
   settings.alpha = 0.9;
-  const Deformer deformer(s.V0, s.F, s.operators, all_movable(), settings);
+  const Deformer deformer(s.V0, s.operators, all_movable(), settings);
   const int v = 7;
   ProjectionConstraint c;
   c.point = SurfacePoint::at_vertex(v);
@@ -261,8 +261,8 @@ TEST(Deformation, SrArapRotationsAreSmootherThanAraps) {
   std::mt19937 rng(9);
   std::normal_distribution<double> n(0, 0.01);
   const Eigen::MatrixXd noisy = s.V + Eigen::MatrixXd::NullaryExpr(s.V.rows(), 3, [&] { return n(rng); });
-  const Deformer a(s.V0, s.F, s.operators, all_movable(), arap);
-  const Deformer b(s.V0, s.F, s.operators, all_movable(), sr);
+  const Deformer a(s.V0, s.operators, all_movable(), arap);
+  const Deformer b(s.V0, s.operators, all_movable(), sr);
   std::vector<Eigen::Matrix3d> smoothed = b.fit_rotations(noisy, {});
   for (int sweep = 0; sweep < 5; ++sweep) smoothed = b.fit_rotations(noisy, smoothed);
   EXPECT_LT(roughness(smoothed), 0.7 * roughness(a.fit_rotations(noisy, {})));

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/solver.h"
 #include "core/synthetic_scene.h"
+#include "test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +13,7 @@ using namespace morphotex::core;
 
 namespace {
 
-const SyntheticScene& bent_tube() {
-  static const SyntheticScene scene = make_bent_tube_scene();
-  return scene;
-}
+using morphotex::testing::bent_tube;
 
 /// The tube's bounding-box diagonal: results agree to a fraction of it.
 double tube_size() {

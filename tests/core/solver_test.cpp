@@ -2,6 +2,7 @@
 #include "core/shapes.h"
 #include "core/solver.h"
 #include "core/synthetic_scene.h"
+#include "test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +13,7 @@ using namespace morphotex::core;
 
 namespace {
 
-const SyntheticScene& bent_tube() {
-  static const SyntheticScene scene = make_bent_tube_scene();
-  return scene;
-}
+using morphotex::testing::bent_tube;
 
 Snapshot solve(const Problem& problem, const SolverParams& params, std::vector<Snapshot>* steps = nullptr) {
   Solver solver(problem, params);
