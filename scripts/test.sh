@@ -3,7 +3,8 @@
 # builds, runs the core, io and command-line tests again under AddressSanitizer
 # + UndefinedBehaviorSanitizer, runs each fuzz harness briefly, and runs every
 # test of the Release build.
-#   MORPHOTEX_FUZZ_SECONDS (default 20): per fuzz harness; 0 skips fuzzing
+#   MORPHOTEX_FUZZ_RUNS (default 20000): inputs per fuzz harness, from a fixed
+#   seed; MORPHOTEX_FUZZ_SECONDS (default 60) caps each; 0 seconds skips fuzzing
 #   MORPHOTEX_SKIP_SANITIZERS=1: skips the sanitizer build (a quick local run)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -22,9 +23,9 @@ if [[ "${MORPHOTEX_SKIP_SANITIZERS:-0}" != 1 ]]; then
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
 
-seconds="${MORPHOTEX_FUZZ_SECONDS:-20}"
+seconds="${MORPHOTEX_FUZZ_SECONDS:-60}"
 if [[ "$seconds" != 0 ]]; then
-  "$root/scripts/fuzz.sh" "$seconds"
+  MORPHOTEX_FUZZ_RUNS="${MORPHOTEX_FUZZ_RUNS:-20000}" "$root/scripts/fuzz.sh" "$seconds"
 fi
 
 cd "$root/build"

@@ -1,6 +1,7 @@
 add_library(morphotex_core
   cameras.cpp
   deformation.cpp
+  dense_product.cpp
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
   linear_solver.cpp
@@ -16,5 +17,5 @@ add_library(morphotex_core
   visibility.cpp
 )
 target_include_directories(morphotex_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::threads ${CMAKE_DL_LIBS})
+target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::cblas morphotex::threads ${CMAKE_DL_LIBS})
 add_library(morphotex::core ALIAS morphotex_core)

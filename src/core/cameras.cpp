@@ -1,5 +1,6 @@
 #include "core/cameras.h"
 
+#include "core/dense_product.h"
 #include "core/parallel.h"
 
 #include <Eigen/Dense>
@@ -130,7 +131,7 @@ Eigen::MatrixXd normal_sums(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X, 
       for (int b = 0; b < 4; ++b) T(j, k++) = p(j, r) * x(b);
     T(j, k++) = p.row(j).squaredNorm();
   }
-  return W * T;
+  return tall_times_narrow(W, T);
 }
 
 void unpack_normal_sums(const Eigen::MatrixXd& S, Eigen::Index i, Eigen::Matrix4d& A, Eigen::Matrix<double, 2, 4>& B,
@@ -199,28 +200,42 @@ Eigen::MatrixXd fit_local_cameras(const Eigen::MatrixXd& W, const Eigen::MatrixX
 Eigen::VectorXd local_camera_energies(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X,
                                       const Eigen::MatrixXd& pixels, const Eigen::MatrixXd& cameras,
                                       const AffineCamera& prior, double tikhonov) {
-  const Eigen::Index N = W.rows();
-  const Eigen::RowVector2d p_mean = pixels.colwise().mean();
-  const Eigen::MatrixXd S = normal_sums(W, X, pixels.rowwise() - p_mean);
+  const Eigen::Index N = W.rows(), P = W.cols();
   Eigen::VectorXd energies(N);
+  // Evaluated directly, sum_j w_ij |C_i (x_j, 1) - p_j|^2, over blocks of
+  // vertices (a column of W and of the cameras is contiguous): a third of the
+  // work of the normal sums, and no cancellation to guard against.
   parallel_for(
-      N,
+      static_cast<std::size_t>(N),
       [&](std::size_t begin, std::size_t end) {
-        Eigen::Matrix4d A;
-        Eigen::Matrix<double, 2, 4> B;
-        double pp;
-        for (std::size_t i = begin; i < end; ++i) {
-          unpack_normal_sums(S, i, A, B, pp);
-          const double total = A(3, 3);
-          if (!(total > 0)) {
-            energies(i) = 0;
-            continue;
+        constexpr std::size_t kBlock = 256;
+        double misfit[kBlock], total[kBlock];
+        const double* c[8];
+        for (std::size_t b = begin; b < end; b += kBlock) {
+          const std::size_t m = std::min(kBlock, end - b);
+          for (int k = 0; k < 8; ++k) c[k] = cameras.col(k).data() + b;
+          std::fill_n(misfit, m, 0.0);
+          std::fill_n(total, m, 0.0);
+          for (Eigen::Index j = 0; j < P; ++j) {
+            const double x = X(j, 0), y = X(j, 1), z = X(j, 2), p0 = pixels(j, 0), p1 = pixels(j, 1);
+            const double* w = W.col(j).data() + b;
+            for (std::size_t i = 0; i < m; ++i) {
+              const double u = c[0][i] * x + c[1][i] * y + c[2][i] * z + c[3][i] - p0;
+              const double v = c[4][i] * x + c[5][i] * y + c[6][i] * z + c[7][i] - p1;
+              misfit[i] += w[i] * (u * u + v * v);
+              total[i] += w[i];
+            }
           }
-          Eigen::Matrix<double, 2, 4> C;
-          C << cameras(i, 0), cameras(i, 1), cameras(i, 2), cameras(i, 3) - p_mean(0), cameras(i, 4), cameras(i, 5),
-              cameras(i, 6), cameras(i, 7) - p_mean(1);
-          energies(i) = std::max(0.0, (C * A * C.transpose()).trace() - 2 * (C * B.transpose()).trace() + pp +
-                                          tikhonov * total * (C.leftCols<3>() - prior.M).squaredNorm());
+          for (std::size_t i = 0; i < m; ++i) {
+            const Eigen::Index row = static_cast<Eigen::Index>(b + i);
+            if (!(total[i] > 0)) {
+              energies(row) = 0;
+              continue;
+            }
+            Eigen::Matrix<double, 2, 3> M;
+            M << cameras(row, 0), cameras(row, 1), cameras(row, 2), cameras(row, 4), cameras(row, 5), cameras(row, 6);
+            energies(row) = misfit[i] + tikhonov * total[i] * (M - prior.M).squaredNorm();
+          }
         }
       },
       256);

@@ -1,5 +1,6 @@
 #include "core/deformation.h"
 
+#include "core/dense_product.h"
 #include "core/error.h"
 #include "core/operators.h"
 #include "core/parallel.h"
@@ -158,7 +159,7 @@ public:
         const Eigen::VectorXd b = root * (scale_.asDiagonal() * (SY * basis_.col(k))) - shared_w_.col(k);
         U.col(k) = root * (scale_.asDiagonal() * blocks_[block_of_[k]].solve(b));
       }
-      return (Z * U) * basis_.transpose();
+      return tall_times_narrow(Z, U) * basis_.transpose();
     }
     Eigen::VectorXd By(offset_.back());
     for (Eigen::Index j = 0; j < P; ++j)
@@ -167,7 +168,7 @@ public:
     Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(P, 3);
     for (Eigen::Index j = 0; j < P; ++j)
       if (L_[j].cols()) coefficients.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
-    return Z * coefficients;
+    return tall_times_narrow(Z, coefficients);
   }
 
 private:
@@ -273,6 +274,7 @@ struct Deformer::Impl {
   Eigen::MatrixXd rest_laplacian;        // K M^-1 K V0 (Laplacian mode)
   SpMat cotan;                           // K, the true cotangent matrix
   Eigen::VectorXd inv_mass;
+  Eigen::MatrixXd rest_edge_sum;         // sum over i's edges of w_ij (v0_i - v0_j)
   Eigen::MatrixXd rest_normals;          // M^-1 K V0: rest mean-curvature normals (Arap bending)
   double lambda = 0;                     // bending weight (Arap)
   double gamma = 0;                      // rotation smoothness weight (SrArap)
@@ -339,13 +341,14 @@ struct Deformer::Impl {
     }
     parallel_for(n(), [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        // sum_k w_k (R_i + R_j) e0_k / 2, with sum_k w_k e0_k kept from the rest shape.
+        Eigen::Vector3d sum = rotations[i] * rest_edge_sum.row(i).transpose();
         for (int k = adj_start[i]; k < adj_start[i + 1]; ++k) {
           const int j = adj_index[k];
           const Eigen::Vector3d e0 = (V0.row(i) - V0.row(j)).transpose();
-          sum += 0.5 * adj_weight[k] * (rotations[i] + rotations[j]) * e0;
+          sum += adj_weight[k] * (rotations[j] * e0);
         }
-        b.row(i) += sum.transpose();
+        b.row(i) += 0.5 * sum.transpose();
       }
     });
     return b;
@@ -362,9 +365,15 @@ struct Deformer::Impl {
           Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
           for (int k = adj_start[i]; k < adj_start[i + 1]; ++k) {
             const int j = adj_index[k];
-            C += adj_weight[k] * (V.row(i) - V.row(j)).transpose() * (V0.row(i) - V0.row(j));
+            // Fixed-size edge vectors: a row of a dynamic matrix would make this a dynamic outer product.
+            const Eigen::Vector3d e = (V.row(i) - V.row(j)).transpose();
+            const Eigen::Vector3d e0 = (V0.row(i) - V0.row(j)).transpose();
+            C += adj_weight[k] * e * e0.transpose();
           }
-          if (lambda > 0) C += 2.0 * lambda * mass(i) * normals.row(i).transpose() * rest_normals.row(i);
+          if (lambda > 0) {
+            const Eigen::Vector3d n = normals.row(i).transpose(), n0 = rest_normals.row(i).transpose();
+            C += 2.0 * lambda * mass(i) * n * n0.transpose();
+          }
           rotations[i] = closest_rotation(C);
         }
       }, 256);
@@ -418,6 +427,10 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
       d.adj_weight.push_back(w);
     }
   }
+  d.rest_edge_sum = Eigen::MatrixXd::Zero(nv, 3);
+  for (Eigen::Index i = 0; i < nv; ++i)
+    for (int k = d.adj_start[i]; k < d.adj_start[i + 1]; ++k)
+      d.rest_edge_sum.row(i) += d.adj_weight[k] * (V0.row(i) - V0.row(d.adj_index[k]));
   // Greedy colouring for the Gauss-Seidel rotation sweep.
   std::vector<int> colour(nv, -1);
   for (Eigen::Index i = 0; i < nv; ++i) {

@@ -280,7 +280,7 @@ struct Solver::State {
   double silhouette_margin = 0;                                // in pixels
   std::unique_ptr<HeatGeodesics> heat;                         // linear solver kind; factored on one shape
   std::uint64_t heat_shape_id = 0, next_shape_id = 0;
-  std::shared_ptr<const DistanceField> field;                  // shape (edge lengths), features, beta/epsilon
+  std::shared_ptr<DistanceField> field;                        // shape (edge lengths), features, beta/epsilon
   std::unique_ptr<Deformer> deformer;                          // features' components, mode, alpha, bending
   std::shared_ptr<const Outline> outline;                      // photo
   std::vector<Eigen::Vector4i> edges;                          // v0, v1, face, other face (-1: boundary); the mesh
@@ -399,6 +399,7 @@ struct Solver::State {
   void derive_weights(DistanceField& f) const {
     const Eigen::MatrixXd& D = *f.D;
     const double beta = params.beta, eps = params.epsilon;
+    f.beta = f.epsilon = std::numeric_limits<double>::quiet_NaN(); // W is not valid for anything until done
     f.W.resize(D.rows(), D.cols());
     parallel_for(static_cast<std::size_t>(D.size()), [&](std::size_t begin, std::size_t end) {
       for (std::size_t k = begin; k < end; ++k) {
@@ -431,7 +432,7 @@ struct Solver::State {
   /// on the current shape when its edge lengths moved past the tolerance,
   /// else the committed one, completed with columns for new feature points
   /// (on the shape it was computed on) and re-weighted for a new beta/epsilon.
-  std::shared_ptr<const DistanceField> geodesics(Snapshot& snap, std::stop_token stop) {
+  std::shared_ptr<DistanceField> geodesics(Snapshot& snap, std::stop_token stop) {
     const bool local_mode = params.deform_camera == DeformCamera::Local;
     snap.edge_length_change = edge_length_change();
     // Local mode holds the weights fixed so that the alternation is an exact descent.
@@ -464,6 +465,14 @@ struct Solver::State {
     }
     if (field->sources == points) {
       if (field->beta == params.beta && field->epsilon == params.epsilon) return field;
+      if (field.use_count() == 1) {
+        // No one else reads the committed field: re-weight it in place, which
+        // spares a fresh #V x #P matrix (page faults cost as much as the
+        // powers). A cancelled step leaves it weighted for the new beta and
+        // epsilon, which is what the next step asks for.
+        derive_weights(*field);
+        return field;
+      }
       auto reweighted = std::make_shared<DistanceField>();
       reweighted->sources = field->sources;
       reweighted->D = field->D; // shared, not copied
@@ -837,7 +846,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     began = Clock::now();
   };
   try {
-    const std::shared_ptr<const DistanceField> field = s.geodesics(snap, stop);
+    const std::shared_ptr<DistanceField> field = s.geodesics(snap, stop);
     finish(Phase::Geodesics, snap.ms.geodesic);
     const Eigen::MatrixXd cameras = s.local_cameras(*field);
     finish(Phase::Cameras, snap.ms.cameras);

@@ -35,13 +35,19 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
   const double tolerance = (settings.depth_tolerance > 0 ? settings.depth_tolerance : 2.0 * mean_edge_length(V, F)) +
                            2.0 * std::tan(settings.grazing_angle_degrees * std::numbers::pi / 180.0) / scale;
 
+  // Each vertex's own camera's viewing direction, once (a vertex is in about six faces).
+  std::vector<Eigen::Vector3d> vertex_view(static_cast<std::size_t>(V.rows()));
+  parallel_for(vertex_view.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v)
+      vertex_view[v] = AffineCamera::unpack(cameras.row(static_cast<Eigen::Index>(v))).view_direction();
+  });
+
   std::vector<std::uint8_t> textured(nf, 0);
   parallel_for(nf, [&](std::size_t begin, std::size_t end) {
     for (std::size_t f = begin; f < end; ++f) {
       const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
       if (!vertex_allowed.empty() && !(vertex_allowed[a] && vertex_allowed[b] && vertex_allowed[c])) continue;
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) d += AffineCamera::unpack(cameras.row(F(f, k))).view_direction();
+      Eigen::Vector3d d = vertex_view[a] + vertex_view[b] + vertex_view[c];
       if (d.norm() <= 0) continue;
       d.normalize();
       if (-N.row(f).dot(d) < cos_limit) continue; // back-facing or grazing

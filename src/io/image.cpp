@@ -8,6 +8,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,11 @@ std::uint32_t le16(const std::string& b, std::size_t at) {
   return static_cast<std::uint8_t>(b[at]) | static_cast<std::uint8_t>(b[at + 1]) << 8;
 }
 std::uint32_t le32(const std::string& b, std::size_t at) { return le16(b, at) | le16(b, at + 2) << 16; }
+std::uint32_t be32(const std::string& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int k = 0; k < 4; ++k) v = v << 8 | static_cast<std::uint8_t>(b[at + k]);
+  return v;
+}
 
 enum class PhotoFormat { Png, Jpeg, Bmp, Tga, Unknown };
 
@@ -85,6 +91,26 @@ void check_bmp(const std::string& path, const std::string& b) {
                   std::to_string(needed) + ")");
 }
 
+/// Every PNG chunk must lie inside the file: stb_image reserves a chunk's
+/// claimed length before reading it (a 100-byte file claiming a 1 GB chunk
+/// would cost 2 GB).
+void check_png(const std::string& path, const std::string& b) {
+  std::size_t at = 8;
+  while (at + 12 <= b.size()) {
+    const std::uint64_t length = be32(b, at);
+    std::string type = b.substr(at + 4, 4);
+    for (char& c : type)
+      if (!std::isalpha(static_cast<unsigned char>(c))) c = '?'; // a chunk type is four letters
+    if (at + 12 + length > b.size())
+      throw IoError(path + ": the PNG file is cut short (its " + type + " chunk at byte " + std::to_string(at) +
+                    " claims " + std::to_string(length) + " bytes; " + std::to_string(b.size() - at - 12) +
+                    " remain)");
+    if (type == "IEND") return;
+    at += 12 + length;
+  }
+  throw IoError(path + ": the PNG file is cut short (it ends without an IEND chunk)");
+}
+
 /// A TGA's pixels must all be in the file: the plain layout by its size, the
 /// run-length encoded one by walking its packets (without decoding them).
 void check_tga(const std::string& path, const std::string& b) {
@@ -128,6 +154,7 @@ void check_photo_header(const std::string& path, const std::string& bytes) {
   if (pixels > kMaxPhotoPixels)
     throw IoError(path + ": the photo is " + std::to_string(w) + " x " + std::to_string(h) + " pixels, over the " +
                   std::to_string(kMaxPhotoPixels / 1000000) + "-megapixel limit");
+  if (format == PhotoFormat::Png) check_png(path, bytes);
   if (format == PhotoFormat::Bmp) check_bmp(path, bytes);
   if (format == PhotoFormat::Tga) check_tga(path, bytes);
 }

@@ -158,6 +158,12 @@ TEST_F(Hardening, PhotoHeadersAreCheckedAgainstTheFileSize) {
   std::string rle = tga_header(800, 600, 10);
   for (int k = 0; k < 600 * 8; ++k) rle += std::string{static_cast<char>(0x80 | 99), 0x10, 0x20, 0x30};
   expect_refused(with_photo("half-rle.tga", rle.substr(0, rle.size() / 2)), "the TGA file is cut short");
+  // PNG: stb_image reserves a chunk's claimed length before reading it.
+  const std::string png = slurp(work_ / "scene" / "photo.png");
+  std::string claims_a_gigabyte = png.substr(0, 33) + std::string{0x40, 0, 0, 0} + "IDAT" + std::string(64, 'x');
+  expect_refused(with_photo("bomb.png", claims_a_gigabyte), "the PNG file is cut short (its IDAT chunk at byte 33 claims");
+  expect_refused(with_photo("half.png", png.substr(0, png.size() / 2)), "the PNG file is cut short");
+  expect_refused(with_photo("no-end.png", png.substr(0, png.size() - 12)), "ends without an IEND chunk");
   // Whole files of both formats are read.
   EXPECT_EQ(solve(with_photo("whole.bmp", bmp(800, 600))).code, 0);
   EXPECT_EQ(solve(with_photo("whole.tga", tga)).code, 0);

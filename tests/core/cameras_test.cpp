@@ -122,3 +122,38 @@ TEST(LocalCameras, ThePullTowardsThePriorNeverMovesAVertexOffItsFeature) {
   const Eigen::MatrixXd uv = project_with_cameras(cameras, X.topRows(1));
   EXPECT_LT((uv.row(0) - pixels.row(0)).norm(), 0.01);
 }
+
+// The energies after a deformation are evaluated term by term; the fit's come
+// from its normal sums. They agree at the fit's own positions, noisy pixels,
+// zero-weight rows and a regulariser included, and at moved positions they
+// are the objective written out.
+TEST(LocalCameras, EnergiesAtNewPositionsMatchTheObjective) {
+  const Eigen::MatrixXd X = random_points(12, 3);
+  Eigen::MatrixXd pixels = project(known_camera(), X);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  for (Eigen::Index k = 0; k < pixels.size(); ++k) pixels(k) += noise(rng);
+  std::uniform_real_distribution<double> u(0.0, 20.0);
+  Eigen::MatrixXd W(700, 12); // more rows than one block of the evaluation
+  for (Eigen::Index k = 0; k < W.size(); ++k) W(k) = u(rng);
+  W.row(5).setZero();
+  const AffineCamera prior = fit_affine_camera(X, pixels, Eigen::VectorXd::Ones(12));
+  const double tikhonov = 1e-2;
+  Eigen::VectorXd fitted;
+  const Eigen::MatrixXd cameras = fit_local_cameras(W, X, pixels, prior, tikhonov, random_points(700, 8), &fitted);
+  const Eigen::VectorXd again = local_camera_energies(W, X, pixels, cameras, prior, tikhonov);
+  ASSERT_EQ(again.size(), fitted.size());
+  for (Eigen::Index i = 0; i < W.rows(); ++i)
+    ASSERT_NEAR(again(i), fitted(i), 1e-9 * std::max(1.0, fitted(i))) << "vertex " << i;
+  EXPECT_EQ(again(5), 0.0);
+
+  const Eigen::MatrixXd moved = X + 0.05 * random_points(12, 9);
+  const Eigen::VectorXd energies = local_camera_energies(W, moved, pixels, cameras, prior, tikhonov);
+  for (const Eigen::Index i : {Eigen::Index{0}, Eigen::Index{255}, Eigen::Index{256}, Eigen::Index{699}}) {
+    const AffineCamera cam = AffineCamera::unpack(cameras.row(i));
+    double expected = tikhonov * W.row(i).sum() * (cam.M - prior.M).squaredNorm();
+    for (Eigen::Index j = 0; j < X.rows(); ++j)
+      expected += W(i, j) * (cam.project(moved.row(j).transpose()) - pixels.row(j).transpose()).squaredNorm();
+    EXPECT_NEAR(energies(i), expected, 1e-9 * expected) << "vertex " << i;
+  }
+}
