@@ -105,6 +105,36 @@ TEST(SolverEdits, EditedParamsGiveTheResultOfAFreshSolver) {
   EXPECT_EQ(living.cache_counters().deformation_factors, 2);
 }
 
+// A beta/epsilon edit re-weights the committed distances in place: a step
+// cancelled right after that, and an edit back, still give a fresh solver's results.
+TEST(SolverEdits, AWeightEditCancelledMidStepAndAnEditBackGiveFreshResults) {
+  const Problem& problem = bent_tube().problem;
+  Solver living(problem, SolverParams{});
+  (void)steps(living, 1);
+  SolverParams edited;
+  edited.beta = 1.5;
+  edited.epsilon = 0.003;
+  living.set_params(edited);
+  living.restart_from(problem.mesh.V);
+  std::stop_source source;
+  ASSERT_FALSE(living.step(source.get_token(), [&](Phase phase) {
+    if (phase == Phase::Geodesics) source.request_stop();
+  }));
+  auto got = steps(living, 2);
+  Solver fresh(problem, edited);
+  auto want = steps(fresh, 2);
+  for (int k = 0; k < 2; ++k)
+    expect_same(got[k], want[k], kRounding * tube_size(), "after the cancel, step " + std::to_string(k + 1));
+
+  living.set_params(SolverParams{});
+  living.restart_from(problem.mesh.V);
+  got = steps(living, 2);
+  Solver fresh_default(problem, SolverParams{});
+  want = steps(fresh_default, 2);
+  for (int k = 0; k < 2; ++k)
+    expect_same(got[k], want[k], kRounding * tube_size(), "edited back, step " + std::to_string(k + 1));
+}
+
 TEST(SolverEdits, BadEditsAreRefusedAndKeepTheSolverWhole) {
   const Problem& problem = bent_tube().problem;
   Solver solver(problem, SolverParams{});
