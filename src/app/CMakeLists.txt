@@ -2,6 +2,7 @@ add_library(morphotex_app
   camera_controller.cpp
   demo_scenes.cpp
   feature_editor.cpp
+  new_scene.cpp
   picking.cpp
   solver_worker.cpp
   viewer.cpp

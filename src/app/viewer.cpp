@@ -1,6 +1,7 @@
 #include "app/viewer.h"
 
 #include "app/demo_scenes.h"
+#include "app/new_scene.h"
 #include "app/viewer_window.h"
 #include "core/error.h"
 #include "core/parallel.h"
@@ -23,7 +24,10 @@ namespace morphotex::app {
 
 CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
   auto* view = app.add_subcommand("view", "Open the interactive viewer (the default with no arguments)");
-  view->add_option("scene", options.scene, "SCENE.json (default: the elephant demo, or the generated default scene without the fetched assets)");
+  view->add_option("scene", options.scene,
+                   "SCENE.json, or a MESH to start a new scene with PHOTO (default: the elephant demo, or the "
+                   "generated default scene without the fetched assets)");
+  view->add_option("photo", options.photo, "With a mesh: the photo of the new scene (either order)");
   view->add_flag("--solve", options.solve, "Solve to convergence before the screenshot");
   view->add_option("--screenshot", options.screenshot, "Save the 3D view as this PNG and exit (scripted capture)");
   view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
@@ -51,7 +55,7 @@ bool input_seen = false;
 
 void on_drop(GLFWwindow*, int count, const char** paths) {
   input_seen = true;
-  if (dropped_target && count > 0) dropped_target->drop(paths[0]);
+  if (dropped_target && count > 0) dropped_target->drop(std::vector<std::string>(paths, paths + count));
 }
 
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
@@ -81,9 +85,19 @@ int run_view(const ViewerOptions& options) {
   const bool scripted = !options.screenshot.empty();
   int shot_w = 1280, shot_h = 800;
   if (!parse_size(options.size, shot_w, shot_h)) throw InputError("--size must be WIDTHxHEIGHT, got " + options.size);
-  const std::string scene_path = options.scene.empty() ? default_scene_path() : options.scene;
-  // Check the scene before any window appears, for a clear error.
-  (void)io::load_scene(scene_path, false);
+  // A scene, or a mesh and a photo; checked before any window appears, for a clear error.
+  std::vector<std::string> files{options.scene.empty() ? default_scene_path() : options.scene};
+  if (!options.photo.empty()) files.push_back(options.photo);
+  const OpenPlan plan = plan_open(files, "", "");
+  if (!plan.error.empty()) throw InputError("view: " + plan.error);
+  if (!plan.scene.empty()) {
+    (void)io::load_scene(plan.scene, false);
+    files = {plan.scene};
+  } else {
+    (void)new_scene(plan.mesh, plan.photo);
+    files = {plan.mesh, plan.photo};
+  }
+  const std::string scene_path = files.front();
 
   glfwSetErrorCallback([](int, const char* text) { std::fprintf(stderr, "morphotex: GLFW: %s\n", text); });
   if (!glfwInit())
@@ -115,7 +129,7 @@ int run_view(const ViewerOptions& options) {
   // Leave a core to the render loop (Mesa's software renderer uses threads too).
   core::set_thread_count(std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1));
   {
-    Viewer viewer(window, scene_path, available_demos());
+    Viewer viewer(window, files, available_demos());
     if (scripted) {
       std::printf("scene: %s\n", scene_path.c_str());
       if (options.no_deform) viewer.mutable_params().deform = false;

@@ -8,7 +8,8 @@
 namespace morphotex::app {
 
 struct ViewerOptions {
-  std::string scene;           ///< empty: the generated default scene
+  std::string scene;           ///< a scene file, or a mesh (with `photo`); empty: the default scene
+  std::string photo;           ///< with a mesh in `scene`: a new scene from the two
   bool solve = false;          ///< scripted capture: solve to convergence first
   std::string screenshot;      ///< scripted capture: save this PNG and exit
   std::string size = "1280x800";
@@ -21,7 +22,7 @@ struct ViewerOptions {
   std::optional<double> elevation_degrees; ///< scripted capture: look from this far above the horizon
 };
 
-/// Adds `morphotex view [SCENE.json] [--solve --screenshot out.png ...]`.
+/// Adds `morphotex view [SCENE.json | MESH PHOTO] [--solve --screenshot out.png ...]`.
 CLI::App* add_view_command(CLI::App& app, ViewerOptions& options);
 
 /// Opens the viewer, or runs the scripted capture when a screenshot is asked

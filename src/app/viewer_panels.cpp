@@ -19,12 +19,15 @@ void Viewer::build_ui() {
 
   if (ImGui::BeginMainMenuBar()) {
     if (ImGui::BeginMenu("File")) {
+      ImGui::TextDisabled("New scene: drop a mesh and a photo here");
+      ImGui::TextDisabled("(or run: morphotex view MESH PHOTO)");
+      ImGui::Separator();
       if (ImGui::MenuItem("Save scene", "Ctrl+S")) save_scene();
       if (ImGui::MenuItem("Export OBJ + MTL + PNG")) export_obj();
       if (ImGui::MenuItem("Export binary glTF (.glb)")) export_glb();
       if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
       ImGui::Separator();
-      if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+      if (ImGui::MenuItem("Quit", "Ctrl+Q")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Demos")) {
@@ -39,6 +42,8 @@ void Viewer::build_ui() {
     if (ImGui::BeginMenu("Edit")) {
       if (ImGui::MenuItem("Undo", "Ctrl+Z", false, editor_.can_undo()) && editor_.undo()) restart(false);
       if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo()) && editor_.redo()) restart(false);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Clear all features", nullptr, false, !editor_.features().empty())) clear_features();
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -186,12 +191,19 @@ void Viewer::build_feature_list() {
     // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
     char name[64];
     std::snprintf(name, sizeof name, "%s", features[selected_].name.c_str());
-    if (ImGui::InputText("name", name, sizeof name, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    // Committed on Enter or when the field loses focus: a typed name is never lost.
+    ImGui::InputText("name", name, sizeof name);
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
       editor_.rename(selected_, name);
       scene_.features = editor_.features(); // no restart: the solver does not read names
       write_autosave();
     }
   }
+  ImGui::BeginDisabled(features.empty());
+  if (ImGui::Button("Clear all")) clear_features();
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Remove every feature pair (one undoable step: Ctrl+Z)");
   ImGui::BeginChild("feature list", ImVec2(0, 0), true);
   for (std::size_t j = 0; j < features.size(); ++j) {
     char label[128];
@@ -301,7 +313,9 @@ void Viewer::build_quit_dialog() {
   }
   if (ImGui::BeginPopupModal("Unsaved edits", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("The features were edited since the scene was saved.");
-    if (ImGui::Button("Save and quit")) {
+    // Keys as well as buttons: S saves, D discards, Esc stays.
+    const bool no_typing = !ImGui::GetIO().WantTextInput;
+    if (ImGui::Button("Save and quit (S)") || (no_typing && ImGui::IsKeyPressed(GLFW_KEY_S, false))) {
       save_scene();
       if (!editor_.dirty()) {
         quit_confirmed_ = true;
@@ -310,13 +324,16 @@ void Viewer::build_quit_dialog() {
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Quit without saving")) {
+    if (ImGui::Button("Quit without saving (D)") || (no_typing && ImGui::IsKeyPressed(GLFW_KEY_D, false))) {
+      // Discarded means discarded: the next open must not bring the edits back.
+      std::error_code ec;
+      std::filesystem::remove(autosave_path(), ec);
       quit_confirmed_ = true;
       glfwSetWindowShouldClose(window_, GLFW_TRUE);
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel (Esc)") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
 }

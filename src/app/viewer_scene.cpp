@@ -1,5 +1,6 @@
 #include "app/viewer_window.h"
 
+#include "app/new_scene.h"
 #include "core/error.h"
 #include "core/operators.h"
 #include "core/raster.h"
@@ -18,7 +19,20 @@ namespace fs = std::filesystem;
 namespace morphotex::app {
 
 void Viewer::load(const std::string& path) {
-  io::Scene scene = io::load_scene(path, false); // fewer than 4 features is a scene being authored
+  adopt(io::load_scene(path, false)); // fewer than 4 features is a scene being authored
+  message_ = "loaded " + path;
+  (void)restore_autosave(); // replaces the message when it restores
+  restart(true);
+}
+
+void Viewer::start_new_scene(const std::string& mesh, const std::string& photo) {
+  adopt(new_scene(mesh, photo));
+  restart(true);
+  message_ = "new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
+             "4 pairs or more solve";
+}
+
+void Viewer::adopt(io::Scene scene) {
   scene_ = std::move(scene);
   editor_.reset(scene_.features);
   // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
@@ -32,10 +46,9 @@ void Viewer::load(const std::string& path) {
   camera_.reset(scene_.mesh.V);
   snapshot_.reset();
   history_.clear();
+  pending_.reset();
+  selected_ = -1;
   upload_original();
-  message_ = "loaded " + path;
-  (void)restore_autosave(); // replaces the message when it restores
-  restart(true);
 }
 
 std::string Viewer::autosave_path() const {
@@ -179,51 +192,31 @@ void Viewer::open(const std::string& path) {
   }
 }
 
-void Viewer::drop(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  try {
-    std::string lower = ext;
-    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower == ".json") {
-      load(path);
-    } else if (lower == ".png" || lower == ".jpg" || lower == ".jpeg" || lower == ".bmp" || lower == ".tga") {
-      // A new photo for the same mesh: features whose pixel falls outside it are dropped.
-      scene_.image = io::load_image(path);
-      scene_.image_path = path;
-      scene_.image_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
-      auto kept = editor_.features();
-      std::erase_if(kept, [&](const io::FeatureSpec& f) {
-        return f.pixel.x() > scene_.image.width || f.pixel.y() > scene_.image.height;
-      });
-      const auto before = editor_.features();
-      editor_.preview(kept);
-      editor_.commit_drag(before);
-      view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
-      restart(true);
-      message_ = "photo " + path;
-    } else {
-      // A new mesh with the same photo: features on vertices or faces it lacks are dropped.
-      core::Mesh mesh = io::load_mesh(path);
-      scene_.mesh = std::move(mesh);
-      scene_.mesh_path = path;
-      scene_.mesh_entry = fs::relative(path, fs::path(scene_.path).parent_path()).string();
-      auto kept = editor_.features();
-      std::erase_if(kept, [&](const io::FeatureSpec& f) {
-        return (f.vertex && *f.vertex >= scene_.mesh.vertex_count()) || (f.face && *f.face >= scene_.mesh.face_count());
-      });
-      const auto before = editor_.features();
-      editor_.preview(kept);
-      editor_.commit_drag(before);
-      view_->set_faces(scene_.mesh.F);
-          camera_.reset(scene_.mesh.V);
-      snapshot_.reset();
-      upload_original();
-      restart(true);
-      message_ = "mesh " + path;
-    }
-  } catch (const std::exception& e) {
-    message_ = e.what();
+void Viewer::drop(const std::vector<std::string>& paths) {
+  // A drop never changes the open scene: a mesh or a photo (or both) start a
+  // new one, its other file taken from the open scene.
+  const OpenPlan plan = plan_open(paths, scene_.mesh_path, scene_.image_path);
+  if (!plan.error.empty()) {
+    message_ = "drop: " + plan.error;
+    return;
   }
+  try {
+    if (!plan.scene.empty()) load(plan.scene);
+    else start_new_scene(plan.mesh, plan.photo);
+  } catch (const std::exception& e) {
+    message_ = e.what(); // the open scene stays as it was
+  }
+}
+
+void Viewer::clear_features() {
+  if (editor_.features().empty()) return;
+  const auto before = editor_.features();
+  editor_.preview({});
+  editor_.commit_drag(before); // one undoable step
+  selected_ = -1;
+  pending_.reset();
+  restart(false);
+  message_ = "cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)";
 }
 
 void Viewer::solve_now(int max_iterations) {

@@ -211,6 +211,8 @@ void Viewer::handle_shortcuts() {
       if (editor_.redo()) restart(false);
     } else if (ctrl && key == GLFW_KEY_S) {
       save_scene();
+    } else if (ctrl && key == GLFW_KEY_Q) {
+      glfwSetWindowShouldClose(window_, GLFW_TRUE); // the quit dialog asks first when edits are unsaved
     } else if (key == GLFW_KEY_F12) {
       screenshot();
     } else if (!ctrl && key == GLFW_KEY_R) {

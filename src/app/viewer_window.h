@@ -36,10 +36,12 @@ namespace morphotex::app {
 class Viewer {
 public:
   /// \param demos the demo scenes for the Demos menu, by name
-  Viewer(GLFWwindow* window, const std::string& scene_path,
+  /// \param files a scene file, or a mesh and a photo for a new scene (see plan_open)
+  Viewer(GLFWwindow* window, const std::vector<std::string>& files,
          std::vector<std::pair<std::string, std::filesystem::path>> demos)
       : window_(window), demos_(std::move(demos)) {
-    load(scene_path);
+    if (files.size() == 1) load(files.front());
+    else start_new_scene(files.at(0), files.at(1));
   }
 
   // One frame: take the newest snapshot, handle keys, build the panels, draw.
@@ -53,7 +55,7 @@ public:
   /// Key presses arrive through GLFW's callback (queued), so that a press and
   /// release between two frames still counts.
   void key_pressed(int key, int mods) { keys_.emplace_back(key, mods); }
-  void drop(const std::string& path); ///< a scene, a photo or a mesh dropped on the window
+  void drop(const std::vector<std::string>& paths); ///< scenes, photos or meshes dropped on the window
 
   // Scripted capture and measurement.
   void solve_now(int max_iterations);
@@ -69,6 +71,11 @@ public:
 private:
   // The scene and the solver (viewer_scene.cpp).
   void load(const std::string& path);
+  /// A scene from a mesh and a photo, no features, not saved (new_scene).
+  void start_new_scene(const std::string& mesh, const std::string& photo);
+  /// Shows the scene: its features, its params over the defaults, the view reset.
+  void adopt(io::Scene scene);
+  void clear_features();
   void open(const std::string& path); ///< load, keeping the current scene where that fails
   /// Edits not yet saved also go to SCENE.autosave.json after every change, so
   /// that a crash or a killed session loses nothing; a successful save removes it.

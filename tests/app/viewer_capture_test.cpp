@@ -49,6 +49,20 @@ Coverage measure(const io::Image& shot) {
   return c;
 }
 
+/// Runs a bash script with the given variables set (one X server for the viewer and xdotool).
+int run_script(const std::string& variables, const std::string& script) {
+  std::string quoted;
+  for (char ch : script) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return sh(variables + " bash -c '" + quoted + "'");
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 } // namespace
 
 TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
@@ -80,6 +94,52 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   EXPECT_GT(transparent, clear.rgba.size() / 4 / 3);
   ASSERT_EQ(sh(run + " --turntable 3 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
   for (const char* name : {"turn_000.png", "turn_001.png", "turn_002.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  fs::remove_all(dir);
+}
+
+// `view PHOTO MESH` (either order) starts a new scene beside the mesh; a pair
+// made there is autosaved; "Quit without saving" (Ctrl+Q, then D) removes the
+// autosave and writes nothing, and the scene already in that folder is left alone.
+TEST(ViewerInput, ANewSceneFromAMeshAndAPhotoThenQuitWithoutSavingLeavesNothing) {
+  const fs::path dir = fresh("new_scene");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const std::string demo_scene = slurp(dir / "scene" / "scene.json");
+  const std::string script = R"(
+    set -e
+    while [ -e /tmp/.X$D-lock ] || [ -e /tmp/.X11-unix/X$D ]; do D=$((D + 1)); done
+    Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
+    trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
+    sleep 1
+    DISPLAY=:$D $BIN view $SCENE_DIR/photo.png $SCENE_DIR/mesh.off >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 698 447 key r       # the front view: the tube crosses the middle
+    sleep 1
+    xdotool click 1                       # the mesh
+    sleep 1
+    xdotool mousemove 1333 447 click 1    # the photo panel
+    sleep 1
+    cp $SCENE_DIR/mesh.autosave.json $OUT/autosave.json
+    xdotool key ctrl+q                    # unsaved: the dialog asks
+    sleep 1
+    xdotool key d                         # quit without saving
+    for i in $(seq 20); do kill -0 $VPID 2>/dev/null || break; sleep 0.5; done
+    if kill -0 $VPID 2>/dev/null; then touch $OUT/still-running; fi
+  )";
+  ASSERT_EQ(run_script("D=$((90 + RANDOM % 100)) BIN=" + binary() + " SCENE_DIR=" + (dir / "scene").string() +
+                           " LOG=" + (dir / "viewer.log").string() + " OUT=" + dir.string(),
+                       script),
+            0)
+      << slurp(dir / "viewer.log");
+  ASSERT_TRUE(fs::exists(dir / "autosave.json")) << slurp(dir / "viewer.log");
+  const auto autosave = nlohmann::json::parse(slurp(dir / "autosave.json"));
+  EXPECT_EQ(autosave["features"].size(), 1u) << "a new scene starts with no pairs";
+  EXPECT_EQ(autosave["mesh"], "mesh.off");
+  EXPECT_EQ(autosave["image"], "photo.png");
+  EXPECT_FALSE(fs::exists(dir / "still-running")) << "D in the quit dialog quits";
+  EXPECT_FALSE(fs::exists(dir / "scene" / "mesh.autosave.json")) << "quitting without saving discards the autosave";
+  EXPECT_FALSE(fs::exists(dir / "scene" / "mesh.json")) << "nothing was saved";
+  EXPECT_EQ(slurp(dir / "scene" / "scene.json"), demo_scene) << "the folder's own scene is left alone";
   fs::remove_all(dir);
 }
 

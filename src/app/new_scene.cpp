@@ -1,0 +1,83 @@
+#include "app/new_scene.h"
+
+#include "io/image.h"
+#include "io/mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+FileKind file_kind(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".json") return FileKind::Scene;
+  if (ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl") return FileKind::Mesh;
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tga") return FileKind::Photo;
+  return FileKind::Unknown;
+}
+
+OpenPlan plan_open(const std::vector<std::string>& paths, const std::string& current_mesh,
+                   const std::string& current_photo) {
+  OpenPlan plan;
+  std::vector<std::string> scenes, meshes, photos;
+  for (const auto& p : paths) {
+    switch (file_kind(p)) {
+    case FileKind::Scene: scenes.push_back(p); break;
+    case FileKind::Mesh: meshes.push_back(p); break;
+    case FileKind::Photo: photos.push_back(p); break;
+    case FileKind::Unknown:
+      plan.error = p + ": not a scene (.json), a mesh (.off .obj .ply .stl) or a photo (.png .jpg .bmp .tga)";
+      return plan;
+    }
+  }
+  if (paths.empty()) {
+    plan.error = "no files";
+  } else if (!scenes.empty()) {
+    if (paths.size() > 1) plan.error = "open one scene at a time (" + scenes.front() + " came with other files)";
+    else plan.scene = scenes.front();
+  } else if (meshes.size() > 1 || photos.size() > 1) {
+    plan.error = "a new scene takes one mesh and one photo (" + std::to_string(meshes.size()) + " meshes and " +
+                 std::to_string(photos.size()) + " photos given)";
+  } else {
+    plan.mesh = meshes.empty() ? current_mesh : meshes.front();
+    plan.photo = photos.empty() ? current_photo : photos.front();
+    if (plan.mesh.empty() || plan.photo.empty()) {
+      plan.error = plan.mesh.empty() ? "a new scene needs a mesh too" : "a new scene needs a photo too";
+      plan.mesh.clear();
+      plan.photo.clear();
+    }
+  }
+  return plan;
+}
+
+std::string new_scene_path(const std::string& mesh, const std::string& photo) {
+  const fs::path folder = fs::absolute(mesh).parent_path();
+  const std::string stem = fs::path(mesh).stem().string();
+  const auto free = [&](const std::string& name) {
+    return !fs::exists(folder / (name + ".json")) && !fs::exists(folder / (name + ".autosave.json"));
+  };
+  if (free(stem)) return (folder / (stem + ".json")).string();
+  const std::string both = stem + "-" + fs::path(photo).stem().string();
+  if (free(both)) return (folder / (both + ".json")).string();
+  for (int k = 2;; ++k)
+    if (free(both + "-" + std::to_string(k))) return (folder / (both + "-" + std::to_string(k) + ".json")).string();
+}
+
+io::Scene new_scene(const std::string& mesh, const std::string& photo) {
+  io::Scene scene;
+  scene.mesh = io::load_mesh(mesh);
+  scene.image = io::load_image(photo);
+  scene.path = new_scene_path(mesh, photo);
+  const fs::path folder = fs::path(scene.path).parent_path();
+  scene.mesh_path = fs::absolute(mesh).string();
+  scene.image_path = fs::absolute(photo).string();
+  scene.mesh_entry = fs::relative(scene.mesh_path, folder).string();
+  scene.image_entry = fs::relative(scene.image_path, folder).string();
+  return scene;
+}
+
+} // namespace morphotex::app

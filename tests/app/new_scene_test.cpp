@@ -1,0 +1,89 @@
+// Starting scenes from files: a drop or `view MESH PHOTO` never changes the
+// open scene, and a new scene never takes an existing file's name.
+#include "app/new_scene.h"
+#include "core/synthetic_scene.h"
+#include "io/image.h"
+#include "io/mesh_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace morphotex;
+using namespace morphotex::app;
+
+TEST(NewScene, FilesAreKnownByExtensionInAnyCase) {
+  EXPECT_EQ(file_kind("a/cow.OFF"), FileKind::Mesh);
+  EXPECT_EQ(file_kind("cow.Ply"), FileKind::Mesh);
+  EXPECT_EQ(file_kind("photo.JPEG"), FileKind::Photo);
+  EXPECT_EQ(file_kind("s.json"), FileKind::Scene);
+  EXPECT_EQ(file_kind("notes.txt"), FileKind::Unknown);
+  EXPECT_EQ(file_kind("no-extension"), FileKind::Unknown);
+}
+
+TEST(NewScene, ADropOrACommandLineIsPlanned) {
+  const std::string mesh = "/s/elephant.off", photo = "/s/elephant.png";
+  OpenPlan p = plan_open({"/d/cow.off", "/d/cow.png"}, mesh, photo);
+  EXPECT_EQ(p.mesh, "/d/cow.off");
+  EXPECT_EQ(p.photo, "/d/cow.png");
+  EXPECT_TRUE(p.scene.empty() && p.error.empty());
+  p = plan_open({"/d/cow.png", "/d/cow.off"}, mesh, photo); // either order
+  EXPECT_EQ(p.mesh, "/d/cow.off");
+  EXPECT_EQ(p.photo, "/d/cow.png");
+  // One file: a new scene with the current scene's other file.
+  p = plan_open({"/d/cow.off"}, mesh, photo);
+  EXPECT_EQ(p.mesh, "/d/cow.off");
+  EXPECT_EQ(p.photo, photo);
+  p = plan_open({"/d/tiger.jpg"}, mesh, photo);
+  EXPECT_EQ(p.mesh, mesh);
+  EXPECT_EQ(p.photo, "/d/tiger.jpg");
+  p = plan_open({"/d/other.json"}, mesh, photo);
+  EXPECT_EQ(p.scene, "/d/other.json");
+  EXPECT_TRUE(p.mesh.empty());
+  // Refused, with the reason.
+  EXPECT_NE(plan_open({"/d/cow.off"}, "", "").error.find("needs a photo"), std::string::npos);
+  EXPECT_NE(plan_open({"/d/a.off", "/d/b.off"}, mesh, photo).error.find("one mesh and one photo"), std::string::npos);
+  EXPECT_NE(plan_open({"/d/notes.txt"}, mesh, photo).error.find("notes.txt: not a scene"), std::string::npos);
+  EXPECT_NE(plan_open({"/d/a.json", "/d/cow.png"}, mesh, photo).error.find("one scene at a time"), std::string::npos);
+  EXPECT_FALSE(plan_open({}, mesh, photo).error.empty());
+}
+
+TEST(NewScene, ANewSceneNeverTakesAnExistingName) {
+  const fs::path dir = fs::temp_directory_path() / "morphotex_new_scene";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string mesh = (dir / "cow.off").string(), photo = (dir / "spots.png").string();
+  EXPECT_EQ(new_scene_path(mesh, photo), (dir / "cow.json").string());
+  std::ofstream(dir / "cow.json") << "{}";
+  EXPECT_EQ(new_scene_path(mesh, photo), (dir / "cow-spots.json").string());
+  std::ofstream(dir / "cow-spots.autosave.json") << "{}"; // an autosave holds a name too
+  EXPECT_EQ(new_scene_path(mesh, photo), (dir / "cow-spots-2.json").string());
+  std::ofstream(dir / "cow-spots-2.json") << "{}";
+  EXPECT_EQ(new_scene_path(mesh, photo), (dir / "cow-spots-3.json").string());
+  fs::remove_all(dir);
+}
+
+TEST(NewScene, ANewSceneHasTheFilesAndNoFeatures) {
+  const fs::path dir = fs::temp_directory_path() / "morphotex_new_scene_files";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "photos");
+  const core::SyntheticScene synthetic = core::make_bent_tube_scene();
+  io::save_mesh((dir / "tube.obj").string(), synthetic.problem.mesh);
+  io::Image photo;
+  photo.width = 64;
+  photo.height = 48;
+  photo.rgba.assign(64 * 48 * 4, 200);
+  io::save_png((dir / "photos" / "tube.png").string(), photo);
+  const io::Scene scene = new_scene((dir / "tube.obj").string(), (dir / "photos" / "tube.png").string());
+  EXPECT_EQ(scene.path, (dir / "tube.json").string());
+  EXPECT_EQ(scene.mesh_entry, "tube.obj");
+  EXPECT_EQ(scene.image_entry, "photos/tube.png");
+  EXPECT_EQ(scene.mesh.vertex_count(), synthetic.problem.mesh.vertex_count());
+  EXPECT_EQ(scene.image.width, 64);
+  EXPECT_TRUE(scene.features.empty());
+  EXPECT_FALSE(fs::exists(scene.path)) << "nothing is written until the user saves";
+  EXPECT_THROW((void)new_scene((dir / "missing.off").string(), (dir / "photos" / "tube.png").string()), std::exception);
+  fs::remove_all(dir);
+}
