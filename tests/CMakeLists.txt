@@ -47,6 +47,7 @@ if(MORPHOTEX_BUILD_VIEWER)
     app/camera_controller_test.cpp
     app/feature_editor_test.cpp
     app/new_scene_test.cpp
+    app/progress_test.cpp
     app/solver_worker_test.cpp
   )
   target_link_libraries(app_tests PRIVATE morphotex_app)

@@ -4,6 +4,7 @@ add_library(morphotex_app
   feature_editor.cpp
   new_scene.cpp
   picking.cpp
+  progress.cpp
   solver_worker.cpp
   viewer.cpp
   viewer_panels.cpp

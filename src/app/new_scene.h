@@ -33,6 +33,9 @@ struct OpenPlan {
 /// is taken: never an existing file.
 [[nodiscard]] std::string new_scene_path(const std::string& mesh, const std::string& photo);
 
+/// The iteration limit a new scene starts with (saved with it).
+inline constexpr int kNewSceneIterations = 100;
+
 /// A scene with the mesh and the photo and no features, at new_scene_path;
 /// entries relative to its folder. Nothing is written.
 /// \throw IoError, InputError as io::load_mesh and io::load_image do

@@ -1,6 +1,7 @@
 #include "app/viewer_window.h"
 
 #include "app/demo_scenes.h"
+#include "app/progress.h"
 
 #include <algorithm>
 #include <cmath>
@@ -85,9 +86,8 @@ void Viewer::build_ui() {
   ImGui::Begin("Status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const auto status = worker_.status();
   char text[512];
-  std::snprintf(text, sizeof text, "%s | iteration %d%s | E %.4e | step %.1f ms | %.0f fps | %s%s",
-                status.busy ? "solving" : (status.running ? "running" : "paused"), status.iteration,
-                status.converged ? " (converged)" : "", snapshot_ ? snapshot_->energy : 0.0,
+  std::snprintf(text, sizeof text, "%s | E %.4e | step %.1f ms | %.0f fps | %s%s",
+                describe_progress(status, params_.iterations, history_).c_str(), snapshot_ ? snapshot_->energy : 0.0,
                 snapshot_ ? snapshot_->ms.total : 0.0, io.Framerate, editor_.dirty() ? "unsaved edits | " : "",
                 message_.c_str());
   ImGui::TextUnformatted(text);

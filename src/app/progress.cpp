@@ -1,0 +1,33 @@
+#include "app/progress.h"
+
+#include <cstdio>
+
+namespace morphotex::app {
+
+namespace {
+/// The energy rose over the last few steps: the alternation is not descending.
+bool rising(const std::vector<float>& e) {
+  constexpr std::size_t kSteps = 5;
+  if (e.size() < kSteps + 1) return false;
+  for (std::size_t k = e.size() - kSteps; k < e.size(); ++k)
+    if (!(e[k] > e[k - 1])) return false;
+  return true;
+}
+} // namespace
+
+std::string describe_progress(const SolverWorker::Status& status, int limit, const std::vector<float>& energies) {
+  char text[160];
+  const char* state = status.busy ? "solving" : (status.running ? "running" : "paused");
+  if (status.converged) {
+    std::snprintf(text, sizeof text, "converged | iteration %d", status.iteration);
+  } else if (!status.running && !status.busy && status.iteration >= limit && limit > 0) {
+    std::snprintf(text, sizeof text, "stopped at the iteration limit (%d), not converged%s", limit,
+                  rising(energies) ? ": the energy was rising" : "");
+  } else {
+    std::snprintf(text, sizeof text, "%s | iteration %d of %d%s", state, status.iteration, limit,
+                  rising(energies) ? " | the energy is rising (try a smaller alpha)" : "");
+  }
+  return text;
+}
+
+} // namespace morphotex::app
