@@ -3,8 +3,6 @@
 #include "io/image.h"
 #include "io/mesh_io.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -12,10 +10,9 @@ namespace fs = std::filesystem;
 namespace morphotex::app {
 
 FileKind file_kind(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (io::is_mesh_path(path)) return FileKind::Mesh;
+  const std::string ext = io::lower_extension(path);
   if (ext == ".json") return FileKind::Scene;
-  if (ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl") return FileKind::Mesh;
   if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tga") return FileKind::Photo;
   return FileKind::Unknown;
 }

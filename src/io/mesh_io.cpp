@@ -71,13 +71,18 @@ struct QuietOpenMesh {
 
 } // namespace
 
-namespace {
-
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
 }
+
+bool is_mesh_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl";
+}
+
+namespace {
 
 /// PLY and STL through OpenMesh, once their headers are known to match the file.
 PolygonSoup read_with_openmesh(const std::string& path) {

@@ -12,6 +12,12 @@ namespace morphotex::io {
 /// \throw InputError when the mesh is empty or not manifold (naming where)
 [[nodiscard]] core::Mesh load_mesh(const std::string& path);
 
+/// A path's extension, lower case (".off").
+[[nodiscard]] std::string lower_extension(const std::string& path);
+
+/// Whether load_mesh reads files of this extension (OFF, OBJ, PLY, STL; any case).
+[[nodiscard]] bool is_mesh_path(const std::string& path);
+
 /// Writes the mesh in the format of the file's extension through OpenMesh
 /// (to a temporary name, then renamed).
 /// \throw IoError naming the file

@@ -49,10 +49,20 @@ Coverage measure(const io::Image& shot) {
   return c;
 }
 
-/// Runs a bash script with the given variables set (one X server for the viewer and xdotool).
-int run_script(const std::string& variables, const std::string& script) {
+/// Runs a bash script with the given variables set, after starting its own X
+/// server (1600x900) on a free display :$D; the script starts the viewer as
+/// $VPID, and both are killed when it ends.
+int run_under_xvfb(const std::string& variables, const std::string& script) {
+  const std::string preamble = R"(
+    set -e
+    D=$((90 + RANDOM % 100))
+    while [ -e /tmp/.X$D-lock ] || [ -e /tmp/.X11-unix/X$D ]; do D=$((D + 1)); done
+    Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
+    trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
+    sleep 1
+  )";
   std::string quoted;
-  for (char ch : script) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  for (char ch : preamble + script) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return sh(variables + " bash -c '" + quoted + "'");
 }
 
@@ -105,11 +115,6 @@ TEST(ViewerInput, ANewSceneFromAMeshAndAPhotoThenQuitWithoutSavingLeavesNothing)
   ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
   const std::string demo_scene = slurp(dir / "scene" / "scene.json");
   const std::string script = R"(
-    set -e
-    while [ -e /tmp/.X$D-lock ] || [ -e /tmp/.X11-unix/X$D ]; do D=$((D + 1)); done
-    Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
-    trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
-    sleep 1
     DISPLAY=:$D $BIN view $SCENE_DIR/photo.png $SCENE_DIR/mesh.off >$LOG 2>&1 & VPID=$!
     sleep 8
     export DISPLAY=:$D
@@ -126,7 +131,7 @@ TEST(ViewerInput, ANewSceneFromAMeshAndAPhotoThenQuitWithoutSavingLeavesNothing)
     for i in $(seq 20); do kill -0 $VPID 2>/dev/null || break; sleep 0.5; done
     if kill -0 $VPID 2>/dev/null; then touch $OUT/still-running; fi
   )";
-  ASSERT_EQ(run_script("D=$((90 + RANDOM % 100)) BIN=" + binary() + " SCENE_DIR=" + (dir / "scene").string() +
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE_DIR=" + (dir / "scene").string() +
                            " LOG=" + (dir / "viewer.log").string() + " OUT=" + dir.string(),
                        script),
             0)
@@ -152,13 +157,8 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
     return nlohmann::json::parse(in)["features"].size();
   };
   ASSERT_EQ(count(), 12u);
-  // One X server for the viewer and xdotool; the window opens at 1600x900 at the origin.
+  // The window opens at 1600x900 at the origin.
   const std::string script = R"(
-    set -e
-    while [ -e /tmp/.X$D-lock ] || [ -e /tmp/.X11-unix/X$D ]; do D=$((D + 1)); done
-    Xvfb :$D -screen 0 1600x900x24 >/dev/null 2>&1 & XPID=$!
-    trap 'kill $VPID $XPID 2>/dev/null || true' EXIT
-    sleep 1
     DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
     sleep 8
     export DISPLAY=:$D
@@ -178,23 +178,13 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
     sleep 1
     cp $SCENE $OUT/after_undo.json
   )";
-  const std::string command = "D=$((90 + RANDOM % 100)) BIN=" + binary() + " SCENE=" + scene.string() +
-                              " LOG=" + (dir / "viewer.log").string() + " OUT=" + dir.string() + " bash -c '" +
-                              [&] {
-                                std::string s = script;
-                                std::string out;
-                                for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-                                return out;
-                              }() + "'";
-  ASSERT_EQ(sh(command), 0);
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string() +
+                               " OUT=" + dir.string(),
+                           script),
+            0);
   std::ifstream added(dir / "after_add.json"), undone(dir / "after_undo.json");
   const auto a = nlohmann::json::parse(added), u = nlohmann::json::parse(undone);
-  ASSERT_EQ(a["features"].size(), 13u) << "viewer log: " << [&] {
-    std::ifstream log(dir / "viewer.log");
-    std::stringstream ss;
-    ss << log.rdbuf();
-    return ss.str();
-  }();
+  ASSERT_EQ(a["features"].size(), 13u) << "viewer log: " << slurp(dir / "viewer.log");
   const auto& f = a["features"][12];
   EXPECT_TRUE(f.contains("face") && f.contains("bary")) << f.dump();
   EXPECT_NEAR(f["bary"][0].get<double>() + f["bary"][1].get<double>() + f["bary"][2].get<double>(), 1.0, 1e-9);
