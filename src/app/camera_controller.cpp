@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace morphotex::app {
 
@@ -16,6 +17,91 @@ void CameraController::reset(const Eigen::MatrixXd& V) {
   distance_ = 2.6f * radius_;
   yaw_ = 0.0f;
   pitch_ = 0.0f;
+}
+
+namespace {
+
+/// The orbit camera's axes: `toward` from the target to the eye, `right` and `up` on the screen.
+struct ViewAxes {
+  Eigen::Vector3d right, up, toward;
+};
+
+ViewAxes view_axes(float yaw, float pitch) {
+  ViewAxes a;
+  a.toward = Eigen::Vector3d(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
+  // As glm::lookAt with world y up.
+  a.right = Eigen::Vector3d::UnitY().cross(a.toward).normalized();
+  a.up = a.toward.cross(a.right);
+  return a;
+}
+
+} // namespace
+
+float CameraController::fitting_distance(const Eigen::MatrixXd& V, float aspect, float margin) const {
+  const ViewAxes axes = view_axes(yaw_, pitch_);
+  const double fill = std::max(0.05, 1.0 - 2.0 * margin);
+  const double ty = std::tan(kFieldOfView / 2) * fill, tx = ty * std::max(1e-3f, aspect);
+  const Eigen::Vector3d target(target_.x, target_.y, target_.z);
+  // A point at (x, y) on the screen axes and z toward the eye is inside when
+  // |x| <= tx (d - z) and |y| <= ty (d - z), d the eye's distance to the target.
+  double d = 0, nearest = -1e300;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const Eigen::Vector3d p = V.row(i).transpose() - target;
+    const double x = p.dot(axes.right), y = p.dot(axes.up), z = p.dot(axes.toward);
+    d = std::max(d, std::max(std::abs(x) / tx, std::abs(y) / ty) + z);
+    nearest = std::max(nearest, z);
+  }
+  return static_cast<float>(std::max(d, nearest + 0.05 * radius_)); // the eye stays outside the model
+}
+
+void CameraController::frame(const Eigen::MatrixXd& V, float aspect, float margin) {
+  if (V.rows() == 0) return;
+  const ViewAxes axes = view_axes(yaw_, pitch_);
+  const double fill = std::max(0.05, 1.0 - 2.0 * margin);
+  const double ty = std::tan(kFieldOfView / 2) * fill, tx = ty * std::max(1e-3f, aspect);
+  // In the view's axes about the bounding-box centre O: with the eye at
+  // O + a right + c up + e toward, a point (x, y, z) is inside when
+  // |x - a| <= tx (e - z) and |y - c| <= ty (e - z).
+  const Eigen::RowVector3d mid = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
+  Eigen::Matrix3d basis;
+  basis << axes.right, axes.up, axes.toward;
+  const Eigen::MatrixXd P = (V.rowwise() - mid) * basis;
+  const Eigen::ArrayXd x = P.col(0), y = P.col(1), z = P.col(2);
+  // Both sides of an axis touch at e = (A + B) / 2t, with A = max(x + t z) and
+  // B = max(-x + t z): the distance is exact, found in one pass.
+  const double e = std::max({((x + tx * z).maxCoeff() + (-x + tx * z).maxCoeff()) / (2 * tx),
+                             ((y + ty * z).maxCoeff() + (-y + ty * z).maxCoeff()) / (2 * ty),
+                             z.maxCoeff() + 0.05 * radius_});
+  // Centred in projection: the offset at which the projected extremes are
+  // opposite, by bisection (their sum falls as the offset grows).
+  const Eigen::ArrayXd inverse_depth = 1.0 / (e - z);
+  const double span = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const auto centred_offset = [&](const Eigen::ArrayXd& u) {
+    double lo = -span, hi = span;
+    for (int k = 0; k < 40; ++k) {
+      const double c = 0.5 * (lo + hi);
+      const Eigen::ArrayXd s = (u - c) * inverse_depth;
+      (s.maxCoeff() + s.minCoeff() > 0 ? lo : hi) = c;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const Eigen::Vector3d target = mid.transpose() + centred_offset(x) * axes.right + centred_offset(y) * axes.up;
+  target_ = glm::vec3(target.x(), target.y(), target.z());
+  distance_ = static_cast<float>(e);
+}
+
+void CameraController::frame_turntable(const Eigen::MatrixXd& V, float aspect, int directions, float margin) {
+  if (V.rows() == 0) return;
+  const Eigen::RowVector3d mid = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
+  target_ = glm::vec3(mid.x(), mid.y(), mid.z());
+  const float first_yaw = yaw_;
+  float d = 0;
+  for (int k = 0; k < std::max(1, directions); ++k) {
+    yaw_ = first_yaw + static_cast<float>(2 * std::numbers::pi * k / std::max(1, directions));
+    d = std::max(d, fitting_distance(V, aspect, margin));
+  }
+  yaw_ = first_yaw;
+  distance_ = d;
 }
 
 void CameraController::look_along(const Eigen::Vector3d& view) {
@@ -33,7 +119,7 @@ void CameraController::pan(float dx, float dy, float viewport_height) {
   const glm::mat4 view = model_view();
   const glm::vec3 right(view[0][0], view[1][0], view[2][0]);
   const glm::vec3 up(view[0][1], view[1][1], view[2][1]);
-  const float scale = 2.0f * distance_ * std::tan(glm::radians(22.5f)) / std::max(1.0f, viewport_height);
+  const float scale = 2.0f * distance_ * std::tan(kFieldOfView / 2) / std::max(1.0f, viewport_height);
   target_ -= right * dx * scale - up * dy * scale;
 }
 
@@ -49,7 +135,7 @@ glm::vec3 CameraController::eye() const {
 glm::mat4 CameraController::model_view() const { return glm::lookAt(eye(), target_, glm::vec3(0, 1, 0)); }
 
 glm::mat4 CameraController::projection(float aspect) const {
-  return glm::perspective(glm::radians(45.0f), aspect, 0.01f * radius_, distance_ + 10.0f * radius_);
+  return glm::perspective(kFieldOfView, aspect, 0.01f * radius_, distance_ + 10.0f * radius_);
 }
 
 void CameraController::photo_matrices(const core::AffineCamera& camera, double width, double height,

@@ -13,8 +13,20 @@ namespace morphotex::app {
 /// photo's own affine camera ("view from the global camera").
 class CameraController {
 public:
-  /// Frames the bounding box of V, looking along -z.
+  /// The share of the viewport left free on every side when framing: the
+  /// model fills the rest, whatever the direction it is seen from.
+  static constexpr float kFrameMargin = 0.06f;
+
+  /// Looks along -z at the bounding box of V (a loose fit: the bounding sphere).
   void reset(const Eigen::MatrixXd& V);
+  /// Keeps the viewing direction and moves the target and distance so that
+  /// V's projection fills a viewport of this aspect (width / height), less
+  /// `margin` of the viewport on every side, centred.
+  void frame(const Eigen::MatrixXd& V, float aspect, float margin = kFrameMargin);
+  /// For a turntable of `directions` views, one turn of 2 pi / directions
+  /// each from the current one: the target at V's bounding-box centre (the
+  /// turn's axis) and the one distance at which every view fits the viewport.
+  void frame_turntable(const Eigen::MatrixXd& V, float aspect, int directions, float margin = kFrameMargin);
   void orbit(float dx, float dy);  ///< pixels of mouse motion
   void pan(float dx, float dy, float viewport_height);
   void zoom(float wheel_steps);
@@ -36,8 +48,16 @@ public:
                              glm::mat4& model_view, glm::mat4& projection);
 
   [[nodiscard]] glm::vec3 eye() const;
+  [[nodiscard]] float yaw() const { return yaw_; }
+  [[nodiscard]] float pitch() const { return pitch_; }
+
+  /// The vertical field of view, radians.
+  static constexpr float kFieldOfView = 0.785398163f; // 45 degrees
 
 private:
+  /// The least distance from the target at which V fits the viewport, margin included.
+  [[nodiscard]] float fitting_distance(const Eigen::MatrixXd& V, float aspect, float margin) const;
+
   glm::vec3 target_{0.0f};
   float distance_ = 3.0f, radius_ = 1.0f;
   float yaw_ = 0.0f, pitch_ = 0.0f;

@@ -33,7 +33,7 @@ CLI::App* add_view_command(CLI::App& app, ViewerOptions& options) {
   view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
   view->add_option("--view", options.view, "Screenshot view: global, front, side or back")
       ->check(CLI::IsMember({"global", "front", "side", "back"}));
-  view->add_option("--turntable", options.turntable, "Save N screenshots around the model (name_000.png ...)");
+  view->add_option("--turntable", options.turntable, "Save N screenshots around the model, the first from --view, all at one framing (name_000.png ...)");
   view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
   view->add_flag("--no-deform", options.no_deform, "Texture only: keep the shape (as solve --no-deform)");
   view->add_option("--orbit", options.orbit_degrees,
@@ -134,8 +134,10 @@ int run_view(const ViewerOptions& options) {
       std::printf("scene: %s\n", scene_path.c_str());
       if (options.no_deform) viewer.mutable_params().deform = false;
       if (options.solve) viewer.solve_now(viewer.params().iterations);
-      viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees);
+      const float aspect = float(shot_w) / float(shot_h);
+      viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees, aspect);
       const int frames = std::max(1, options.turntable);
+      if (options.turntable > 0) viewer.start_turntable(frames, aspect);
       for (int k = 0; k < frames; ++k) {
         std::string path = options.screenshot;
         if (options.turntable > 0) {
@@ -143,8 +145,7 @@ int run_view(const ViewerOptions& options) {
           char suffix[16];
           std::snprintf(suffix, sizeof suffix, "_%03d", k);
           path = (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
-          viewer.set_global_view(false);
-          viewer.camera().set_yaw_pitch(float(2 * std::numbers::pi * k / frames), 0.25f);
+          if (k > 0) viewer.camera().turn(float(2 * std::numbers::pi / frames));
         }
         viewer.save_screenshot(path, shot_w, shot_h, options.transparent);
         std::printf("wrote %s\n", path.c_str());

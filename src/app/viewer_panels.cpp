@@ -48,10 +48,7 @@ void Viewer::build_ui() {
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
-      if (ImGui::MenuItem("Reset view", "R")) {
-        camera_.reset(shape());
-        global_view_ = false;
-      }
+      if (ImGui::MenuItem("Reset view", "R")) reset_view();
       ImGui::MenuItem("View from the global camera", "G", &global_view_);
       ImGui::EndMenu();
     }

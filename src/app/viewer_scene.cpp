@@ -116,6 +116,7 @@ bool Viewer::poll_solver() {
 }
 
 void Viewer::upload_original() {
+  global_bounds_.reset();
   const Eigen::MatrixXd& V = scene_.mesh.V;
   Eigen::MatrixXd cameras(V.rows(), 8);
   cameras.setZero();
@@ -133,6 +134,7 @@ void Viewer::upload() {
   else
     view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  update_global_bounds();
   rebuild_outline();
 }
 

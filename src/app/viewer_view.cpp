@@ -32,8 +32,16 @@ const Eigen::MatrixXd& Viewer::shape() const {
 }
 
 Viewer::PhotoFrame Viewer::photo_frame(double width, double height) const {
-  const double pw = scene_.image.width, ph = scene_.image.height, margin = 0.06 * std::max(pw, ph);
-  PhotoFrame f{-margin, -margin, pw + margin, ph + margin};
+  // The photo and the model as the global camera sees it, whichever reaches
+  // farther, with a margin: nothing of either is cut off.
+  PhotoFrame f{0, 0, double(scene_.image.width), double(scene_.image.height)};
+  if (global_bounds_) {
+    f.x0 = std::min(f.x0, global_bounds_->x0), f.y0 = std::min(f.y0, global_bounds_->y0);
+    f.x1 = std::max(f.x1, global_bounds_->x1), f.y1 = std::max(f.y1, global_bounds_->y1);
+  }
+  const double margin = CameraController::kFrameMargin / (1 - 2 * CameraController::kFrameMargin) *
+                        std::max(f.x1 - f.x0, f.y1 - f.y0);
+  f.x0 -= margin, f.y0 -= margin, f.x1 += margin, f.y1 += margin;
   const double aspect = width / std::max(1.0, height), frame_aspect = (f.x1 - f.x0) / (f.y1 - f.y0);
   if (aspect > frame_aspect) {
     const double extra = (aspect * (f.y1 - f.y0) - (f.x1 - f.x0)) / 2;
@@ -43,6 +51,22 @@ Viewer::PhotoFrame Viewer::photo_frame(double width, double height) const {
     f.y0 -= extra, f.y1 += extra;
   }
   return f;
+}
+
+void Viewer::update_global_bounds() {
+  global_bounds_.reset();
+  if (!snapshot_) return;
+  const Eigen::MatrixXd& V = shape();
+  if (V.rows() == 0) return;
+  const core::AffineCamera& cam = snapshot_->global_camera;
+  const Eigen::MatrixXd xy = (V * cam.M.transpose()).rowwise() + cam.c.transpose();
+  global_bounds_ = PhotoFrame{xy.col(0).minCoeff(), xy.col(1).minCoeff(), xy.col(0).maxCoeff(), xy.col(1).maxCoeff()};
+}
+
+void Viewer::reset_view() {
+  camera_.reset(shape());
+  camera_.frame(shape(), view_rect_.z / std::max(1.0f, view_rect_.w));
+  global_view_ = false;
 }
 
 void Viewer::matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
@@ -105,7 +129,10 @@ void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) 
 
 void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const {
   target.bind();
-  glClearColor(0.16f, 0.17f, 0.19f, transparent ? 0.0f : 1.0f);
+  // Transparent: cleared to transparent black, so that the multisample
+  // resolve leaves edges premultiplied (save_screenshot makes them straight).
+  if (transparent) glClearColor(0, 0, 0, 0);
+  else glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glm::mat4 mv, proj;
   matrices(target.width(), target.height(), mv, proj);
@@ -117,6 +144,7 @@ void Viewer::save_screenshot(const std::string& path, int width, int height, boo
   render::OffscreenTarget target(width, height);
   render_to(target, transparent);
   io::Image image{width, height, target.read_rgba(), transparent};
+  if (transparent) io::unpremultiply(image);
   io::save_png(path, image);
 }
 
@@ -216,8 +244,7 @@ void Viewer::handle_shortcuts() {
     } else if (key == GLFW_KEY_F12) {
       screenshot();
     } else if (!ctrl && key == GLFW_KEY_R) {
-      camera_.reset(shape());
-      global_view_ = false;
+      reset_view();
     } else if (!ctrl && key == GLFW_KEY_G) {
       global_view_ = !global_view_;
     } else if (key == GLFW_KEY_ESCAPE) {
@@ -293,18 +320,27 @@ void Viewer::draw_frustum(ImDrawList* draw) {
   }
 }
 
-void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees) {
+void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees,
+                               float aspect) {
   camera_.reset(shape());
   global_view_ = view == "global" && snapshot_;
   if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
   if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
-  if (orbit_degrees == 0 && !elevation_degrees) return;
-  // Leave the photo's view for the orbit camera looking the same way, then turn.
-  if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
+  if (orbit_degrees != 0 || elevation_degrees) {
+    // Leave the photo's view for the orbit camera looking the same way, then turn.
+    if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
+    global_view_ = false;
+    camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
+    if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
+  }
+  if (!global_view_) camera_.frame(shape(), aspect);
+}
+
+void Viewer::start_turntable(int frames, float aspect) {
+  // The first frame is the view asked for; from the photo's view, the orbit camera looking the same way.
+  if (global_view_ && snapshot_) camera_.look_along(snapshot_->global_camera.view_direction());
   global_view_ = false;
-  camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
-  if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
-  camera_.zoom(1.5f); // the framing sphere is loose for a model seen from the side
+  camera_.frame_turntable(shape(), aspect, frames);
 }
 
 } // namespace morphotex::app

@@ -59,7 +59,13 @@ public:
 
   // Scripted capture and measurement.
   void solve_now(int max_iterations);
-  void set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees);
+  /// The view of a scripted capture, framed for a picture of this aspect.
+  void set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees,
+                         float aspect);
+  /// Turns the scripted view into the first of `frames` turntable views (the
+  /// camera then turns by 2 pi / frames about the vertical between them),
+  /// framed so that the model fills the picture in every one at one distance.
+  void start_turntable(int frames, float aspect);
   void save_screenshot(const std::string& path, int width, int height, bool transparent);
   SolverWorker& worker() { return worker_; }
   [[nodiscard]] const core::SolverParams& params() const { return params_; }
@@ -102,6 +108,10 @@ private:
     double x0, y0, x1, y1;
   };
   [[nodiscard]] PhotoFrame photo_frame(double width, double height) const;
+  /// The model's extent in photo pixels under the global camera (for photo_frame); per snapshot.
+  void update_global_bounds();
+  /// Frames the model from the front (R): the viewport filled, with a margin.
+  void reset_view();
   void matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const;
   /// Where a 3D point lands in the 3D view (screen pixels), or nothing if behind.
   [[nodiscard]] std::optional<ImVec2> to_screen(const Eigen::Vector3d& p) const;
@@ -149,6 +159,7 @@ private:
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;
+  std::optional<PhotoFrame> global_bounds_;
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
   std::string message_;
   double upload_ms_ = 0;

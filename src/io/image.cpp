@@ -5,6 +5,7 @@
 #include "io/atomic_output.h"
 #include "io/read_file.h"
 
+#include <algorithm>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -197,5 +198,14 @@ std::string encode_png(const Image& image) {
 }
 
 void save_png(const std::string& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
+
+void unpremultiply(Image& image) {
+  for (std::size_t k = 0; k + 3 < image.rgba.size(); k += 4) {
+    const int a = image.rgba[k + 3];
+    if (a == 0 || a == 255) continue;
+    for (int c = 0; c < 3; ++c)
+      image.rgba[k + c] = static_cast<std::uint8_t>(std::min(255, (image.rgba[k + c] * 255 + a / 2) / a));
+  }
+}
 
 } // namespace morphotex::io

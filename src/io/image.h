@@ -44,4 +44,10 @@ void bleed_subject_colours(Image& image);
 /// \throw EnvironmentError naming the file
 void save_png(const std::string& path, const Image& image);
 
+/// Turns colours premultiplied by their alpha (what a render cleared to
+/// transparent black and resolved from multisamples holds) into straight
+/// alpha, as PNG stores it: an edge pixel keeps the model's colour, not a
+/// darkened one that shows as a dark fringe on a light page.
+void unpremultiply(Image& image);
+
 } // namespace morphotex::io

@@ -31,3 +31,74 @@ TEST(CameraController, LookAlongPutsTheEyeOppositeTheViewingDirection) {
   camera.turn(1.0f);
   EXPECT_NEAR(camera.eye().y, before, 1e-5);
 }
+
+namespace {
+
+/// The projected extent of V in normalised device coordinates.
+struct NdcBounds {
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+};
+
+NdcBounds project(const CameraController& camera, const Eigen::MatrixXd& V, float aspect) {
+  const glm::mat4 m = camera.projection(aspect) * camera.model_view();
+  NdcBounds b;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const glm::vec4 c = m * glm::vec4(V(i, 0), V(i, 1), V(i, 2), 1.0);
+    b.x0 = std::min(b.x0, c.x / c.w), b.x1 = std::max(b.x1, c.x / c.w);
+    b.y0 = std::min(b.y0, c.y / c.w), b.y1 = std::max(b.y1, c.y / c.w);
+  }
+  return b;
+}
+
+/// A long, thin, off-centre point cloud: a camel's body more than a box.
+Eigen::MatrixXd long_body() {
+  Eigen::MatrixXd V(200, 3);
+  for (int i = 0; i < 200; ++i) {
+    const double t = i / 199.0;
+    V.row(i) << 3 + 4 * t, 1 + 0.6 * std::sin(7 * t), -2 + 0.4 * std::cos(11 * t);
+  }
+  return V;
+}
+
+} // namespace
+
+TEST(CameraController, FrameFillsTheViewportLessTheMarginFromAnyDirection) {
+  const Eigen::MatrixXd V = long_body();
+  for (const float aspect : {1.6f, 0.7f})
+    for (const float yaw : {0.0f, 0.8f, 1.5708f, 2.5f}) {
+      CameraController camera;
+      camera.reset(V);
+      camera.set_yaw_pitch(yaw, 0.3f);
+      camera.frame(V, aspect);
+      const NdcBounds b = project(camera, V, aspect);
+      const float limit = 1 - 2 * CameraController::kFrameMargin;
+      // Inside the margin on every side, touching it on one axis, and centred.
+      EXPECT_GE(b.x0, -limit - 1e-3f);
+      EXPECT_LE(b.x1, limit + 1e-3f);
+      EXPECT_GE(b.y0, -limit - 1e-3f);
+      EXPECT_LE(b.y1, limit + 1e-3f);
+      EXPECT_NEAR(std::max(b.x1 - b.x0, b.y1 - b.y0), 2 * limit, 0.02f) << "aspect " << aspect << " yaw " << yaw;
+      EXPECT_NEAR(b.x0 + b.x1, 0.0f, 0.02f);
+      EXPECT_NEAR(b.y0 + b.y1, 0.0f, 0.02f);
+    }
+}
+
+TEST(CameraController, ATurntableFitsEveryViewAtOneDistance) {
+  const Eigen::MatrixXd V = long_body();
+  CameraController camera;
+  camera.reset(V);
+  camera.set_yaw_pitch(0.4f, 0.2f);
+  camera.frame_turntable(V, 1.5f, 6);
+  const float limit = 1 - 2 * CameraController::kFrameMargin;
+  float widest = 0;
+  for (int k = 0; k < 6; ++k) {
+    const NdcBounds b = project(camera, V, 1.5f);
+    EXPECT_GE(b.x0, -limit - 1e-3f) << "view " << k;
+    EXPECT_LE(b.x1, limit + 1e-3f) << "view " << k;
+    EXPECT_GE(b.y0, -limit - 1e-3f) << "view " << k;
+    EXPECT_LE(b.y1, limit + 1e-3f) << "view " << k;
+    widest = std::max({widest, -b.x0, b.x1, -b.y0, b.y1});
+    camera.turn(static_cast<float>(2 * M_PI / 6));
+  }
+  EXPECT_NEAR(widest, limit, 1e-2f) << "the tightest view touches the margin";
+}

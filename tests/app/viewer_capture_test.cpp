@@ -49,6 +49,24 @@ Coverage measure(const io::Image& shot) {
   return c;
 }
 
+/// The bounding box of the pixels that are not the viewer's background colour.
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  [[nodiscard]] double height_share(const io::Image& im) const { return (y1 - y0 + 1) / double(im.height); }
+  [[nodiscard]] double width_share(const io::Image& im) const { return (x1 - x0 + 1) / double(im.width); }
+};
+
+Box model_box(const io::Image& shot) {
+  Box b;
+  for (int y = 0; y < shot.height; ++y)
+    for (int x = 0; x < shot.width; ++x) {
+      const std::uint8_t* p = &shot.rgba[4 * (std::size_t(y) * shot.width + x)];
+      if (std::abs(p[0] - 41) < 5 && std::abs(p[1] - 43) < 5 && std::abs(p[2] - 48) < 5) continue;
+      b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+    }
+  return b;
+}
+
 /// Runs a bash script with the given variables set, after starting its own X
 /// server (1600x900) on a free display :$D; the script starts the viewer as
 /// $VPID, and both are killed when it ends.
@@ -104,6 +122,71 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   EXPECT_GT(transparent, clear.rgba.size() / 4 / 3);
   ASSERT_EQ(sh(run + " --turntable 3 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
   for (const char* name : {"turn_000.png", "turn_001.png", "turn_002.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  fs::remove_all(dir);
+}
+
+// Every scripted view frames the model: it fills most of the picture, never
+// touches its border, and a turntable starts from the view asked for.
+TEST(ViewerCapture, ViewsAndTurntablesFrameTheModelWithAMargin) {
+  const fs::path dir = fresh("framing");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const std::string scene = (dir / "scene" / "scene.json").string();
+  const std::string run = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " + scene + " --solve --size 640x400";
+  ASSERT_EQ(sh(run + " --view side --screenshot " + (dir / "side.png").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(run + " --view side --turntable 4 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
+  const auto check = [](const io::Image& shot, const std::string& what) {
+    const Box b = model_box(shot);
+    ASSERT_GE(b.x1, 0) << what << ": no model";
+    EXPECT_GE(std::max(b.height_share(shot), b.width_share(shot)), 0.6) << what;
+    // The margin: a few per cent of the picture free on every side.
+    EXPECT_GT(b.x0, shot.width / 50) << what;
+    EXPECT_GT(b.y0, shot.height / 50) << what;
+    EXPECT_LT(b.x1, shot.width - shot.width / 50) << what;
+    EXPECT_LT(b.y1, shot.height - shot.height / 50) << what;
+  };
+  const io::Image side = io::load_image((dir / "side.png").string());
+  check(side, "--view side");
+  for (int k = 0; k < 4; ++k) check(io::load_image((dir / ("turn_00" + std::to_string(k) + ".png")).string()),
+                                    "turntable frame " + std::to_string(k));
+  // The turntable's first frame looks from the side, as --view side does (one
+  // distance for all frames, so it may be framed a little looser).
+  const io::Image first = io::load_image((dir / "turn_000.png").string());
+  const Box a = model_box(side), b = model_box(first);
+  EXPECT_NEAR((a.x0 + a.x1) / 2.0, (b.x0 + b.x1) / 2.0, side.width * 0.1) << "centred alike";
+  EXPECT_NEAR(double(b.x1 - b.x0) / (b.y1 - b.y0), double(a.x1 - a.x0) / (a.y1 - a.y0), 0.15) << "the same side";
+  fs::remove_all(dir);
+}
+
+// A transparent capture has straight (not premultiplied) edges: composited
+// over the viewer's own background it gives back the opaque capture, so on a
+// white page the outline shows no fringe of the viewer's dark background.
+TEST(ViewerCapture, TransparentCapturesHaveNoDarkFringe) {
+  const fs::path dir = fresh("fringe");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const std::string run = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " +
+                          (dir / "scene" / "scene.json").string() + " --solve --size 640x400 --view side";
+  ASSERT_EQ(sh(run + " --transparent --screenshot " + (dir / "clear.png").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(run + " --screenshot " + (dir / "opaque.png").string() + " >/dev/null"), 0);
+  const io::Image clear = io::load_image((dir / "clear.png").string());
+  const io::Image opaque = io::load_image((dir / "opaque.png").string());
+  ASSERT_TRUE(clear.has_alpha);
+  ASSERT_EQ(clear.rgba.size(), opaque.rgba.size());
+  const int background[3] = {41, 43, 48};
+  int edge = 0, off = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < clear.rgba.size(); k += 4) {
+    const int a = clear.rgba[k + 3];
+    // load_image gives pixels below half alpha the subject's nearest colour (for photos): skip them.
+    if (a < 128 || a == 255) continue;
+    ++edge;
+    double error = 0;
+    for (int c = 0; c < 3; ++c)
+      error = std::max(error, std::abs(clear.rgba[k + c] * a / 255.0 + background[c] * (255 - a) / 255.0 - opaque.rgba[k + c]));
+    worst = std::max(worst, error);
+    if (error > 6) ++off;
+  }
+  ASSERT_GT(edge, 50) << "the model's outline is antialiased";
+  EXPECT_LT(off, edge / 50) << off << " of " << edge << " edge pixels are not the model's own colour (worst " << worst << ")";
   fs::remove_all(dir);
 }
 
