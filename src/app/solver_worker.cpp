@@ -46,10 +46,11 @@ std::uint64_t SolverWorker::set_features(std::vector<core::Feature> features) {
   return ++generation_;
 }
 
-std::uint64_t SolverWorker::set_params(const core::SolverParams& params) {
+std::uint64_t SolverWorker::set_params(const core::SolverParams& params, bool from_original) {
   std::lock_guard lock(mutex_);
   params_ = params;
   rebuild_ = true;
+  from_original_ = from_original_ || from_original;
   cancel_step_locked();
   wake_.notify_all();
   return ++generation_;

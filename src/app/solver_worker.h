@@ -35,7 +35,9 @@ public:
   std::uint64_t set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
   /// New features on the current problem's mesh and photo: restart from the current shape.
   std::uint64_t set_features(std::vector<core::Feature> features);
-  std::uint64_t set_params(const core::SolverParams& params);
+  /// New parameters: restart from the current shape, or from the original
+  /// when `from_original` (then the same parameters always give the same result).
+  std::uint64_t set_params(const core::SolverParams& params, bool from_original = false);
   /// Called on the worker's thread after each published step or failure, for
   /// instance to wake a UI that sleeps until something changes. Set it before run().
   void set_on_publish(std::function<void()> callback);

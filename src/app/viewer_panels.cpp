@@ -45,11 +45,21 @@ void Viewer::build_ui() {
       if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo()) && editor_.redo()) restart(false);
       ImGui::Separator();
       if (ImGui::MenuItem("Clear all features", nullptr, false, !editor_.features().empty())) clear_features();
+      ImGui::Separator();
+      if (ImGui::MenuItem("Parameters as saved")) reset_params(true);
+      if (ImGui::MenuItem("Default parameters")) reset_params(false);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
       if (ImGui::MenuItem("Reset view", "R")) reset_view();
       ImGui::MenuItem("View from the global camera", "G", &global_view_);
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Help")) {
+      ImGui::MenuItem("Shortcuts and mouse", "F1", &show_help_);
+      ImGui::Separator();
+      ImGui::TextDisabled("morphotex: a casual photo onto a 3D model");
+      ImGui::TextDisabled("Rest the mouse on a control to see what it does.");
       ImGui::EndMenu();
     }
     ImGui::EndMainMenuBar();
@@ -59,9 +69,12 @@ void Viewer::build_ui() {
   ImGui::SetNextWindowPos(ImVec2(0, menu_h));
   ImGui::SetNextWindowSize(ImVec2(panel_w, H - menu_h - status_h));
   ImGui::Begin("Controls", nullptr, fixed);
+  // The labels' column fits the longest label; the controls take the rest.
+  ImGui::PushItemWidth(-(ImGui::CalcTextSize("screenshot scale").x + ImGui::GetStyle().ItemInnerSpacing.x * 2));
   build_solver_panel();
   build_display_panel();
   build_feature_list();
+  ImGui::PopItemWidth();
   ImGui::End();
 
   view_rect_ = ImVec4(panel_w, menu_h, W - panel_w - photo_w, H - menu_h - status_h);
@@ -82,18 +95,91 @@ void Viewer::build_ui() {
   ImGui::SetNextWindowSize(ImVec2(W, status_h));
   ImGui::Begin("Status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const auto status = worker_.status();
+  const std::string progress = describe_progress(status, params_.iterations, history_);
+  // How a solve ended goes to stderr too, once (scripts and tests read it there).
+  const bool ended = progress.rfind("converged", 0) == 0 || progress.rfind("stopped", 0) == 0;
+  if (ended && progress != reported_progress_) std::fprintf(stderr, "morphotex: %s\n", progress.c_str());
+  reported_progress_ = ended ? progress : std::string();
+  char fps[32] = "";
+  if (status.running || status.busy) std::snprintf(fps, sizeof fps, " | %.0f fps", io.Framerate); // idle frames sleep
   char text[512];
-  std::snprintf(text, sizeof text, "%s | E %.4e | step %.1f ms | %.0f fps | %s%s",
-                describe_progress(status, params_.iterations, history_).c_str(), snapshot_ ? snapshot_->energy : 0.0,
-                snapshot_ ? snapshot_->ms.total : 0.0, io.Framerate, editor_.dirty() ? "unsaved edits | " : "",
+  std::snprintf(text, sizeof text, "%s%s | E %.4e | step %.1f ms%s | %s%s",
+                pending_ ? "making a pair, solver paused | " : "", progress.c_str(), snapshot_ ? snapshot_->energy : 0.0,
+                snapshot_ ? snapshot_->ms.total : 0.0, fps, editor_.dirty() ? "unsaved edits | " : "",
                 message_.c_str());
   ImGui::TextUnformatted(text);
   ImGui::End();
 
   handle_view_input();
   draw_overlays();
+  build_help_window();
   build_quit_dialog();
+  update_title();
 }
+
+void Viewer::build_help_window() {
+  if (!show_help_) return;
+  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f),
+                          ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (!ImGui::Begin("Shortcuts and mouse", &show_help_, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  static const char* rows[][2] = {
+      {"3D view", ""},
+      {"  left drag", "orbit"},
+      {"  right or middle drag", "pan"},
+      {"  wheel", "zoom"},
+      {"  click", "pick a mesh point for a new pair (the solver pauses until its photo point)"},
+      {"  drag a marker", "move that pair's mesh point"},
+      {"Photo panel", ""},
+      {"  click", "the photo point of the pair being made"},
+      {"  drag a marker", "move that pair's pixel"},
+      {"  wheel / right drag", "zoom about the cursor / pan"},
+      {"Keys", ""},
+      {"  R", "frame the model from the front"},
+      {"  G", "view from the global camera (as the photo sees it)"},
+      {"  Esc", "cancel the pair being made"},
+      {"  Delete", "remove the selected pair"},
+      {"  Ctrl+Z, Ctrl+Shift+Z", "undo, redo (every edit)"},
+      {"  Ctrl+S", "save the scene (with its parameters)"},
+      {"  F12", "screenshot of the 3D view"},
+      {"  Ctrl+Q", "quit (asks first when edits are unsaved)"},
+      {"  F1", "this window"},
+      {"Drop files", ""},
+      {"  a mesh and/or a photo", "start a new scene (the open one is never changed)"},
+      {"  a scene (.json)", "open it"},
+  };
+  if (ImGui::BeginTable("help", 2, ImGuiTableFlags_SizingFixedFit)) {
+    for (const auto& row : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      if (row[1][0] == 0) ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "%s", row[0]);
+      else ImGui::TextUnformatted(row[0]);
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(row[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void Viewer::update_title() {
+  const std::string title = "morphotex - " + fs::path(scene_.path).filename().string() + (editor_.dirty() ? " *" : "");
+  if (title != title_) {
+    glfwSetWindowTitle(window_, title.c_str());
+    title_ = title;
+  }
+}
+
+namespace {
+
+/// A one-line explanation when the mouse rests on the last control.
+void hint(const char* text) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
+}
+
+} // namespace
 
 void Viewer::build_solver_panel() {
   if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -101,41 +187,57 @@ void Viewer::build_solver_panel() {
   float alpha = float(params_.alpha), beta = float(params_.beta), epsilon = float(params_.epsilon);
   float outline = float(params_.silhouette);
   changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
+  hint("How far the shape follows the photo: E = (1 - alpha) E_detail + alpha E_photo (the paper's Eq. 1).\n"
+       "0 keeps the mesh's shape (texture only); towards 1 the features pull harder than the detail resists.");
   changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
+  hint("How local each vertex's camera is: weights 1 / (epsilon + D^beta), D the geodesic distance\n"
+       "to a feature. Larger beta: the nearest features dominate; smaller: all features blend.");
   changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
+  hint("Regulariser of the camera weights (in bounding-box diagonals^beta): the weight a feature's\n"
+       "own vertex gets is 1 / epsilon. Smaller: cameras pass closer through their features.");
   changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
-                      "1 weighs the outline as much as all features together, 0 turns it off");
+  hint("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
+       "1 weighs the outline as much as all features together, 0 turns it off");
   changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
+  hint("The iteration limit: the alternation stops here if it has not converged");
   int mode = static_cast<int>(params_.deform_mode);
   const char* modes[] = {"laplacian", "arap", "sr-arap"};
   changed |= ImGui::Combo("deform", &mode, modes, 3);
+  hint("laplacian: Laplacian coordinates (the paper's Eq. 3), fast, no rotations;\n"
+       "arap: as-rigid-as-possible with bending (the default); sr-arap: smoothed rotations");
   changed |= ImGui::Checkbox("deform the shape", &params_.deform);
+  hint("Off: texture only, the mesh keeps its shape (as solve --no-deform)");
+  int from = restart_from_original_ ? 0 : 1;
+  const char* froms[] = {"the original shape", "the current shape"};
+  if (ImGui::Combo("restart", &from, froms, 2)) restart_from_original_ = from == 0;
+  hint("Where a parameter change starts solving again. The original shape: the same settings always\n"
+       "give the same result. The current shape: quicker to settle, but the result remembers the path.\n"
+       "Feature edits always go on from the current shape; Reset goes back to the original.");
   if (changed) {
     params_.alpha = alpha;
     params_.beta = beta;
     params_.epsilon = epsilon;
     params_.silhouette = outline;
     params_.deform_mode = static_cast<core::DeformMode>(mode);
-    history_.clear();
-    requested_generation_ = worker_.set_params(params_);
-    if (auto_run_) worker_.run();
+    apply_params();
   }
   if (ImGui::Button("Run")) {
     auto_run_ = true;
     worker_.run();
   }
+  hint("Solve until converged or the iteration limit");
   ImGui::SameLine();
   if (ImGui::Button("Pause")) {
     auto_run_ = false;
     worker_.pause();
   }
+  hint("Stop after the step in flight (cancelled: the shape stays as shown)");
   ImGui::SameLine();
   if (ImGui::Button("Step")) {
     auto_run_ = false;
     worker_.step();
   }
+  hint("One alternation step, then pause");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) {
     auto_run_ = false;
@@ -144,27 +246,61 @@ void Viewer::build_solver_panel() {
     snapshot_.reset();
     upload_original();
   }
-  if (!history_.empty())
+  hint("Back to the original shape, paused");
+  ImGui::SameLine();
+  if (ImGui::Button("Defaults")) reset_params(false);
+  hint("alpha, beta, epsilon, outline, iterations and mode back to their defaults\n"
+       "(Edit > Parameters as saved goes back to the scene's own)");
+  if (!history_.empty()) {
     ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
                      ImVec2(0, 60));
-  if (snapshot_)
-    ImGui::Text("last step %.1f ms: geodesic %.1f, cameras %.1f,\ndeform %.1f, visibility %.1f; upload %.1f ms",
-                snapshot_->ms.total, snapshot_->ms.geodesic, snapshot_->ms.cameras, snapshot_->ms.deform,
-                snapshot_->ms.visibility, upload_ms_);
+    hint("Eq. 1's energy per iteration of this solve: it should fall and level off");
+  }
+  if (snapshot_) {
+    ImGui::Text("last step %.1f ms: geodesic %.1f,\ncameras %.1f, deform %.1f, visibility %.1f;\nupload %.1f ms",
+                       snapshot_->ms.total, snapshot_->ms.geodesic, snapshot_->ms.cameras, snapshot_->ms.deform,
+                       snapshot_->ms.visibility, upload_ms_);
+  }
+}
+
+void Viewer::apply_params() {
+  history_.clear();
+  requested_generation_ = worker_.set_params(params_, restart_from_original_);
+  if (auto_run_) worker_.run();
+}
+
+void Viewer::reset_params(bool as_saved) {
+  const bool deform = params_.deform;
+  params_ = core::SolverParams{};
+  params_.deform = deform; // a view option (--no-deform), not a scene's
+  if (as_saved) io::apply_scene_params(scene_.params, params_);
+  apply_params();
+  say(as_saved ? "parameters as saved with the scene" : "default parameters");
 }
 
 void Viewer::build_display_panel() {
   if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Checkbox("wireframe", &draw_options_.wireframe);
+  hint("The triangle edges over the surface");
   if (ImGui::Checkbox("original shape", &show_original_)) upload();
+  hint("Show the mesh as loaded, textured by the current cameras");
   ImGui::Checkbox("feature markers", &show_markers_);
+  hint("Numbered markers on the mesh (faint when behind the surface); drag one to move it");
   ImGui::Checkbox("texture stretch heat map", &draw_options_.stretch);
+  hint("How large each face is on the photo against the global camera's scale:\n"
+       "blue squeezed (1/2), white even, red stretched (x2); the legend is in the view's corner");
   ImGui::Checkbox("outline on the photo", &show_outline_);
+  hint("On the photo panel: the outline of the pixels the textured faces use");
   ImGui::Checkbox("view from the global camera", &global_view_);
+  hint("See the model as the photo does (G)");
   ImGui::SliderFloat("onion skin", &onion_opacity_, 0.0f, 1.0f, "%.2f");
+  hint("The photo over the view from the global camera, this opaque");
   ImGui::Checkbox("global camera frustum", &show_frustum_);
+  hint("The global camera's viewing box, in the orbit view");
   ImGui::SliderInt("screenshot scale", &screenshot_scale_, 1, 4);
+  hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &screenshot_transparent_);
+  hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
 }
 
 void Viewer::build_feature_list() {
@@ -184,17 +320,21 @@ void Viewer::build_feature_list() {
         worst = static_cast<int>(j);
       }
     }
-  if (selected_ >= 0 && selected_ < static_cast<int>(features.size())) {
+  {
     // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
+    // Always there (disabled with no selection), so that selecting does not move the list.
+    const bool any = selected_ >= 0 && selected_ < static_cast<int>(features.size());
     char name[64];
-    std::snprintf(name, sizeof name, "%s", features[selected_].name.c_str());
+    std::snprintf(name, sizeof name, "%s", any ? features[selected_].name.c_str() : "");
+    ImGui::BeginDisabled(!any);
     // Committed on Enter or when the field loses focus: a typed name is never lost.
-    ImGui::InputText("name", name, sizeof name);
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
+    ImGui::InputTextWithHint("name", any ? "name this feature" : "select a row to name it", name, sizeof name);
+    if (any && ImGui::IsItemDeactivatedAfterEdit()) {
       editor_.rename(selected_, name);
       scene_.features = editor_.features(); // no restart: the solver does not read names
       write_autosave();
     }
+    ImGui::EndDisabled();
   }
   ImGui::BeginDisabled(features.empty());
   if (ImGui::Button("Clear all")) clear_features();
@@ -214,6 +354,8 @@ void Viewer::build_feature_list() {
     if (static_cast<int>(j) == worst) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
     if (ImGui::Selectable(label, selected_ == static_cast<int>(j))) selected_ = static_cast<int>(j);
     if (static_cast<int>(j) == worst) ImGui::PopStyleColor();
+    hint("Number, name, the distance in photo pixels from the pair's pixel to where its mesh point\n"
+         "lands on the photo under the current cameras (the worst in red), and the pixel. Delete removes it.");
   }
   ImGui::EndChild();
 }
@@ -283,10 +425,14 @@ void Viewer::build_photo_panel() {
       spec.pixel = mouse_pixel;
       editor_.add(spec);
       selected_ = static_cast<int>(editor_.features().size()) - 1;
-      message_ = "added feature " + std::to_string(selected_);
-      pending_.reset();
+      say("added feature " + std::to_string(selected_));
+      end_pair();
       photo_drag_ = -1;
       restart(false);
+    } else if (pending_) {
+      say("outside the photo: click inside it to finish the pair (Esc cancels)");
+    } else if (photo_drag_ < 0) {
+      say("click the mesh first, then the matching point here");
     }
   }
   if (photo_drag_ >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left) && inside) {

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <chrono>
 #include <filesystem>
 
@@ -20,7 +21,7 @@ namespace morphotex::app {
 
 void Viewer::load(const std::string& path) {
   adopt(io::load_scene(path, false)); // fewer than 4 features is a scene being authored
-  message_ = "loaded " + path;
+  say("loaded " + path);
   (void)restore_autosave(); // replaces the message when it restores
   restart(true);
 }
@@ -28,8 +29,8 @@ void Viewer::load(const std::string& path) {
 void Viewer::start_new_scene(const std::string& mesh, const std::string& photo) {
   adopt(new_scene(mesh, photo));
   restart(true);
-  message_ = "new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
-             "4 pairs or more solve";
+  say("new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
+      "4 pairs or more solve");
 }
 
 void Viewer::adopt(io::Scene scene) {
@@ -47,6 +48,7 @@ void Viewer::adopt(io::Scene scene) {
   snapshot_.reset();
   history_.clear();
   pending_.reset();
+  resume_after_pair_ = false;
   selected_ = -1;
   upload_original();
 }
@@ -63,7 +65,7 @@ void Viewer::write_autosave() {
     copy.features = editor_.features();
     io::save_scene(autosave_path(), copy);
   } catch (const std::exception& e) {
-    message_ = std::string("autosave failed: ") + e.what();
+    say(std::string("autosave failed: ") + e.what());
   }
 }
 
@@ -77,10 +79,10 @@ bool Viewer::restore_autosave() {
     const auto before = editor_.features();
     editor_.preview(saved.features);
     editor_.commit_drag(before); // one undoable step, and unsaved
-    message_ = "restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)";
+    say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
   } catch (const std::exception& e) {
-    message_ = "could not read " + path + ": " + e.what();
+    say("could not read " + path + ": " + e.what());
     return false;
   }
 }
@@ -95,7 +97,7 @@ void Viewer::restart(bool from_original) {
                                           : worker_.set_features(io::to_features(scene_));
     if (auto_run_) worker_.run();
   } catch (const std::exception& e) {
-    message_ = e.what();
+    say(e.what());
   }
   history_.clear();
 }
@@ -111,7 +113,7 @@ bool Viewer::poll_solver() {
     upload();
   }
   const auto status = worker_.status();
-  if (!status.error.empty()) message_ = status.error;
+  if (!status.error.empty()) say(status.error);
   return adopt;
 }
 
@@ -146,15 +148,15 @@ void Viewer::save_scene() {
     editor_.mark_saved();
     std::error_code ec;
     fs::remove(autosave_path(), ec);
-    message_ = "saved " + scene_.path;
+    say("saved " + scene_.path);
   } catch (const std::exception& e) {
-    message_ = e.what();
+    say(e.what());
   }
 }
 
 void Viewer::export_obj() {
   if (!snapshot_) {
-    message_ = "nothing to export yet: run the solver";
+    say("nothing to export yet: run the solver");
     return;
   }
   const std::string dir = (fs::path(scene_.path).parent_path() / "morphotex-result").string();
@@ -166,23 +168,23 @@ void Viewer::export_obj() {
     record.steps.push_back(io::StepRecord::of(*snapshot_));
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
-    message_ = "exported " + dir + "/result.obj";
+    say("exported " + dir + "/result.obj");
   } catch (const std::exception& e) {
-    message_ = e.what();
+    say(e.what());
   }
 }
 
 void Viewer::export_glb() {
   if (!snapshot_) {
-    message_ = "nothing to export yet: run the solver";
+    say("nothing to export yet: run the solver");
     return;
   }
   const std::string path = (fs::path(scene_.path).parent_path() / "morphotex-result.glb").string();
   try {
     io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
-    message_ = "exported " + path;
+    say("exported " + path);
   } catch (const std::exception& e) {
-    message_ = e.what();
+    say(e.what());
   }
 }
 
@@ -190,7 +192,7 @@ void Viewer::open(const std::string& path) {
   try {
     load(path);
   } catch (const std::exception& e) {
-    message_ = e.what();
+    say(e.what());
   }
 }
 
@@ -199,15 +201,37 @@ void Viewer::drop(const std::vector<std::string>& paths) {
   // new one, its other file taken from the open scene.
   const OpenPlan plan = plan_open(paths, scene_.mesh_path, scene_.image_path);
   if (!plan.error.empty()) {
-    message_ = "drop: " + plan.error;
+    say("drop: " + plan.error);
     return;
   }
   try {
     if (!plan.scene.empty()) load(plan.scene);
     else start_new_scene(plan.mesh, plan.photo);
   } catch (const std::exception& e) {
-    message_ = e.what(); // the open scene stays as it was
+    say(e.what()); // the open scene stays as it was
   }
+}
+
+void Viewer::say(const std::string& message) {
+  // Also on stderr, once per new message: a scripted or remote session reads what the status bar says.
+  if (message != message_) std::fprintf(stderr, "morphotex: %s\n", message.c_str());
+  message_ = message;
+}
+
+void Viewer::begin_pair(const Pick& pick) {
+  if (!pending_) {
+    const auto status = worker_.status();
+    resume_after_pair_ = status.running || status.busy;
+    if (resume_after_pair_) worker_.pause();
+  }
+  pending_ = pick;
+  say("picked face " + std::to_string(pick.face) + ": now click the matching point on the photo (Esc cancels)");
+}
+
+void Viewer::end_pair() {
+  pending_.reset();
+  if (resume_after_pair_ && auto_run_) worker_.run();
+  resume_after_pair_ = false;
 }
 
 void Viewer::clear_features() {
@@ -216,9 +240,9 @@ void Viewer::clear_features() {
   editor_.preview({});
   editor_.commit_drag(before); // one undoable step
   selected_ = -1;
-  pending_.reset();
+  end_pair();
   restart(false);
-  message_ = "cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)";
+  say("cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)");
 }
 
 void Viewer::solve_now(int max_iterations) {

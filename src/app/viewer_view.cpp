@@ -125,6 +125,34 @@ void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) 
   glm::mat4 mv, proj;
   matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
   view_->draw(mv, proj, draw_options_);
+  probe_marker_depths(fb_height, scale_x, scale_y);
+}
+
+void Viewer::probe_marker_depths(int fb_height, float scale_x, float scale_y) {
+  // A marker is in front when the depth drawn at its pixel is not nearer than
+  // the marker itself, moved toward the eye by a little of the model's size.
+  const auto& features = editor_.features();
+  marker_in_front_.assign(features.size(), 1);
+  if (!show_markers_ || features.empty()) return;
+  const Eigen::MatrixXd& V = shape();
+  const double nudge = 0.01 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const glm::vec3 eye = camera_.eye();
+  for (std::size_t j = 0; j < features.size(); ++j) {
+    const Eigen::Vector3d p = feature_position(features[j]);
+    const Eigen::Vector3d toward = global_view_ && snapshot_
+                                       ? Eigen::Vector3d(-snapshot_->global_camera.view_direction())
+                                       : (Eigen::Vector3d(eye.x, eye.y, eye.z) - p).normalized();
+    const Eigen::Vector3d q = p + nudge * toward;
+    const glm::vec4 clip = frame_view_projection_ * glm::vec4(q.x(), q.y(), q.z(), 1.0);
+    if (clip.w <= 0) continue;
+    const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+    if (std::abs(ndc.x) > 1 || std::abs(ndc.y) > 1 || std::abs(ndc.z) > 1) continue;
+    const int x = int((view_rect_.x + (ndc.x * 0.5f + 0.5f) * view_rect_.z) * scale_x);
+    const int y = int(fb_height - (view_rect_.y + (0.5f - ndc.y * 0.5f) * view_rect_.w) * scale_y);
+    float drawn = 1.0f;
+    glReadPixels(x, y, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &drawn);
+    marker_in_front_[j] = ndc.z * 0.5f + 0.5f <= drawn;
+  }
 }
 
 void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const {
@@ -154,9 +182,9 @@ void Viewer::screenshot() {
     fs::create_directories("screenshots"); // throws in a read-only folder: said, not fatal
     save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
                     screenshot_transparent_);
-    message_ = "saved " + path;
+    say("saved " + path);
   } catch (const std::exception& e) {
-    message_ = std::string("screenshot failed: ") + e.what();
+    say(std::string("screenshot failed: ") + e.what());
   }
 }
 
@@ -172,7 +200,7 @@ void Viewer::handle_view_input() {
     if (show_markers_) {
       const auto& features = editor_.features();
       for (std::size_t j = 0; j < features.size(); ++j)
-        if (auto s = to_screen(feature_position(features[j])))
+        if (auto s = to_screen(feature_position(features[j])); s && marker_in_front(j))
           if (std::hypot(s->x - io.MousePos.x, s->y - io.MousePos.y) < 8) mesh_drag_ = static_cast<int>(j);
       if (mesh_drag_ >= 0) {
         selected_ = mesh_drag_;
@@ -211,8 +239,10 @@ void Viewer::handle_view_input() {
       }
     } else if (click) {
       if (auto hit = pick_at(io.MousePos)) {
-        pending_ = hit;
-        message_ = "picked face " + std::to_string(hit->face) + ": now click the photo";
+        begin_pair(*hit);
+      } else {
+        say(pending_ ? "no surface there: the picked point is kept, click the photo (Esc cancels)"
+                            : "no surface there: click on the mesh, then on the photo");
       }
     }
     mesh_drag_ = -1;
@@ -243,12 +273,17 @@ void Viewer::handle_shortcuts() {
       glfwSetWindowShouldClose(window_, GLFW_TRUE); // the quit dialog asks first when edits are unsaved
     } else if (key == GLFW_KEY_F12) {
       screenshot();
+    } else if (key == GLFW_KEY_F1) {
+      show_help_ = !show_help_;
     } else if (!ctrl && key == GLFW_KEY_R) {
       reset_view();
     } else if (!ctrl && key == GLFW_KEY_G) {
       global_view_ = !global_view_;
     } else if (key == GLFW_KEY_ESCAPE) {
-      pending_.reset();
+      if (pending_) {
+        end_pair();
+        say("pair cancelled");
+      }
     } else if ((key == GLFW_KEY_DELETE || key == GLFW_KEY_BACKSPACE) && selected_ >= 0) {
       editor_.remove(selected_);
       selected_ = -1;
@@ -258,7 +293,8 @@ void Viewer::handle_shortcuts() {
 }
 
 void Viewer::draw_overlays() {
-  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  // Behind every ImGui window (the help, the tooltips), over the 3D view drawn before them.
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
   draw->PushClipRect(ImVec2(view_rect_.x, view_rect_.y), ImVec2(view_rect_.x + view_rect_.z, view_rect_.y + view_rect_.w));
   if (global_view_ && snapshot_ && onion_opacity_ > 0) {
     // The photo over the view, in the same frame as the 3D projection.
@@ -274,11 +310,14 @@ void Viewer::draw_overlays() {
     const auto& features = editor_.features();
     for (std::size_t j = 0; j < features.size(); ++j)
       if (auto s = to_screen(feature_position(features[j]))) {
-        const bool sel = static_cast<int>(j) == selected_;
-        draw->AddCircleFilled(*s, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
+        // Behind the surface: a faint ring, so that the far side does not read as the near one.
+        const bool sel = static_cast<int>(j) == selected_, front = marker_in_front(j);
+        const ImU32 colour = sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255);
+        if (front) draw->AddCircleFilled(*s, sel ? 6.0f : 4.5f, colour);
+        else draw->AddCircle(*s, sel ? 5.0f : 3.5f, (colour & 0x00ffffffu) | (90u << 24), 0, 1.0f);
         char number[24];
         std::snprintf(number, sizeof number, "%zu", j);
-        draw->AddText(ImVec2(s->x + 6, s->y - 8), IM_COL32(255, 255, 255, 230), number);
+        draw->AddText(ImVec2(s->x + 6, s->y - 8), front ? IM_COL32(255, 255, 255, 230) : IM_COL32(255, 255, 255, 70), number);
       }
     if (pending_) {
       const auto face = scene_.mesh.F.row(pending_->face);
@@ -290,7 +329,23 @@ void Viewer::draw_overlays() {
     }
   }
   if (show_frustum_ && snapshot_ && !global_view_) draw_frustum(draw);
+  if (draw_options_.stretch) draw_stretch_legend(draw);
   draw->PopClipRect();
+}
+
+void Viewer::draw_stretch_legend(ImDrawList* draw) {
+  // The shader's scale: t = log2 of a face's linear scale on the photo over
+  // the global camera's (half log2 of the area ratio), blue at 1/2 or less, red at 2 or more.
+  const float w = 180, h = 12, pad = 12;
+  const ImVec2 a(view_rect_.x + pad, view_rect_.y + view_rect_.w - pad - h - 18);
+  const ImU32 blue = IM_COL32(38, 89, 242, 255), white = IM_COL32(255, 255, 255, 255), red = IM_COL32(230, 38, 26, 255);
+  draw->AddRectFilled(ImVec2(a.x - 6, a.y - 20), ImVec2(a.x + w + 6, a.y + h + 20), IM_COL32(20, 20, 24, 200), 4.0f);
+  draw->AddRectFilledMultiColor(a, ImVec2(a.x + w / 2, a.y + h), blue, white, white, blue);
+  draw->AddRectFilledMultiColor(ImVec2(a.x + w / 2, a.y), ImVec2(a.x + w, a.y + h), white, red, red, white);
+  draw->AddText(ImVec2(a.x, a.y - 17), IM_COL32(230, 230, 230, 255), "photo scale / global camera's");
+  draw->AddText(ImVec2(a.x - 2, a.y + h + 2), IM_COL32(230, 230, 230, 255), "1/2");
+  draw->AddText(ImVec2(a.x + w / 2 - 4, a.y + h + 2), IM_COL32(230, 230, 230, 255), "1");
+  draw->AddText(ImVec2(a.x + w - 14, a.y + h + 2), IM_COL32(230, 230, 230, 255), "x2");
 }
 
 void Viewer::draw_frustum(ImDrawList* draw) {

@@ -123,6 +123,17 @@ private:
   void screenshot();
   void handle_view_input();
   void draw_overlays();
+  /// Reads the drawn depth under each feature marker (after the 3D view is
+  /// drawn): the next frame draws markers behind the surface faint.
+  void probe_marker_depths(int fb_height, float scale_x, float scale_y);
+  [[nodiscard]] bool marker_in_front(std::size_t j) const {
+    return j >= marker_in_front_.size() || marker_in_front_[j] != 0;
+  }
+  /// A mesh point is picked: wait for its photo point, the solver paused so
+  /// that the surface stays still under the cursor meanwhile.
+  void begin_pair(const Pick& pick);
+  /// The pair is made or cancelled: the solver runs again if it was running.
+  void end_pair();
   void draw_frustum(ImDrawList* draw);
 
   // The panels (viewer_panels.cpp).
@@ -131,6 +142,17 @@ private:
   void build_feature_list();
   void build_photo_panel();
   void build_quit_dialog();
+  void build_help_window();
+  /// The colour scale of the stretch heat map, in the 3D view's corner.
+  void draw_stretch_legend(ImDrawList* draw);
+  /// Sends params_ to the worker, restarting as the "restart" choice says.
+  void apply_params();
+  /// The defaults, or the scene's saved params over them.
+  void reset_params(bool as_saved);
+  /// "morphotex - cow.json *": the scene, and a star while edits are unsaved.
+  void update_title();
+  /// Puts a message in the status bar (and on stderr when it is new).
+  void say(const std::string& message);
   template <typename ToPanel>
   void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
     for (const auto& [a, b] : outline_) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
@@ -156,6 +178,10 @@ private:
   int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
+  bool resume_after_pair_ = false;
+  bool restart_from_original_ = true, show_help_ = false;
+  std::string title_, reported_progress_;
+  std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;

@@ -194,6 +194,56 @@ TEST(SolverWorker, AFeatureEditGoesToTheLivingSolverAndSolvesAsAFreshOne) {
   EXPECT_LT((worker.latest()->V - want->V).cwiseAbs().maxCoeff(), 1e-7 * size);
 }
 
+// The viewer's default for slider moves: a restart from the original shape,
+// so that arap -> laplacian -> arap ends where a fresh arap solve does.
+TEST(SolverWorker, ParametersSetFromTheOriginalGiveTheResultOfAFreshSolve) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  core::SolverParams params;
+  params.iterations = 6;
+  worker.set_problem(problem, params, true);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() && worker.latest()->iteration == 6 && !worker.status().busy; }));
+  core::SolverParams other = params;
+  other.deform_mode = core::DeformMode::Laplacian;
+  other.alpha = 0.8;
+  std::uint64_t generation = worker.set_params(other, true);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation && s->iteration == 6 && !worker.status().busy;
+  }));
+  generation = worker.set_params(params, true);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation && s->iteration == 6 && !worker.status().busy;
+  }));
+  EXPECT_TRUE(worker.status().error.empty()) << worker.status().error;
+
+  core::Solver fresh(problem, params);
+  std::optional<core::Snapshot> want;
+  for (int k = 0; k < 6; ++k) want = fresh.step();
+  const double size = (problem.mesh.V.colwise().maxCoeff() - problem.mesh.V.colwise().minCoeff()).norm();
+  EXPECT_LT((worker.latest()->V - want->V).cwiseAbs().maxCoeff(), 1e-7 * size);
+  EXPECT_NEAR(worker.latest()->energy, want->energy, 1e-7 * want->energy);
+
+  // From the current shape (the other choice), the detour leaves its mark.
+  generation = worker.set_params(other, false);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation && s->iteration == 6 && !worker.status().busy;
+  }));
+  generation = worker.set_params(params, false);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation && s->iteration == 6 && !worker.status().busy;
+  }));
+  EXPECT_GT((worker.latest()->V - want->V).cwiseAbs().maxCoeff(), 1e-5 * size);
+}
+
 TEST(SolverWorker, ARefusedEditIsSaidAndTheNextGoodOneSolvesAgain) {
   app::SolverWorker worker;
   const core::Problem problem = small_problem();

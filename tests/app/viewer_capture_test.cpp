@@ -282,3 +282,59 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
   EXPECT_FALSE(fs::exists(dir / "scene" / "scene.autosave.json")) << "a save removes the autosave";
   fs::remove_all(dir);
 }
+
+// What the status bar says also goes to stderr: a click that misses the mesh,
+// a photo click with no mesh point picked, a solve stopped by its iteration
+// limit. A slider typed into (Ctrl+click) is saved with the scene by Ctrl+S
+// and restored when it is opened again.
+TEST(ViewerInput, MissesAndTheIterationLimitAreSaidAndParametersAreKeptWithTheScene) {
+  const fs::path dir = fresh("said");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  {
+    auto doc = nlohmann::json::parse(slurp(scene));
+    doc["params"]["iterations"] = 3;
+    doc["params"]["tolerance"] = 0; // never converged: the limit ends it
+    std::ofstream(scene) << doc.dump(1);
+  }
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 698 447 key r       # the front view: the tube crosses the middle
+    sleep 1
+    xdotool mousemove 420 120 click 1     # the view's top-left corner: no surface
+    sleep 1
+    xdotool mousemove 1333 447 click 1    # the photo, with no mesh point picked
+    sleep 1
+    xdotool mousemove 100 78 keydown ctrl click 1 keyup ctrl   # alpha: typed in
+    sleep 0.5
+    xdotool key ctrl+a type 0.25
+    xdotool keydown Return; sleep 0.2; xdotool keyup Return   # held over a frame, as a hand does
+    sleep 1
+    xdotool mousemove 698 447 key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/saved.json
+    kill $VPID; wait $VPID 2>/dev/null || true
+    DISPLAY=:$D $BIN view $SCENE >$LOG.2 2>&1 & VPID=$!
+    sleep 6
+    xdotool mousemove 698 447 key ctrl+s  # saves what the sliders say after the reopening
+    sleep 1
+    cp $SCENE $OUT/reopened.json
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string() +
+                               " OUT=" + dir.string(),
+                           script),
+            0);
+  const std::string log = slurp(dir / "viewer.log");
+  EXPECT_NE(log.find("stopped at the iteration limit (3), not converged"), std::string::npos) << log;
+  EXPECT_NE(log.find("no surface there: click on the mesh"), std::string::npos) << log;
+  EXPECT_NE(log.find("click the mesh first"), std::string::npos) << log;
+  const auto saved = nlohmann::json::parse(slurp(dir / "saved.json"));
+  EXPECT_DOUBLE_EQ(saved["params"]["alpha"].get<double>(), 0.25) << saved["params"].dump();
+  EXPECT_EQ(saved["params"]["iterations"].get<int>(), 3);
+  const auto reopened = nlohmann::json::parse(slurp(dir / "reopened.json"));
+  EXPECT_DOUBLE_EQ(reopened["params"]["alpha"].get<double>(), 0.25) << "restored on opening";
+  EXPECT_EQ(reopened["params"]["iterations"].get<int>(), 3);
+  fs::remove_all(dir);
+}
