@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
   auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at");
   std::string deform_mode = "arap", deform_camera = "global", global_camera = "robust";
-  solve_cmd->add_option("--deform", deform_mode, "arap (default, with bending stiffness), laplacian, or sr-arap")
+  auto* deform = solve_cmd->add_option("--deform", deform_mode, "arap (default, with bending stiffness), laplacian, or sr-arap")
       ->check(CLI::IsMember({"arap", "laplacian", "sr-arap"}));
   solve_cmd->add_option("--deform-camera", deform_camera, "Camera of the projection term: global (default) or local")
       ->check(CLI::IsMember({"global", "local"}));
@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
       solve.iterations_set = iterations->count() > 0;
       solve.tolerance_set = tolerance->count() > 0;
       solve.silhouette_set = silhouette->count() > 0;
+      solve.deform_set = deform->count() > 0;
       solve.global_camera_set = global_camera_option->count() > 0;
       return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });
     }

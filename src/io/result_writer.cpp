@@ -24,15 +24,6 @@ namespace morphotex::io {
 
 namespace {
 
-const char* mode_name(core::DeformMode mode) {
-  switch (mode) {
-  case core::DeformMode::Arap: return "arap";
-  case core::DeformMode::SrArap: return "sr-arap";
-  case core::DeformMode::Laplacian: return "laplacian";
-  }
-  return "arap";
-}
-
 void write_text(const fs::path& path, const std::string& text) { write_file(path.string(), text); }
 
 /// The photo's format from its first bytes, whatever its name says.
@@ -89,7 +80,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       {"epsilon", r.params.epsilon},
       {"iterations", r.params.iterations},
       {"tolerance", r.params.tolerance},
-      {"deform", r.params.deform ? mode_name(r.params.deform_mode) : "none"},
+      {"deform", r.params.deform ? deform_mode_name(r.params.deform_mode) : "none"},
       {"deform_camera", r.params.deform_camera == core::DeformCamera::Local ? "local" : "global"},
       {"global_camera", r.params.global_camera == core::GlobalCameraChoice::Paper ? "paper" : "robust"},
       {"bending", r.params.bending},

@@ -125,6 +125,12 @@ Scene parse_scene(const std::string& path, std::string_view text) {
     if (p.contains("tolerance")) scene.params.tolerance = finite_number(p["tolerance"], name + "params.tolerance");
     if (p.contains("silhouette")) scene.params.silhouette = finite_number(p["silhouette"], name + "params.silhouette");
     if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
+    if (p.contains("deform")) {
+      const json& mode = p["deform"];
+      const std::string text = mode.is_string() ? mode.get<std::string>() : mode.dump();
+      if (const auto parsed = parse_deform_mode(text)) scene.params.deform = *parsed;
+      else throw InputError(name + "params.deform must be \"arap\", \"laplacian\" or \"sr-arap\", not " + mode.dump());
+    }
   }
 
   if (doc.contains("camera")) {
@@ -249,6 +255,7 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
   if (scene.params.silhouette) params["silhouette"] = *scene.params.silhouette;
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
+  if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);
   if (!params.empty()) doc["params"] = params;
   if (const auto& cam = scene.params.camera)
     doc["camera"] = {{"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
@@ -273,6 +280,7 @@ SceneParams scene_params_of(const core::SolverParams& params, const SceneParams&
   out.tolerance = params.tolerance;
   out.iterations = params.iterations;
   out.silhouette = params.silhouette;
+  out.deform = params.deform_mode;
   out.camera = scene.camera;
   return out;
 }
@@ -284,7 +292,24 @@ void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
   if (params.tolerance) solver.tolerance = *params.tolerance;
   if (params.silhouette) solver.silhouette = *params.silhouette;
   if (params.iterations) solver.iterations = *params.iterations;
+  if (params.deform) solver.deform_mode = *params.deform;
   if (params.camera) solver.known_camera = *params.camera;
+}
+
+const char* deform_mode_name(core::DeformMode mode) {
+  switch (mode) {
+  case core::DeformMode::Arap: return "arap";
+  case core::DeformMode::SrArap: return "sr-arap";
+  case core::DeformMode::Laplacian: return "laplacian";
+  }
+  return "arap";
+}
+
+std::optional<core::DeformMode> parse_deform_mode(std::string_view name) {
+  if (name == "arap") return core::DeformMode::Arap;
+  if (name == "laplacian") return core::DeformMode::Laplacian;
+  if (name == "sr-arap") return core::DeformMode::SrArap;
+  return std::nullopt;
 }
 
 } // namespace morphotex::io

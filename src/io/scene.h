@@ -35,6 +35,7 @@ struct SceneParams {
   std::optional<double> alpha, beta, epsilon, tolerance;
   std::optional<double> silhouette; ///< weight of the outline term (core::SolverParams::silhouette)
   std::optional<int> iterations;
+  std::optional<core::DeformMode> deform; ///< "deform": "arap", "laplacian" or "sr-arap"
   /// The scene's "camera": the photo's viewpoint where it is known (for
   /// instance measured from a circle in the photo); replaces the fitted global camera.
   std::optional<core::AffineCamera> camera;
@@ -94,5 +95,9 @@ void save_scene(const std::string& path, const Scene& scene);
 [[nodiscard]] SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene);
 
 void apply_scene_params(const SceneParams& params, core::SolverParams& solver);
+
+/// The deformation mode as scenes, flags and reports spell it: "arap", "laplacian", "sr-arap".
+[[nodiscard]] const char* deform_mode_name(core::DeformMode mode);
+[[nodiscard]] std::optional<core::DeformMode> parse_deform_mode(std::string_view name);
 
 } // namespace morphotex::io

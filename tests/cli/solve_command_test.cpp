@@ -105,6 +105,22 @@ TEST_F(SolveCommand, DeformedResultKeepsCountAndReplacesEarlierResult) {
   EXPECT_DOUBLE_EQ(json::parse(slurp(out / "report.json"))["params"]["alpha"].get<double>(), 0.6);
 }
 
+// A scene saved by the viewer keeps its deformation mode; --deform still wins.
+TEST_F(SolveCommand, TheScenesDeformationModeIsUsedUnlessTheFlagSaysOtherwise) {
+  json tuned = scene_;
+  tuned["params"]["deform"] = "laplacian";
+  const std::string scene = write_scene(tuned).string();
+  const fs::path out = work_ / "out";
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview", work_).code, 0);
+  EXPECT_EQ(json::parse(slurp(out / "report.json"))["params"]["deform"], "laplacian");
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview --deform sr-arap", work_).code, 0);
+  EXPECT_EQ(json::parse(slurp(out / "report.json"))["params"]["deform"], "sr-arap");
+  tuned["params"]["deform"] = "rigid";
+  const Outcome bad = run("solve " + write_scene(tuned).string() + " --out " + out.string(), work_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("params.deform"), std::string::npos) << bad.err;
+}
+
 TEST_F(SolveCommand, GlbFlagWritesABinaryGltfBesideTheObjAndTheOutlineTermIsReported) {
   const fs::path out = work_ / "out";
   const std::string scene = (work_ / "scene" / "scene.json").string();

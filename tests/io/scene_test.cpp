@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <regex>
+
 #include <filesystem>
 #include <fstream>
 
@@ -65,6 +68,7 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   tuned.epsilon = 0.003;
   tuned.iterations = 33;
   tuned.silhouette = 0.8;
+  tuned.deform_mode = core::DeformMode::SrArap;
   scene.params = io::scene_params_of(tuned, scene.params); // what the viewer's save keeps
   io::save_scene((dir / "s.json").string(), scene);
   const io::Scene back = io::load_scene((dir / "s.json").string());
@@ -82,7 +86,22 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(restored.epsilon, 0.003);
   EXPECT_EQ(restored.iterations, 33);
   EXPECT_DOUBLE_EQ(restored.silhouette, 0.8);
+  EXPECT_EQ(restored.deform_mode, core::DeformMode::SrArap) << "the mode is kept with the scene";
   EXPECT_TRUE(back.image.has_alpha);
+  // Spelled as the command line's --deform; anything else is refused by name.
+  std::string text;
+  {
+    std::ifstream in(dir / "s.json");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_NE(text.find("\"deform\": \"sr-arap\""), std::string::npos) << text;
+  const std::string bad = std::regex_replace(text, std::regex("\"sr-arap\""), "\"rigid\"");
+  try {
+    (void)io::parse_scene((dir / "s.json").string(), bad);
+    ADD_FAILURE() << "an unknown mode was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.deform"), std::string::npos) << e.what();
+  }
   const core::Problem problem = io::to_problem(back);
   EXPECT_EQ(problem.alpha.size(), 320u * 240u);
   EXPECT_EQ(problem.features[1].point.vertices, synthetic.problem.mesh.F.row(3).transpose());
