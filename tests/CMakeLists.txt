@@ -46,6 +46,7 @@ if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests
     app/camera_controller_test.cpp
     app/feature_editor_test.cpp
+    app/file_browser_test.cpp
     app/new_scene_test.cpp
     app/progress_test.cpp
     app/solver_worker_test.cpp

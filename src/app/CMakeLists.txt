@@ -2,11 +2,13 @@ add_library(morphotex_app
   camera_controller.cpp
   demo_scenes.cpp
   feature_editor.cpp
+  file_browser.cpp
   new_scene.cpp
   picking.cpp
   progress.cpp
   solver_worker.cpp
   viewer.cpp
+  viewer_dialogs.cpp
   viewer_panels.cpp
   viewer_scene.cpp
   viewer_view.cpp

@@ -9,11 +9,24 @@ namespace fs = std::filesystem;
 
 namespace morphotex::app {
 
+const std::vector<std::string>& extensions_of(FileKind kind) {
+  static const std::vector<std::string> scenes{".json"}, meshes{".off", ".obj", ".ply", ".stl"},
+      photos{".png", ".jpg", ".jpeg", ".bmp", ".tga"}, none;
+  switch (kind) {
+  case FileKind::Scene: return scenes;
+  case FileKind::Mesh: return meshes;
+  case FileKind::Photo: return photos;
+  case FileKind::Unknown: return none;
+  }
+  return none;
+}
+
 FileKind file_kind(const std::string& path) {
   if (io::is_mesh_path(path)) return FileKind::Mesh;
   const std::string ext = io::lower_extension(path);
-  if (ext == ".json") return FileKind::Scene;
-  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tga") return FileKind::Photo;
+  for (const FileKind kind : {FileKind::Scene, FileKind::Photo})
+    for (const auto& e : extensions_of(kind))
+      if (ext == e) return kind;
   return FileKind::Unknown;
 }
 

@@ -15,6 +15,9 @@ enum class FileKind { Scene, Mesh, Photo, Unknown };
 /// By extension, case-insensitively: .json; .off .obj .ply .stl; .png .jpg .jpeg .bmp .tga.
 [[nodiscard]] FileKind file_kind(const std::string& path);
 
+/// The extensions (lower case, with the dot) of a kind, for the file dialogs.
+[[nodiscard]] const std::vector<std::string>& extensions_of(FileKind kind);
+
 /// What a set of files (dropped together, or named on the command line) asks for.
 struct OpenPlan {
   std::string scene;       ///< open this scene file; or else

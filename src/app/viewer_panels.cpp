@@ -12,6 +12,15 @@ namespace fs = std::filesystem;
 
 namespace morphotex::app {
 
+namespace {
+
+/// A one-line explanation when the mouse rests on the last control.
+void hint(const char* text) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
+}
+
+} // namespace
+
 void Viewer::build_ui() {
   ImGuiIO& io = ImGui::GetIO();
   const float W = io.DisplaySize.x, H = io.DisplaySize.y;
@@ -20,13 +29,28 @@ void Viewer::build_ui() {
 
   if (ImGui::BeginMainMenuBar()) {
     if (ImGui::BeginMenu("File")) {
-      ImGui::TextDisabled("New scene: drop a mesh and a photo here");
-      ImGui::TextDisabled("(or run: morphotex view MESH PHOTO)");
+      if (ImGui::MenuItem("New scene...", "Ctrl+N")) ask_file(Purpose::NewSceneMesh);
+      hint("A mesh, then a photo (or drop both on the window): a scene with no features yet");
+      if (ImGui::MenuItem("Open...", "Ctrl+O")) ask_file(Purpose::Open);
+      if (ImGui::BeginMenu("Open Recent")) {
+        const auto recent = recent_.existing();
+        for (const auto& path : recent)
+          if (ImGui::MenuItem(path.filename().string().c_str())) open(path.string());
+          else if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", path.string().c_str());
+        if (recent.empty()) ImGui::TextDisabled("none yet");
+        ImGui::EndMenu();
+      }
       ImGui::Separator();
-      if (ImGui::MenuItem("Save scene", "Ctrl+S")) save_scene();
-      if (ImGui::MenuItem("Export OBJ + MTL + PNG")) export_obj();
-      if (ImGui::MenuItem("Export binary glTF (.glb)")) export_glb();
+      if (ImGui::MenuItem("Save", "Ctrl+S")) save_scene();
+      hint("The features and the parameters, in place (a demo asks where to save your copy)");
+      if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) ask_file(Purpose::SaveAs);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Export OBJ + MTL + PNG...")) ask_file(Purpose::ExportObj);
+      hint("result.obj (with normals), result.mtl, the photo and report.json, as `morphotex solve` writes them");
+      if (ImGui::MenuItem("Export binary glTF...")) ask_file(Purpose::ExportGlb);
+      hint("One .glb with the photo embedded as the base-colour texture");
       if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
+      hint("The 3D view, into screenshots/ beside the scene");
       ImGui::Separator();
       if (ImGui::MenuItem("Quit", "Ctrl+Q")) glfwSetWindowShouldClose(window_, GLFW_TRUE);
       ImGui::EndMenu();
@@ -113,6 +137,7 @@ void Viewer::build_ui() {
   handle_view_input();
   draw_overlays();
   build_help_window();
+  build_file_dialog();
   build_quit_dialog();
   update_title();
 }
@@ -171,15 +196,6 @@ void Viewer::update_title() {
     title_ = title;
   }
 }
-
-namespace {
-
-/// A one-line explanation when the mouse rests on the last control.
-void hint(const char* text) {
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
-}
-
-} // namespace
 
 void Viewer::build_solver_panel() {
   if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;

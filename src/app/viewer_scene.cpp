@@ -21,6 +21,7 @@ namespace morphotex::app {
 
 void Viewer::load(const std::string& path) {
   adopt(io::load_scene(path, false)); // fewer than 4 features is a scene being authored
+  if (!is_demo()) recent_.add(path);
   say("loaded " + path);
   (void)restore_autosave(); // replaces the message when it restores
   restart(true);
@@ -141,6 +142,10 @@ void Viewer::upload() {
 }
 
 void Viewer::save_scene() {
+  if (is_demo()) {
+    ask_file(Purpose::SaveAs, "The demos are part of morphotex: save your copy somewhere else.");
+    return;
+  }
   scene_.features = editor_.features();
   scene_.params = io::scene_params_of(params_, scene_.params); // what the sliders say is kept with the scene
   try {
@@ -148,18 +153,53 @@ void Viewer::save_scene() {
     editor_.mark_saved();
     std::error_code ec;
     fs::remove(autosave_path(), ec);
+    recent_.add(scene_.path);
     say("saved " + scene_.path);
   } catch (const std::exception& e) {
     say(e.what());
   }
 }
 
-void Viewer::export_obj() {
+void Viewer::save_scene_as(const std::string& path) {
+  std::error_code ec;
+  const fs::path target = fs::absolute(path, ec);
+  const fs::path folder = target.parent_path();
+  // The mesh and the photo stay where they are: the entries point there from the new folder.
+  const auto entry = [&](const std::string& file) {
+    const fs::path absolute = fs::absolute(file, ec);
+    const fs::path relative = fs::relative(absolute, folder, ec);
+    return ec || relative.empty() ? absolute.string() : relative.generic_string();
+  };
+  io::Scene copy = scene_;
+  copy.path = target.string();
+  copy.features = editor_.features();
+  copy.params = io::scene_params_of(params_, scene_.params);
+  copy.mesh_entry = entry(scene_.mesh_path);
+  copy.image_entry = entry(scene_.image_path);
+  try {
+    io::save_scene(copy.path, copy);
+  } catch (const std::exception& e) {
+    say(e.what());
+    return;
+  }
+  // The edits now live in the new file: the old scene's autosave would bring them back there.
+  fs::remove(autosave_path(), ec);
+  scene_.path = copy.path;
+  scene_.mesh_entry = copy.mesh_entry;
+  scene_.image_entry = copy.image_entry;
+  scene_.features = copy.features;
+  scene_.params = copy.params;
+  fs::remove(autosave_path(), ec);
+  editor_.mark_saved();
+  recent_.add(scene_.path);
+  say("saved " + scene_.path);
+}
+
+void Viewer::export_obj(const std::string& dir) {
   if (!snapshot_) {
     say("nothing to export yet: run the solver");
     return;
   }
-  const std::string dir = (fs::path(scene_.path).parent_path() / "morphotex-result").string();
   try {
     io::Scene edited = scene_;
     edited.features = editor_.features();
@@ -168,18 +208,17 @@ void Viewer::export_obj() {
     record.steps.push_back(io::StepRecord::of(*snapshot_));
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
-    say("exported " + dir + "/result.obj");
+    say("exported " + (fs::path(dir) / "result.obj").string());
   } catch (const std::exception& e) {
     say(e.what());
   }
 }
 
-void Viewer::export_glb() {
+void Viewer::export_glb(const std::string& path) {
   if (!snapshot_) {
     say("nothing to export yet: run the solver");
     return;
   }
-  const std::string path = (fs::path(scene_.path).parent_path() / "morphotex-result.glb").string();
   try {
     io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
     say("exported " + path);

@@ -177,9 +177,11 @@ void Viewer::save_screenshot(const std::string& path, int width, int height, boo
 }
 
 void Viewer::screenshot() {
-  const std::string path = "screenshots/morphotex-" + timestamp() + ".png";
+  // Beside the scene (for a demo, in the folder morphotex was started in).
+  const fs::path folder = output_folder() / "screenshots";
+  const std::string path = (folder / ("morphotex-" + timestamp() + ".png")).string();
   try {
-    fs::create_directories("screenshots"); // throws in a read-only folder: said, not fatal
+    fs::create_directories(folder); // throws in a read-only folder: said, not fatal
     save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
                     screenshot_transparent_);
     say("saved " + path);
@@ -260,15 +262,21 @@ void Viewer::handle_shortcuts() {
   ImGuiIO& io = ImGui::GetIO();
   auto keys = std::move(keys_);
   keys_.clear();
-  if (io.WantTextInput) return;
+  if (io.WantTextInput || dialog_) return; // typing, or a file dialog is open
   for (const auto& [key, mods] : keys) {
     const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
     if (ctrl && key == GLFW_KEY_Z) {
       if (shift ? editor_.redo() : editor_.undo()) restart(false);
     } else if (ctrl && key == GLFW_KEY_Y) {
       if (editor_.redo()) restart(false);
+    } else if (ctrl && shift && key == GLFW_KEY_S) {
+      ask_file(Purpose::SaveAs);
     } else if (ctrl && key == GLFW_KEY_S) {
       save_scene();
+    } else if (ctrl && key == GLFW_KEY_N) {
+      ask_file(Purpose::NewSceneMesh);
+    } else if (ctrl && key == GLFW_KEY_O) {
+      ask_file(Purpose::Open);
     } else if (ctrl && key == GLFW_KEY_Q) {
       glfwSetWindowShouldClose(window_, GLFW_TRUE); // the quit dialog asks first when edits are unsaved
     } else if (key == GLFW_KEY_F12) {

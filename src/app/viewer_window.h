@@ -8,6 +8,7 @@
 
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
+#include "app/file_browser.h"
 #include "app/picking.h"
 #include "app/solver_worker.h"
 #include "core/solver.h"
@@ -92,9 +93,12 @@ private:
   void restart(bool from_original);
   void upload_original();
   void upload();
+  /// Ctrl+S: in place, or through Save As for a demo (never overwritten).
   void save_scene();
-  void export_obj();
-  void export_glb();
+  /// The scene at `path`, its mesh and photo entries made relative to it; it becomes the open scene.
+  void save_scene_as(const std::string& path);
+  void export_obj(const std::string& folder);
+  void export_glb(const std::string& path);
   /// The outline, on the photo, of the pixels the textured faces use. Rebuilt
   /// per snapshot, not per frame.
   void rebuild_outline();
@@ -135,6 +139,26 @@ private:
   /// The pair is made or cancelled: the solver runs again if it was running.
   void end_pair();
   void draw_frustum(ImDrawList* draw);
+
+  // The file dialogs (viewer_dialogs.cpp).
+  enum class Purpose { NewSceneMesh, NewScenePhoto, Open, SaveAs, ExportObj, ExportGlb };
+  struct FileDialog {
+    Purpose purpose;
+    FileBrowser browser;
+    std::string title, note; ///< note: why the dialog opened (a demo is saved elsewhere)
+    std::string mesh;        ///< New scene: the mesh of step 1
+    char typed[1024] = "";
+    bool opened = false, focus_name = false;
+  };
+  /// The open scene is one of the demos (inside examples_dir()).
+  [[nodiscard]] bool is_demo() const;
+  /// Where dialogs that write start: beside the scene, for a demo the
+  /// current folder (or home): never inside the demos' folder.
+  [[nodiscard]] std::filesystem::path output_folder() const;
+  void ask_file(Purpose purpose, std::string note = {});
+  void build_file_dialog();
+  void file_chosen(Purpose purpose, const std::filesystem::path& path, const std::filesystem::path& folder,
+                   const std::string& mesh);
 
   // The panels (viewer_panels.cpp).
   void build_solver_panel();
@@ -181,6 +205,8 @@ private:
   bool resume_after_pair_ = false;
   bool restart_from_original_ = true, show_help_ = false;
   std::string title_, reported_progress_;
+  std::optional<FileDialog> dialog_;
+  RecentFiles recent_{RecentFiles::default_store()};
   std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};

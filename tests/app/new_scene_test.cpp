@@ -21,6 +21,10 @@ TEST(NewScene, FilesAreKnownByExtensionInAnyCase) {
   EXPECT_EQ(file_kind("s.json"), FileKind::Scene);
   EXPECT_EQ(file_kind("notes.txt"), FileKind::Unknown);
   EXPECT_EQ(file_kind("no-extension"), FileKind::Unknown);
+  // The dialogs' lists name exactly what file_kind knows (meshes: what the reader reads).
+  for (const FileKind kind : {FileKind::Scene, FileKind::Mesh, FileKind::Photo})
+    for (const auto& ext : extensions_of(kind)) EXPECT_EQ(file_kind("x" + ext), kind) << ext;
+  for (const auto& ext : extensions_of(FileKind::Mesh)) EXPECT_TRUE(io::is_mesh_path("x" + ext)) << ext;
 }
 
 TEST(NewScene, ADropOrACommandLineIsPlanned) {

@@ -338,3 +338,52 @@ TEST(ViewerInput, MissesAndTheIterationLimitAreSaidAndParametersAreKeptWithTheSc
   EXPECT_EQ(reopened["params"]["iterations"].get<int>(), 3);
   fs::remove_all(dir);
 }
+
+// File > New scene (Ctrl+N) asks for a mesh, then a photo (typed paths here,
+// as a user may paste them), and opens a new scene; Ctrl+S on a demo asks
+// where to save the copy, and the demo's file is never written.
+TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
+  const fs::path dir = fresh("dialogs");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "examples").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "files").string() + " >/dev/null"), 0);
+  const std::string demo = slurp(dir / "examples" / "scene.json");
+  const std::string script = R"(
+    cd $DIR   # where morphotex starts: a demo's copy is offered here
+    DISPLAY=:$D MORPHOTEX_EXAMPLES=$DIR/examples XDG_CONFIG_HOME=$DIR/config $BIN view $DIR/examples/scene.json >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    hold() { xdotool keydown $1; sleep 0.2; xdotool keyup $1; sleep 0.5; }
+    xdotool mousemove 698 447 key r
+    sleep 1
+    xdotool mousemove 698 447 click 1     # a pick on the demo: an edit to save
+    sleep 1
+    xdotool mousemove 1333 447 click 1
+    sleep 1
+    xdotool key ctrl+s                    # a demo: the Save As dialog, not the demo's file
+    sleep 1
+    xdotool key ctrl+a type mine.json
+    hold Return
+    sleep 1
+    xdotool key ctrl+n
+    sleep 1
+    xdotool type $DIR/files/mesh.off
+    hold Return
+    xdotool type $DIR/files/photo.png
+    hold Return
+    sleep 3
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " DIR=" + dir.string() + " LOG=" + (dir / "viewer.log").string(), script),
+            0);
+  const std::string log = slurp(dir / "viewer.log");
+  EXPECT_NE(log.find("The demos are part of morphotex"), std::string::npos) << log;
+  ASSERT_TRUE(fs::exists(dir / "mine.json")) << log;
+  const auto mine = nlohmann::json::parse(slurp(dir / "mine.json"));
+  EXPECT_EQ(mine["features"].size(), 13u) << "the demo's pairs and the new one";
+  EXPECT_EQ(mine["mesh"], "examples/mesh.off") << "entries made relative to the new place";
+  EXPECT_EQ(slurp(dir / "examples" / "scene.json"), demo) << "the demo is never written";
+  EXPECT_FALSE(fs::exists(dir / "examples" / "scene.autosave.json")) << "its edits went with the copy";
+  EXPECT_NE(log.find("new scene " + (dir / "files" / "mesh.json").string()), std::string::npos) << log;
+  EXPECT_NE(slurp(dir / "config" / "morphotex" / "recent.txt").find("mine.json"), std::string::npos)
+      << "Open Recent lists the saved copy";
+  fs::remove_all(dir);
+}
