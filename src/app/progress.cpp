@@ -1,5 +1,6 @@
 #include "app/progress.h"
 
+#include <chrono>
 #include <cstdio>
 
 namespace morphotex::app {
@@ -24,7 +25,13 @@ std::string describe_progress(const SolverWorker::Status& status, int limit, con
     std::snprintf(text, sizeof text, "stopped at the iteration limit (%d), not converged%s", limit,
                   rising(energies) ? ": the energy was rising" : "");
   } else {
-    std::snprintf(text, sizeof text, "%s | iteration %d of %d%s", state, status.iteration, limit,
+    // A step in flight names its phase once it has taken a moment (a first step on a large mesh: seconds).
+    char phase[64] = "";
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - status.step_started).count();
+    if (status.busy && status.phase && seconds >= 0.5)
+      std::snprintf(phase, sizeof phase, " | %s, %.0f s", status.phase, seconds);
+    std::snprintf(text, sizeof text, "%s | iteration %d of %d%s%s", state, status.iteration, limit, phase,
                   rising(energies) ? " | the energy is rising (try a smaller alpha)" : "");
   }
   return text;

@@ -196,11 +196,17 @@ void SolverWorker::loop(std::stop_token stop) {
       if (steps_requested_ > 0) --steps_requested_;
       step_token = step_stop_.get_token();
       status_.busy = true;
+      status_.phase = core::to_string(core::Phase::Geodesics);
+      status_.step_started = std::chrono::steady_clock::now();
     }
     std::optional<core::Snapshot> snap;
     std::string error;
     try {
-      snap = solver->step(step_token);
+      // The phase in flight, for the status bar: a first step on a large mesh takes a while.
+      snap = solver->step(step_token, [this](core::Phase done) {
+        std::lock_guard lock(mutex_);
+        status_.phase = done == core::Phase::Visibility ? nullptr : core::to_string(static_cast<core::Phase>(static_cast<int>(done) + 1));
+      });
     } catch (const std::bad_alloc&) {
       error = "not enough memory for this step";
     } catch (const std::exception& e) {
@@ -210,6 +216,7 @@ void SolverWorker::loop(std::stop_token stop) {
     {
       std::lock_guard lock(mutex_);
       status_.busy = false;
+      status_.phase = nullptr;
       if (!error.empty()) {
         status_.error = error;
         running_ = false;

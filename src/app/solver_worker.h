@@ -2,6 +2,7 @@
 
 #include "core/solver.h"
 
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <cstdint>
@@ -56,6 +57,9 @@ public:
     int iteration = 0;
     std::uint64_t generation = 0;
     std::string error; ///< the last failure (bad features, ...), empty if none
+    /// While busy: the phase in flight ("geodesics", ...) and when the step began.
+    const char* phase = nullptr;
+    std::chrono::steady_clock::time_point step_started;
   };
   [[nodiscard]] Status status() const;
 

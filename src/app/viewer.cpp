@@ -75,6 +75,26 @@ void note_input(GLFWwindow* window) {
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { input_seen = true; });
 }
 
+/// One frame that says what is being read, so that a large first scene does not open on a black window.
+void show_loading_frame(GLFWwindow* window, const std::string& what) {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(size.x / 2, size.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("loading", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Text("Loading %s ...", fs::path(what).filename().string().c_str());
+  ImGui::End();
+  ImGui::Render();
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window, &fb_w, &fb_h);
+  glViewport(0, 0, fb_w, fb_h);
+  glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  glfwSwapBuffers(window);
+}
+
 bool parse_size(const std::string& text, int& w, int& h) {
   return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 && w <= 16384 && h <= 16384;
 }
@@ -128,6 +148,7 @@ int run_view(const ViewerOptions& options) {
   int code = 0;
   // Leave a core to the render loop (Mesa's software renderer uses threads too).
   core::set_thread_count(std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1));
+  if (!scripted) show_loading_frame(window, scene_path); // the first scene is read before the first frame
   {
     Viewer viewer(window, files, available_demos());
     if (scripted) {
@@ -178,8 +199,9 @@ int run_view(const ViewerOptions& options) {
           glfwPollEvents();
           if (busy_frames > 0) --busy_frames;
         } else {
-          glfwWaitEventsTimeout(0.5); // a safety net: input and new steps wake it at once
-          quiet = !input_seen;
+          // A safety net: input and new steps wake it at once; a load in the background is watched at 10 Hz.
+          glfwWaitEventsTimeout(viewer.loading() ? 0.1 : 0.5);
+          quiet = !input_seen && !viewer.loading();
         }
         if (input_seen) busy_frames = 3; // draw until ImGui has settled
         if (solving) busy_frames = 3; // the last steps' snapshots are still to be drawn

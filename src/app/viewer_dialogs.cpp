@@ -193,11 +193,8 @@ void Viewer::file_chosen(Purpose purpose, const fs::path& path, const fs::path& 
     dialog_->browser.set_folder(folder); // photos usually sit beside their meshes
     return;
   case Purpose::NewScenePhoto:
-    try {
-      start_new_scene(mesh, path.string());
-    } catch (const std::exception& e) {
-      say(e.what()); // the open scene stays
-    }
+    begin_loading(mesh + " and " + path.string(), [mesh, photo = path.string()] { return new_scene(mesh, photo); },
+                  true);
     return;
   case Purpose::Open:
     open(path.string());

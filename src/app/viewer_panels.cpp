@@ -127,7 +127,11 @@ void Viewer::build_ui() {
   char fps[32] = "";
   if (status.running || status.busy) std::snprintf(fps, sizeof fps, " | %.0f fps", io.Framerate); // idle frames sleep
   char text[512];
-  std::snprintf(text, sizeof text, "%s%s | E %.4e | step %.1f ms%s | %s%s",
+  char loading_text[300] = "";
+  if (loading())
+    std::snprintf(loading_text, sizeof loading_text, "loading %s, %.0f s | ", loading_what_.c_str(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - loading_since_).count());
+  std::snprintf(text, sizeof text, "%s%s%s | E %.4e | step %.1f ms%s | %s%s", loading_text,
                 pending_ ? "making a pair, solver paused | " : "", progress.c_str(), snapshot_ ? snapshot_->energy : 0.0,
                 snapshot_ ? snapshot_->ms.total : 0.0, fps, editor_.dirty() ? "unsaved edits | " : "",
                 message_.c_str());

@@ -20,18 +20,46 @@ namespace fs = std::filesystem;
 namespace morphotex::app {
 
 void Viewer::load(const std::string& path) {
-  adopt(io::load_scene(path, false)); // fewer than 4 features is a scene being authored
-  if (!is_demo()) recent_.add(path);
-  say("loaded " + path);
+  show_loaded(io::load_scene(path, false), false); // fewer than 4 features is a scene being authored
+}
+
+void Viewer::start_new_scene(const std::string& mesh, const std::string& photo) { show_loaded(new_scene(mesh, photo), true); }
+
+void Viewer::show_loaded(io::Scene scene, bool fresh) {
+  adopt(std::move(scene));
+  if (fresh) {
+    restart(true);
+    say("new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
+        "4 pairs or more solve");
+    return;
+  }
+  if (!is_demo()) recent_.add(scene_.path);
+  say("loaded " + scene_.path);
   (void)restore_autosave(); // replaces the message when it restores
   restart(true);
 }
 
-void Viewer::start_new_scene(const std::string& mesh, const std::string& photo) {
-  adopt(new_scene(mesh, photo));
-  restart(true);
-  say("new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
-      "4 pairs or more solve");
+void Viewer::begin_loading(const std::string& what, std::function<io::Scene()> read, bool fresh) {
+  if (loading()) {
+    say("still loading " + loading_what_ + ": wait for it first");
+    return;
+  }
+  loading_what_ = what;
+  loading_fresh_ = fresh;
+  loading_since_ = std::chrono::steady_clock::now();
+  loading_ = std::async(std::launch::async, std::move(read));
+  say("loading " + what);
+}
+
+bool Viewer::finish_loading() {
+  if (!loading() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  try {
+    show_loaded(loading_.get(), loading_fresh_);
+    return true;
+  } catch (const std::exception& e) {
+    say(e.what()); // the open scene stays as it was
+    return false;
+  }
 }
 
 void Viewer::adopt(io::Scene scene) {
@@ -104,6 +132,7 @@ void Viewer::restart(bool from_original) {
 }
 
 bool Viewer::poll_solver() {
+  if (finish_loading()) return true;
   auto latest = worker_.latest();
   const bool adopt = should_adopt(latest, snapshot_, requested_generation_, scene_.mesh);
   if (adopt) {
@@ -228,11 +257,7 @@ void Viewer::export_glb(const std::string& path) {
 }
 
 void Viewer::open(const std::string& path) {
-  try {
-    load(path);
-  } catch (const std::exception& e) {
-    say(e.what());
-  }
+  begin_loading(path, [path] { return io::load_scene(path, false); }, false);
 }
 
 void Viewer::drop(const std::vector<std::string>& paths) {
@@ -243,12 +268,8 @@ void Viewer::drop(const std::vector<std::string>& paths) {
     say("drop: " + plan.error);
     return;
   }
-  try {
-    if (!plan.scene.empty()) load(plan.scene);
-    else start_new_scene(plan.mesh, plan.photo);
-  } catch (const std::exception& e) {
-    say(e.what()); // the open scene stays as it was
-  }
+  if (!plan.scene.empty()) open(plan.scene);
+  else begin_loading(plan.mesh + " and " + plan.photo, [plan] { return new_scene(plan.mesh, plan.photo); }, true);
 }
 
 void Viewer::say(const std::string& message) {

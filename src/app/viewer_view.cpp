@@ -338,6 +338,19 @@ void Viewer::draw_overlays() {
   }
   if (show_frustum_ && snapshot_ && !global_view_) draw_frustum(draw);
   if (draw_options_.stretch) draw_stretch_legend(draw);
+  if (loading()) {
+    // Over the scene still shown: what is being read, with a turning arc.
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loading_since_).count();
+    const std::string text = "Loading " + fs::path(loading_what_).filename().string() + "...";
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    const ImVec2 c(view_rect_.x + view_rect_.z / 2, view_rect_.y + view_rect_.w / 2);
+    draw->AddRectFilled(ImVec2(c.x - size.x / 2 - 40, c.y - 22), ImVec2(c.x + size.x / 2 + 16, c.y + 22),
+                        IM_COL32(20, 20, 24, 220), 6.0f);
+    const float a = static_cast<float>(seconds * 4.0);
+    draw->PathArcTo(ImVec2(c.x - size.x / 2 - 20, c.y), 9.0f, a, a + 4.2f, 24);
+    draw->PathStroke(IM_COL32(90, 200, 255, 255), 0, 2.5f);
+    draw->AddText(ImVec2(c.x - size.x / 2, c.y - size.y / 2), IM_COL32(235, 235, 235, 255), text.c_str());
+  }
   draw->PopClipRect();
 }
 

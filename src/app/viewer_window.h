@@ -24,7 +24,10 @@
 #include <Eigen/Core>
 #include <glm/glm.hpp>
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,6 +75,7 @@ public:
   [[nodiscard]] const core::SolverParams& params() const { return params_; }
   core::SolverParams& mutable_params() { return params_; }
   [[nodiscard]] double upload_ms() const { return upload_ms_; }
+  [[nodiscard]] bool loading() const { return loading_.valid(); }
   CameraController& camera() { return camera_; }
   void set_global_view(bool on) { global_view_ = on; }
 
@@ -80,6 +84,14 @@ private:
   void load(const std::string& path);
   /// A scene from a mesh and a photo, no features, not saved (new_scene).
   void start_new_scene(const std::string& mesh, const std::string& photo);
+  /// Shows a scene just read: an existing one (its autosave restored, listed
+  /// as recent) or a fresh one from a mesh and a photo; solving starts.
+  void show_loaded(io::Scene scene, bool fresh);
+  /// Reads a scene's files on a background thread: the open scene stays on
+  /// screen and usable until the new one is ready (large meshes take seconds).
+  void begin_loading(const std::string& what, std::function<io::Scene()> read, bool fresh);
+  /// Shows the scene begin_loading read once it is ready; true when it did.
+  bool finish_loading();
   /// Shows the scene: its features, its params over the defaults, the view reset.
   void adopt(io::Scene scene);
   void clear_features();
@@ -206,6 +218,10 @@ private:
   bool restart_from_original_ = true, show_help_ = false;
   std::string title_, reported_progress_;
   std::optional<FileDialog> dialog_;
+  std::future<io::Scene> loading_;
+  std::string loading_what_;
+  bool loading_fresh_ = false;
+  std::chrono::steady_clock::time_point loading_since_;
   RecentFiles recent_{RecentFiles::default_store()};
   std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;

@@ -382,6 +382,8 @@ TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
   EXPECT_EQ(mine["mesh"], "examples/mesh.off") << "entries made relative to the new place";
   EXPECT_EQ(slurp(dir / "examples" / "scene.json"), demo) << "the demo is never written";
   EXPECT_FALSE(fs::exists(dir / "examples" / "scene.autosave.json")) << "its edits went with the copy";
+  EXPECT_NE(log.find("loading " + (dir / "files" / "mesh.off").string()), std::string::npos)
+      << "read in the background, said while it lasts: " << log;
   EXPECT_NE(log.find("new scene " + (dir / "files" / "mesh.json").string()), std::string::npos) << log;
   EXPECT_NE(slurp(dir / "config" / "morphotex" / "recent.txt").find("mine.json"), std::string::npos)
       << "Open Recent lists the saved copy";
