@@ -95,6 +95,9 @@ void show_loading_frame(GLFWwindow* window, const std::string& what) {
   glfwSwapBuffers(window);
 }
 
+/// The frame rate at which a running solve is shown when there is no input.
+constexpr double kSolvingFps = 20;
+
 bool parse_size(const std::string& text, int& w, int& h) {
   return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 && w <= 16384 && h <= 16384;
 }
@@ -177,17 +180,18 @@ int run_view(const ViewerOptions& options) {
       // --benchmark-frames: first N frames while the solver runs without end, then N idle.
       const int bench = options.benchmark_frames;
       std::vector<double> busy_ms, idle_ms, upload_ms;
-      if (bench > 0) {
-        glfwSwapInterval(0);
-        viewer.mutable_params().tolerance = 0;
-        viewer.mutable_params().iterations = 1000000;
-        viewer.worker().set_params(viewer.mutable_params());
-        viewer.worker().run();
-      }
+      // --benchmark-frames first lets the scene settle as a user sees it (the
+      // render loop drawing, the worker solving to convergence), timed from the
+      // first frame to the last step shown; then the endless run.
+      bool settling = bench > 0;
+      const auto settle_start = std::chrono::steady_clock::now();
+      double settle_ms = 0;
+      int settle_iterations = 0;
       // Idle is free: when nothing moved for a few frames the loop sleeps until
       // an event, or a step the worker publishes (glfwPostEmptyEvent wakes it).
       viewer.worker().set_on_publish([] { glfwPostEmptyEvent(); });
       auto frame_start = std::chrono::steady_clock::now();
+      auto last_drawn = frame_start;
       int frame = 0;
       int busy_frames = 3; // frames to draw before sleeping: ImGui settles in a few
       while (!glfwWindowShouldClose(window)) { // the quit dialog clears the flag while edits are unsaved
@@ -195,22 +199,43 @@ int run_view(const ViewerOptions& options) {
         const bool solving = status.running || status.busy;
         bool quiet = false; // woken with no input (the timeout, or a step that was not taken)
         input_seen = false;
-        if (bench > 0 || solving || busy_frames > 0) {
+        const double since_drawn =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_drawn).count();
+        if ((bench > 0 && !settling) || busy_frames > 0) {
           glfwPollEvents();
           if (busy_frames > 0) --busy_frames;
+        } else if (solving) {
+          // While the solver runs and nobody touches the window, steps are shown
+          // at kSolvingFps: software rendering otherwise takes the cores the
+          // solver needs (on 2 cores it settled 2-4x slower than the command line).
+          glfwWaitEventsTimeout(std::max(0.0, 1.0 / kSolvingFps - since_drawn));
+          quiet = !input_seen &&
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - last_drawn).count() < 1.0 / kSolvingFps;
         } else {
           // A safety net: input and new steps wake it at once; a load in the background is watched at 10 Hz.
           glfwWaitEventsTimeout(viewer.loading() ? 0.1 : 0.5);
           quiet = !input_seen && !viewer.loading();
         }
         if (input_seen) busy_frames = 3; // draw until ImGui has settled
-        if (solving) busy_frames = 3; // the last steps' snapshots are still to be drawn
         if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
           glfwWaitEventsTimeout(0.1);
           continue;
         }
-        if (viewer.poll_solver()) busy_frames = 3;
+        if (quiet && solving) continue; // a step published early: shown with the next frame
+        if (viewer.poll_solver()) busy_frames = std::max(busy_frames, solving ? 0 : 1);
         else if (quiet) continue; // nothing changed: the last frame is still on screen
+        last_drawn = std::chrono::steady_clock::now();
+        if (settling && !solving && viewer.worker().latest()) {
+          settle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - settle_start).count();
+          settle_iterations = viewer.worker().status().iteration;
+          settling = false;
+          glfwSwapInterval(0);
+          viewer.mutable_params().tolerance = 0;
+          viewer.mutable_params().iterations = 1000000;
+          viewer.worker().set_params(viewer.mutable_params());
+          viewer.worker().run();
+          frame_start = std::chrono::steady_clock::now();
+        }
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -226,7 +251,7 @@ int run_view(const ViewerOptions& options) {
         viewer.draw_3d(fb_w, fb_h, float(fb_w) / win_w, float(fb_h) / win_h);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         glfwSwapBuffers(window);
-        if (bench > 0) {
+        if (bench > 0 && !settling) {
           glFinish();
           const auto now = std::chrono::steady_clock::now();
           const double ms = std::chrono::duration<double, std::milli>(now - frame_start).count();
@@ -246,10 +271,12 @@ int run_view(const ViewerOptions& options) {
           std::sort(v.begin(), v.end());
           return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
         };
-        std::printf("{\"frames\": %d, \"solving_median_ms\": %.2f, \"solving_p99_ms\": %.2f, "
-                    "\"idle_median_ms\": %.2f, \"idle_p99_ms\": %.2f, \"upload_ms\": %.2f, \"steps\": %d}\n",
-                    bench, quantile(busy_ms, 0.5), quantile(busy_ms, 0.99), quantile(idle_ms, 0.5),
-                    quantile(idle_ms, 0.99), quantile(upload_ms, 0.5), viewer.worker().status().iteration);
+        std::printf("{\"frames\": %d, \"settle_ms\": %.0f, \"settle_iterations\": %d, \"solving_median_ms\": %.2f, "
+                    "\"solving_p99_ms\": %.2f, \"idle_median_ms\": %.2f, \"idle_p99_ms\": %.2f, \"upload_ms\": %.2f, "
+                    "\"steps\": %d}\n",
+                    bench, settle_ms, settle_iterations, quantile(busy_ms, 0.5), quantile(busy_ms, 0.99),
+                    quantile(idle_ms, 0.5), quantile(idle_ms, 0.99), quantile(upload_ms, 0.5),
+                    viewer.worker().status().iteration);
       }
       dropped_target = nullptr;
     }
