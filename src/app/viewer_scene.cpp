@@ -74,6 +74,7 @@ void Viewer::adopt(io::Scene scene) {
   view_->set_faces(scene_.mesh.F);
   view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
   camera_.reset(scene_.mesh.V);
+  if (view_rect_.z > 1 && view_rect_.w > 1) camera_.frame(scene_.mesh.V, view_rect_.z / view_rect_.w);
   snapshot_.reset();
   history_.clear();
   pending_.reset();
@@ -143,7 +144,14 @@ bool Viewer::poll_solver() {
     upload();
   }
   const auto status = worker_.status();
-  if (!status.error.empty()) say(status.error);
+  if (status.error != reported_error_) {
+    reported_error_ = status.error;
+    // Too few pairs is where every new scene starts: say what to do, not what failed.
+    const std::size_t pairs = editor_.features().size();
+    if (!status.error.empty())
+      say(pairs < 4 ? std::to_string(pairs) + " of the 4 pairs the solver needs: click the mesh, then the photo"
+                    : status.error);
+  }
   return adopt;
 }
 

@@ -216,7 +216,7 @@ private:
   std::optional<Pick> pending_;
   bool resume_after_pair_ = false;
   bool restart_from_original_ = true, show_help_ = false;
-  std::string title_, reported_progress_;
+  std::string title_, reported_progress_, reported_error_;
   std::optional<FileDialog> dialog_;
   std::future<io::Scene> loading_;
   std::string loading_what_;

@@ -187,7 +187,9 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
     std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
     out << line;
   }
-  // Faces keep the input order; the material switches where it changes.
+  // Faces keep the input order; the material switches where it changes. One
+  // smoothing group: importers that go by groups, not normals (Blender's), shade it smooth too.
+  out << "s 1\n";
   int current = -1;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int material = textured[f] ? 1 : 0;

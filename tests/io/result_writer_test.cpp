@@ -27,6 +27,7 @@ TEST(ResultWriter, ObjTextureCoordinatesAndMaterials) {
   EXPECT_NE(text.find("vt 0 0\n"), std::string::npos);   // bottom edge -> v = 0
   EXPECT_NE(text.find("vn 0 0 1\n"), std::string::npos);  // the triangle faces +z: a smooth normal per vertex
   EXPECT_NE(text.find("usemtl photo\nf 1/1/1 2/2/2 3/3/3"), std::string::npos);
+  EXPECT_LT(text.find("s 1\n"), text.find("\nf ")) << "one smoothing group before the faces";
 }
 
 TEST(AtomicOutput, FailedFillLeavesNothing) {
