@@ -65,8 +65,8 @@ void Viewer::build_ui() {
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
-      if (ImGui::MenuItem("Undo", "Ctrl+Z", false, editor_.can_undo()) && editor_.undo()) restart(false);
-      if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo()) && editor_.redo()) restart(false);
+      if (ImGui::MenuItem("Undo", "Ctrl+Z", false, editor_.can_undo())) undo(false);
+      if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, editor_.can_redo())) undo(true);
       ImGui::Separator();
       if (ImGui::MenuItem("Clear all features", nullptr, false, !editor_.features().empty())) clear_features();
       ImGui::Separator();
@@ -265,6 +265,7 @@ void Viewer::build_solver_panel() {
     requested_generation_ = worker_.reset();
     snapshot_.reset();
     upload_original();
+    say("back to the original shape, paused: Run or Step to solve");
   }
   hint("Back to the original shape, paused");
   ImGui::SameLine();

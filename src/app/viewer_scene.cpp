@@ -302,6 +302,18 @@ void Viewer::end_pair() {
   resume_after_pair_ = false;
 }
 
+void Viewer::undo(bool redo) {
+  const std::size_t before = editor_.features().size();
+  if (!(redo ? editor_.redo() : editor_.undo())) {
+    say(redo ? "nothing to redo" : "nothing to undo");
+    return;
+  }
+  selected_ = -1; // the rows may have moved
+  restart(false);
+  say(std::string(redo ? "redone" : "undone") + ": " + std::to_string(editor_.features().size()) + " pairs (were " +
+      std::to_string(before) + ")");
+}
+
 void Viewer::clear_features() {
   if (editor_.features().empty()) return;
   const auto before = editor_.features();

@@ -266,9 +266,9 @@ void Viewer::handle_shortcuts() {
   for (const auto& [key, mods] : keys) {
     const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
     if (ctrl && key == GLFW_KEY_Z) {
-      if (shift ? editor_.redo() : editor_.undo()) restart(false);
+      undo(shift);
     } else if (ctrl && key == GLFW_KEY_Y) {
-      if (editor_.redo()) restart(false);
+      undo(true);
     } else if (ctrl && shift && key == GLFW_KEY_S) {
       ask_file(Purpose::SaveAs);
     } else if (ctrl && key == GLFW_KEY_S) {

@@ -95,6 +95,8 @@ private:
   /// Shows the scene: its features, its params over the defaults, the view reset.
   void adopt(io::Scene scene);
   void clear_features();
+  /// Undo (or redo) one edit, and say what it did.
+  void undo(bool redo);
   void open(const std::string& path); ///< load, keeping the current scene where that fails
   /// Edits not yet saved also go to SCENE.autosave.json after every change, so
   /// that a crash or a killed session loses nothing; a successful save removes it.
