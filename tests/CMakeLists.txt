@@ -53,6 +53,11 @@ if(MORPHOTEX_BUILD_VIEWER)
   )
   target_link_libraries(app_tests PRIVATE morphotex_app)
   morphotex_test(viewer_tests app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
+  # In-process OpenGL: one ctest entry run under its own X server.
+  add_executable(render_tests render/gl_program_test.cpp)
+  target_include_directories(render_tests PRIVATE ${PROJECT_BINARY_DIR}/src/render/generated)
+  target_link_libraries(render_tests PRIVATE morphotex::render morphotex::core morphotex::gtest)
+  add_test(NAME render_tests COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:render_tests>)
   target_compile_definitions(viewer_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(viewer_tests morphotex)
 

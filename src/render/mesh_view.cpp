@@ -14,7 +14,13 @@ void upload(GLenum target, unsigned buffer, const std::vector<T>& data) {
 
 } // namespace
 
-MeshView::MeshView() : program_(std::make_unique<GlProgram>(shaders::mesh_vert, shaders::mesh_frag)) {
+MeshView::MeshView()
+    : program_(std::make_unique<GlProgram>(
+          shaders::mesh_vert, shaders::mesh_frag,
+          std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
+                                   "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour"},
+          std::vector<GlProgram::Attribute>{
+              {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}})) {
   glGenVertexArrays(1, &vao_);
   unsigned buffers[7];
   glGenBuffers(7, buffers);
