@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libopenmesh-dev libstb-dev libsuitesparse-dev libopenblas-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libglfw3-dev libglm-dev libepoxy-dev libimgui-dev libtinygltf-dev
-  xvfb xauth xdotool libgl1-mesa-dri
+  xvfb xauth xdotool libgl1-mesa-dri libx11-dev
   clang libclang-rt-14-dev libcgal-dev
 )
 missing=()

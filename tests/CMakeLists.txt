@@ -53,6 +53,11 @@ if(MORPHOTEX_BUILD_VIEWER)
   )
   target_link_libraries(app_tests PRIVATE morphotex_app)
   morphotex_test(viewer_tests app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
+  # A file manager's drop, for the viewer's drop test (xdotool cannot drag files).
+  find_package(X11 REQUIRED)
+  add_executable(xdnd_drop app/xdnd_drop.cpp)
+  target_link_libraries(xdnd_drop PRIVATE X11::X11)
+  add_dependencies(viewer_tests xdnd_drop)
   # In-process OpenGL: one ctest entry run under its own X server.
   add_executable(render_tests render/gl_program_test.cpp)
   target_include_directories(render_tests PRIVATE ${PROJECT_BINARY_DIR}/src/render/generated)

@@ -389,3 +389,32 @@ TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
       << "Open Recent lists the saved copy";
   fs::remove_all(dir);
 }
+
+// A mesh and a photo dropped together (as a file manager drops them, through
+// XDND) start a new scene beside the mesh; the open scene is left alone.
+TEST(ViewerInput, ADropOfAMeshAndAPhotoStartsANewScene) {
+  const fs::path drop_tool = fs::read_symlink("/proc/self/exe").parent_path() / "xdnd_drop";
+  ASSERT_TRUE(fs::exists(drop_tool)) << drop_tool;
+  const fs::path dir = fresh("drop");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "open").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "dropped").string() + " >/dev/null"), 0);
+  const std::string open_scene = slurp(dir / "open" / "scene.json");
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $DIR/open/scene.json >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    W=$(xdotool search --name morphotex | head -1)
+    $DROP $W 700 400 $DIR/dropped/mesh.off $DIR/dropped/photo.png >>$LOG 2>&1
+    sleep 4
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " DIR=" + dir.string() + " DROP=" + drop_tool.string() +
+                               " LOG=" + (dir / "viewer.log").string(),
+                           script),
+            0)
+      << slurp(dir / "viewer.log");
+  const std::string log = slurp(dir / "viewer.log");
+  EXPECT_NE(log.find("new scene " + (dir / "dropped" / "mesh.json").string()), std::string::npos) << log;
+  EXPECT_EQ(slurp(dir / "open" / "scene.json"), open_scene) << "the open scene is not changed";
+  EXPECT_FALSE(fs::exists(dir / "open" / "scene.autosave.json"));
+  fs::remove_all(dir);
+}
