@@ -16,11 +16,16 @@ bool rising(const std::vector<float>& e) {
 }
 } // namespace
 
-std::string describe_progress(const SolverWorker::Status& status, int limit, const std::vector<float>& energies) {
-  char text[160];
+std::string describe_progress(const SolverWorker::Status& status, int limit, const std::vector<float>& energies,
+                              double mean_feature_error) {
+  char text[200];
   const char* state = status.busy ? "solving" : (status.running ? "running" : "paused");
   if (status.converged) {
+    // Converged is not the same as good: say when the texture misses its features.
     std::snprintf(text, sizeof text, "converged | iteration %d", status.iteration);
+    if (mean_feature_error > kPoorFitPixels)
+      std::snprintf(text, sizeof text, "converged | iteration %d, but the features are %.1f px off on average",
+                    status.iteration, mean_feature_error);
   } else if (!status.running && !status.busy && status.iteration >= limit && limit > 0) {
     std::snprintf(text, sizeof text, "stopped at the iteration limit (%d), not converged%s", limit,
                   rising(energies) ? ": the energy was rising" : "");

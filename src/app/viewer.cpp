@@ -145,6 +145,13 @@ int run_view(const ViewerOptions& options) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
+  {
+    // A narrow, translucent slider grab: the value's digits stay readable under it.
+    ImGuiStyle& style = ImGui::GetStyle();
+    style.GrabMinSize = 5;
+    style.Colors[ImGuiCol_SliderGrab].w = 0.45f;
+    style.Colors[ImGuiCol_SliderGrabActive].w = 0.6f;
+  }
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 

@@ -119,7 +119,7 @@ void Viewer::build_ui() {
   ImGui::SetNextWindowSize(ImVec2(W, status_h));
   ImGui::Begin("Status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const auto status = worker_.status();
-  const std::string progress = describe_progress(status, params_.iterations, history_);
+  const std::string progress = describe_progress(status, params_.iterations, history_, mean_feature_error_);
   // How a solve ended goes to stderr too, once (scripts and tests read it there).
   const bool ended = progress.rfind("converged", 0) == 0 || progress.rfind("stopped", 0) == 0;
   if (ended && progress != reported_progress_) std::fprintf(stderr, "morphotex: %s\n", progress.c_str());
@@ -273,7 +273,13 @@ void Viewer::build_solver_panel() {
   hint("alpha, beta, epsilon, outline, iterations and mode back to their defaults\n"
        "(Edit > Parameters as saved goes back to the scene's own)");
   if (!history_.empty()) {
-    ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
+    // How the solve stands, over the curve itself: the first word of the status bar's line.
+    const std::string progress = describe_progress(worker_.status(), params_.iterations, history_);
+    const char* overlay = progress.rfind("converged", 0) == 0 ? "converged"
+                          : progress.rfind("stopped", 0) == 0 ? "not converged: the iteration limit"
+                          : progress.find("rising") != std::string::npos ? "rising"
+                                                                          : nullptr;
+    ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, overlay, FLT_MAX, FLT_MAX,
                      ImVec2(0, 60));
     hint("Eq. 1's energy per iteration of this solve: it should fall and level off");
   }
@@ -325,22 +331,27 @@ void Viewer::build_display_panel() {
 }
 
 void Viewer::build_feature_list() {
-  if (!ImGui::CollapsingHeader("Features", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
-                                          : "Click the mesh, then the photo, to add a pair. Drag a marker "
-                                            "to move it; Delete removes the selected one.");
   const auto& features = editor_.features();
   int worst = -1;
   double worst_error = -1;
   std::vector<double> errors(features.size(), -1);
+  double error_sum = 0;
+  int measured = 0;
   for (std::size_t j = 0; j < features.size(); ++j)
     if (auto uv = feature_uv(features[j])) {
       errors[j] = (*uv - features[j].pixel).norm();
+      error_sum += errors[j];
+      ++measured;
       if (errors[j] > worst_error) {
         worst_error = errors[j];
         worst = static_cast<int>(j);
       }
     }
+  mean_feature_error_ = measured > 0 ? error_sum / measured : -1; // for the status bar, the panel open or not
+  if (!ImGui::CollapsingHeader("Features", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
+                                          : "Click the mesh, then the photo, to add a pair. Drag a marker "
+                                            "to move it; Delete removes the selected one.");
   {
     // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
     // Always there (disabled with no selection), so that selecting does not move the list.

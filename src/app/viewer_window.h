@@ -219,6 +219,7 @@ private:
   bool resume_after_pair_ = false;
   bool restart_from_original_ = true, show_help_ = false;
   std::string title_, reported_progress_, reported_error_;
+  double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
   std::future<io::Scene> loading_;
   std::string loading_what_;

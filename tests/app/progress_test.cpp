@@ -28,6 +28,10 @@ TEST(Progress, RunningShowsTheIterationOfTheLimit) {
 
 TEST(Progress, ConvergedIsSaid) {
   EXPECT_EQ(describe_progress(status(false, 45, true), 100, {}), "converged | iteration 45");
+  EXPECT_EQ(describe_progress(status(false, 45, true), 100, {}, 1.2), "converged | iteration 45");
+  // A converged solve far from its features (laplacian on a pose change) is not passed off as fine.
+  EXPECT_EQ(describe_progress(status(false, 11, true), 100, {}, 9.26),
+            "converged | iteration 11, but the features are 9.3 px off on average");
 }
 
 TEST(Progress, TheIterationLimitIsNotConvergence) {
