@@ -9,6 +9,8 @@ uniform usamplerBuffer u_face_textured; // 1 per face: gets the photo
 uniform samplerBuffer u_face_stretch;   // log2 area stretch per face
 uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass)
 uniform vec3 u_untextured_colour;
+uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
+uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
 uniform vec3 u_flat_colour;
 
 out vec4 frag_colour;
@@ -31,7 +33,11 @@ void main() {
   if (u_mode == 1) {
     albedo = heat(texelFetch(u_face_stretch, gl_PrimitiveID).r);
   } else if (textured && gl_FrontFacing) {
-    albedo = texture(u_photo, v_uv).rgb;
+    // The face takes the photo, but only where the photo's subject is: past
+    // its outline the fragment fades to the untextured colour.
+    float keep = 1.0;
+    if (u_outline_band > 0.0) keep = 1.0 - smoothstep(0.0, u_outline_band, texture(u_outside, v_uv).r);
+    albedo = mix(u_untextured_colour, texture(u_photo, v_uv).rgb, keep);
   } else if (!gl_FrontFacing) {
     albedo = vec3(0.35, 0.30, 0.40);
   }

@@ -313,6 +313,10 @@ void Viewer::build_display_panel() {
   hint("Show the mesh as loaded, textured by the current cameras");
   ImGui::Checkbox("feature markers", &show_markers_);
   hint("Numbered markers on the mesh (faint when behind the surface); drag one to move it");
+  ImGui::Checkbox("texture ends at the outline", &draw_options_.fragment_outline);
+  hint("The photo stops where its subject does (its alpha), per pixel, and the mesh beyond it is grey.\n"
+       "Off: whole faces take the photo, the background past the outline filled with the subject's colours\n"
+       "(as the exported OBJ and glTF are textured).");
   ImGui::Checkbox("texture stretch heat map", &draw_options_.stretch);
   hint("How large each face is on the photo against the global camera's scale:\n"
        "blue squeezed (1/2), white even, red stretched (x2); the legend is in the view's corner");

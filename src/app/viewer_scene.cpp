@@ -2,6 +2,7 @@
 
 #include "app/new_scene.h"
 #include "core/error.h"
+#include "core/nearest_pixel.h"
 #include "core/operators.h"
 #include "core/raster.h"
 #include "io/gltf_writer.h"
@@ -73,6 +74,13 @@ void Viewer::adopt(io::Scene scene) {
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
   view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
+  if (scene_.image.has_alpha) {
+    // The subject's outline, per fragment: each pixel's distance to the subject.
+    std::vector<std::uint8_t> inside(static_cast<std::size_t>(scene_.image.width) * scene_.image.height);
+    for (std::size_t k = 0; k < inside.size(); ++k) inside[k] = scene_.image.rgba[4 * k + 3] >= 128;
+    view_->set_subject_distance(scene_.image.width, scene_.image.height,
+                                core::nearest_inside_pixels(inside, scene_.image.width, scene_.image.height).distance);
+  }
   camera_.reset(scene_.mesh.V);
   if (view_rect_.z > 1 && view_rect_.w > 1) camera_.frame(scene_.mesh.V, view_rect_.z / view_rect_.w);
   snapshot_.reset();

@@ -85,5 +85,6 @@ void GlProgram::set(std::string_view name, const glm::vec3& value) const {
   glUniform3fv(location(name), 1, glm::value_ptr(value));
 }
 void GlProgram::set(std::string_view name, int value) const { glUniform1i(location(name), value); }
+void GlProgram::set(std::string_view name, float value) const { glUniform1f(location(name), value); }
 
 } // namespace morphotex::render

@@ -33,6 +33,9 @@ public:
   void set(std::string_view name, const glm::vec2& value) const;
   void set(std::string_view name, const glm::vec3& value) const;
   void set(std::string_view name, int value) const;
+  void set(std::string_view name, float value) const;
+  /// Not a value of any GLSL type: refused at compile time instead of a silent int conversion.
+  void set(std::string_view name, double value) const = delete;
 
 private:
   [[nodiscard]] GLint location(std::string_view name) const;

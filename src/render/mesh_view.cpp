@@ -18,7 +18,8 @@ MeshView::MeshView()
     : program_(std::make_unique<GlProgram>(
           shaders::mesh_vert, shaders::mesh_frag,
           std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
-                                   "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour"},
+                                   "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour", "u_outside",
+                                   "u_outline_band"},
           std::vector<GlProgram::Attribute>{
               {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}})) {
   glGenVertexArrays(1, &vao_);
@@ -31,11 +32,13 @@ MeshView::MeshView()
   textured_buffer_ = buffers[4];
   stretch_buffer_ = buffers[5];
   glDeleteBuffers(1, &buffers[6]);
-  unsigned textures[3];
-  glGenTextures(3, textures);
+  unsigned textures[4];
+  glGenTextures(4, textures);
   textured_texture_ = textures[0];
   stretch_texture_ = textures[1];
   photo_ = textures[2];
+  outside_ = textures[3];
+  set_subject_distance(0, 0, {}); // none until a photo with a silhouette comes
 
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, positions_);
@@ -56,8 +59,8 @@ MeshView::MeshView()
 MeshView::~MeshView() {
   unsigned buffers[] = {positions_, normals_, cameras_, indices_, textured_buffer_, stretch_buffer_};
   glDeleteBuffers(6, buffers);
-  unsigned textures[] = {textured_texture_, stretch_texture_, photo_};
-  glDeleteTextures(3, textures);
+  unsigned textures[] = {textured_texture_, stretch_texture_, photo_, outside_};
+  glDeleteTextures(4, textures);
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -104,6 +107,22 @@ void MeshView::set_photo(int width, int height, const std::vector<std::uint8_t>&
   photo_size_ = glm::vec2(width, height);
 }
 
+void MeshView::set_subject_distance(int width, int height, const std::vector<float>& distance) {
+  const bool given = width > 0 && height > 0 && distance.size() == static_cast<std::size_t>(width) * height;
+  const float none = 0.0f;
+  glBindTexture(GL_TEXTURE_2D, outside_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, given ? width : 1, given ? height : 1, 0, GL_RED, GL_FLOAT,
+               given ? distance.data() : &none);
+  // Linear between pixel centres: the outline is a smooth curve, not the pixel grid.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  outline_band_ = given ? kOutlineBand : 0.0f;
+}
+
 void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const {
   if (index_count_ == 0) return;
   program_->use();
@@ -120,6 +139,10 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_BUFFER, stretch_texture_);
   program_->set("u_face_stretch", 2);
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_2D, outside_);
+  program_->set("u_outside", 3);
+  program_->set("u_outline_band", options.fragment_outline ? outline_band_ : 0.0f);
   glActiveTexture(GL_TEXTURE0);
 
   glBindVertexArray(vao_);

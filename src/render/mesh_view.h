@@ -14,6 +14,9 @@ namespace morphotex::render {
 struct DrawOptions {
   bool wireframe = false;
   bool stretch = false; ///< heat map of texture stretch instead of the photo
+  /// The textured region ends where the photo's subject does, per fragment
+  /// (see set_subject_distance), not at whole faces.
+  bool fragment_outline = true;
   glm::vec3 untextured_colour{0.62f, 0.62f, 0.66f};
 };
 
@@ -34,6 +37,13 @@ public:
   /// RGBA rows top to bottom.
   void set_photo(int width, int height, const std::vector<std::uint8_t>& rgba);
   [[nodiscard]] unsigned photo_texture() const { return photo_; }
+  /// Per photo pixel, its distance in pixels to the photo's subject (0
+  /// inside; width x height, rows top first), or nothing for a photo without
+  /// a silhouette. A textured face's fragments fade to the untextured colour
+  /// over kOutlineBand pixels past the subject's outline, so that the
+  /// textured region follows the outline instead of the faces' saw-tooth.
+  void set_subject_distance(int width, int height, const std::vector<float>& distance);
+  static constexpr float kOutlineBand = 1.5f; ///< photo pixels
 
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
 
@@ -41,7 +51,8 @@ private:
   std::unique_ptr<GlProgram> program_;
   unsigned vao_ = 0, positions_ = 0, normals_ = 0, cameras_ = 0, indices_ = 0;
   unsigned textured_buffer_ = 0, textured_texture_ = 0, stretch_buffer_ = 0, stretch_texture_ = 0;
-  unsigned photo_ = 0;
+  unsigned photo_ = 0, outside_ = 0;
+  float outline_band_ = 0;
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};
 };

@@ -3,10 +3,16 @@
 #include "core/error.h"
 #include "render/embedded_shaders.h"
 #include "render/gl_program.h"
+#include "core/nearest_pixel.h"
 #include "render/mesh_view.h"
+#include "render/offscreen.h"
 
 #include <GLFW/glfw3.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+
+#include <array>
+#include <functional>
 
 using namespace morphotex;
 using render::GlProgram;
@@ -86,4 +92,74 @@ TEST_F(GlContext, SettingANameNotResolvedIsABugThatThrows) {
 TEST_F(GlContext, AShaderThatDoesNotCompileGivesTheDriversLog) {
   const std::string why = message_of([] { GlProgram p("#version 330 core\nvoid main() { oops; }\n", "", {}, {}); });
   EXPECT_NE(why.find("does not compile"), std::string::npos) << why;
+}
+
+namespace {
+
+/// A unit square facing the viewer, two triangles, each vertex's camera
+/// mapping (x, y) in [0, 1]² onto a width x height photo.
+void draw_square(render::MeshView& view, int width, int height, const render::DrawOptions& options,
+                 render::OffscreenTarget& target) {
+  Eigen::MatrixXd V(4, 3), N(4, 3), cameras = Eigen::MatrixXd::Zero(4, 8);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  N.setZero();
+  N.col(2).setOnes();
+  for (int i = 0; i < 4; ++i) {
+    cameras(i, 0) = width;        // pixel x = width * x
+    cameras(i, 5) = -height;      // pixel y = height * (1 - y): the photo's rows top first
+    cameras(i, 7) = height;
+  }
+  Eigen::MatrixXi F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  view.set_faces(F);
+  view.set_shape(V, N, cameras, {1, 1}, {0.0f, 0.0f});
+  target.bind();
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const glm::mat4 mv(1.0f);
+  const glm::mat4 proj = glm::ortho(0.0f, 1.0f, 0.0f, 1.0f, -1.0f, 1.0f);
+  view.draw(mv, proj, options);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+} // namespace
+
+// A textured face that straddles the photo subject's outline takes the photo
+// only inside it: past the outline its fragments are the untextured grey,
+// not the background colour the photo was filled with.
+TEST_F(GlContext, TheTexturedRegionEndsAtTheSubjectsOutlineWithinAFace) {
+  const int w = 32, h = 16;
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = &rgba[4 * (std::size_t(y) * w + x)];
+      const bool subject = x < w / 2; // the left half; the right half is background filled with red
+      p[0] = subject ? 20 : 230, p[1] = subject ? 220 : 20, p[2] = 20, p[3] = subject ? 255 : 0;
+      inside[std::size_t(y) * w + x] = subject;
+    }
+  render::MeshView view;
+  view.set_photo(w, h, rgba);
+  render::OffscreenTarget target(64, 32);
+  render::DrawOptions options;
+  const auto colour_at = [&](int x) { // the middle row of the picture
+    const std::vector<std::uint8_t> shot = target.read_rgba();
+    const std::uint8_t* p = &shot[4 * (std::size_t(16) * 64 + x)];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  // Without the subject's distances: the whole face takes the photo, red included.
+  draw_square(view, w, h, options, target);
+  auto right = colour_at(56);
+  EXPECT_GT(right[0], right[1] + 100) << "the filled background shows";
+  view.set_subject_distance(w, h, core::nearest_inside_pixels(inside, w, h).distance);
+  draw_square(view, w, h, options, target);
+  const auto left = colour_at(8);
+  right = colour_at(56);
+  EXPECT_GT(left[1], left[0] + 100) << "the subject (green) where it is";
+  EXPECT_LT(std::abs(right[0] - right[1]), 12) << "grey past the outline, not red: " << right[0] << " " << right[1];
+  EXPECT_LT(std::abs(right[1] - right[2]), 16);
+  options.fragment_outline = false; // the per-face rule, as exports have it
+  draw_square(view, w, h, options, target);
+  right = colour_at(56);
+  EXPECT_GT(right[0], right[1] + 100);
 }
