@@ -221,10 +221,11 @@ void Viewer::build_solver_panel() {
   changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
   hint("The iteration limit: the alternation stops here if it has not converged");
   int mode = static_cast<int>(params_.deform_mode);
-  const char* modes[] = {"laplacian", "arap", "sr-arap"};
-  changed |= ImGui::Combo("deform", &mode, modes, 3);
+  const char* modes[] = {"laplacian", "arap", "sr-arap", "asap"}; // in DeformMode's order
+  changed |= ImGui::Combo("deform", &mode, modes, 4);
   hint("laplacian: Laplacian coordinates (the paper's Eq. 3), fast, no rotations;\n"
-       "arap: as-rigid-as-possible with bending (the default); sr-arap: smoothed rotations");
+       "arap: as-rigid-as-possible with bending; sr-arap: smoothed rotations;\n"
+       "asap (the default): as-similar-as-possible, arap whose parts may also grow or shrink (a taper, a squat cup)");
   changed |= ImGui::Checkbox("deform the shape", &params_.deform);
   hint("Off: texture only, the mesh keeps its shape (as solve --no-deform)");
   int from = restart_from_original_ ? 0 : 1;

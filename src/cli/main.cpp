@@ -1,4 +1,5 @@
 // morphotex: texture and deform a triangle mesh from one casual photo.
+#include "io/scene.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/parallel.h"
@@ -35,9 +36,9 @@ int main(int argc, char** argv) {
   auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights");
   auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
   auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at");
-  std::string deform_mode = "arap", deform_camera = "global", global_camera = "robust";
-  auto* deform = solve_cmd->add_option("--deform", deform_mode, "arap (default, with bending stiffness), laplacian, or sr-arap")
-      ->check(CLI::IsMember({"arap", "laplacian", "sr-arap"}));
+  std::string deform_mode = "asap", deform_camera = "global", global_camera = "robust";
+  auto* deform = solve_cmd->add_option("--deform", deform_mode, "asap (default: as-similar-as-possible, parts may grow and shrink), arap (as-rigid-as-possible), laplacian, or sr-arap (both arap and asap with bending stiffness)")
+      ->check(CLI::IsMember({"arap", "asap", "laplacian", "sr-arap"}));
   solve_cmd->add_option("--deform-camera", deform_camera, "Camera of the projection term: global (default) or local")
       ->check(CLI::IsMember({"global", "local"}));
   bool no_deform = false;
@@ -89,9 +90,7 @@ int main(int argc, char** argv) {
   try {
     if (*solve_cmd) {
       solve.params.deform = !no_deform;
-      solve.params.deform_mode = deform_mode == "laplacian" ? core::DeformMode::Laplacian
-                                 : deform_mode == "sr-arap" ? core::DeformMode::SrArap
-                                                            : core::DeformMode::Arap;
+      solve.params.deform_mode = *io::parse_deform_mode(deform_mode); // checked above
       solve.params.deform_camera = deform_camera == "local" ? core::DeformCamera::Local : core::DeformCamera::Global;
       solve.params.global_camera =
           global_camera == "paper" ? core::GlobalCameraChoice::Paper : core::GlobalCameraChoice::Robust;

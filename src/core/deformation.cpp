@@ -278,6 +278,9 @@ struct Deformer::Impl {
   Eigen::MatrixXd rest_normals;          // M^-1 K V0: rest mean-curvature normals (Arap bending)
   double lambda = 0;                     // bending weight (Arap)
   double gamma = 0;                      // rotation smoothness weight (SrArap)
+  bool similar = false;                  // Asap: the local transforms are scaled rotations
+  double scale_smoothness = 0, scale_prior = 0;
+  Eigen::VectorXd rest_norm;             // Asap: sum_k w_k |e0_k|^2 (+ the bending term's |n0|^2), per vertex
 
   // Caches that depend only on the rest shape, the settings and the constraint points.
   std::unique_ptr<LinearSolver> solver;         // A = (1 - alpha) detail + anchor M, the same for x, y, z
@@ -354,7 +357,28 @@ struct Deformer::Impl {
     return b;
   }
 
+  /// Asap: smooths the fitted log-scales across the mesh (Jacobi sweeps of the
+  /// scale term's normal equations) and scales each rotation by its result.
+  void apply_smooth_scales(const Eigen::VectorXd& fitted, std::vector<Eigen::Matrix3d>& rotations) const {
+    Eigen::VectorXd x = fitted, next(n());
+    for (int sweep = 0; sweep < 12; ++sweep) {
+      for (Eigen::Index i = 0; i < n(); ++i) {
+        double total = 0, sum = 0;
+        for (int k = adj_start[i]; k < adj_start[i + 1]; ++k) {
+          total += adj_weight[k];
+          sum += adj_weight[k] * x(adj_index[k]);
+        }
+        const double neighbours = total > 0 ? sum / total : x(i);
+        next(i) = movable[i] ? (fitted(i) + scale_smoothness * neighbours) / (1 + scale_smoothness + scale_prior) : 0.0;
+      }
+      x.swap(next);
+    }
+    for (Eigen::Index i = 0; i < n(); ++i)
+      if (movable[i]) rotations[i] *= std::exp(x(i));
+  }
+
   void fit_rotations(const Eigen::MatrixXd& V, std::vector<Eigen::Matrix3d>& rotations) const {
+    Eigen::VectorXd log_scale = Eigen::VectorXd::Zero(similar ? n() : 0);
     Eigen::MatrixXd normals;
     if (lambda > 0) normals = inv_mass.asDiagonal() * (cotan * V);
     if (gamma == 0) {
@@ -375,8 +399,11 @@ struct Deformer::Impl {
             C += 2.0 * lambda * mass(i) * n * n0.transpose();
           }
           rotations[i] = closest_rotation(C);
+          // The best uniform scale for that rotation: trace(R^T C) / sum w |e0|^2.
+          if (similar) log_scale(i) = std::log(std::clamp((rotations[i].transpose() * C).trace() / rest_norm(i), 0.2, 5.0));
         }
       }, 256);
+      if (similar) apply_smooth_scales(log_scale, rotations);
       return;
     }
     // SR-ARAP: a Gauss-Seidel sweep, colour by colour, reading the neighbours' rotations.
@@ -463,6 +490,18 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
       d.lambda = settings.bending * operators.area;
       d.rest_normals = d.inv_mass.asDiagonal() * (K * V0);
       d.detail += d.lambda * SpMat(K * d.inv_mass.asDiagonal() * K);
+    }
+    if (settings.mode == DeformMode::Asap) {
+      d.similar = true;
+      d.scale_smoothness = settings.scale_smoothness;
+      d.scale_prior = settings.scale_prior;
+      d.rest_norm = Eigen::VectorXd::Zero(nv);
+      for (Eigen::Index i = 0; i < nv; ++i) {
+        for (int k = d.adj_start[i]; k < d.adj_start[i + 1]; ++k)
+          d.rest_norm(i) += d.adj_weight[k] * (V0.row(i) - V0.row(d.adj_index[k])).squaredNorm();
+        if (d.lambda > 0) d.rest_norm(i) += 2.0 * d.lambda * d.mass(i) * d.rest_normals.row(i).squaredNorm();
+        d.rest_norm(i) = std::max(d.rest_norm(i), 1e-300);
+      }
     }
   }
 }

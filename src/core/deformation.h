@@ -16,7 +16,8 @@ namespace morphotex::core {
 enum class DeformMode {
   Laplacian, ///< Laplacian coordinates (the paper's Eq. 3): one sparse solve, no rotations
   Arap,      ///< as-rigid-as-possible (Sorkine & Alexa 2007) plus rotated Laplacian coordinates for bending
-  SrArap     ///< as-rigid-as-possible with smoothed rotations (SR-ARAP, Levi & Gotsman 2014)
+  SrArap,    ///< as-rigid-as-possible with smoothed rotations (SR-ARAP, Levi & Gotsman 2014)
+  Asap       ///< as-similar-as-possible: Arap whose local transforms may also scale, the scales smooth
 };
 
 struct DeformSettings {
@@ -29,6 +30,12 @@ struct DeformSettings {
   /// sum_ij w_ij ||R_i - R_j||^2.
   double bending = 0.01;
   double anchor = 1e-2;      ///< weak pull of every vertex to where it is (makes every alpha solvable)
+  /// Asap: the log-scales s_i of the local transforms minimise
+  /// sum_i (s_i - fit_i)^2 + smoothness sum_ij wbar_ij (s_i - s_j)^2 + prior sum_i s_i^2
+  /// (wbar: each vertex's edge weights normalised), so that parts grow and
+  /// shrink as wholes and sizes drift back to 1 where nothing asks otherwise.
+  double scale_smoothness = 4.0;
+  double scale_prior = 0.05;
   int arap_iterations = 2;   ///< local/global rounds per call
   LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
 

@@ -51,7 +51,9 @@ struct SolverParams {
   int iterations = 20;
   double tolerance = 1e-3; ///< stop when |E_k - E_k-1| / E_k-1 falls below this
   bool deform = true;
-  DeformMode deform_mode = DeformMode::Arap;
+  /// Asap by default: on the ground-truth poses of docs/accuracy.md and on every demo it fits
+  /// closer than Arap (parts may grow and shrink); Arap stays for shapes that must keep their size.
+  DeformMode deform_mode = DeformMode::Asap;
   DeformCamera deform_camera = DeformCamera::Global;
   GlobalCameraChoice global_camera = GlobalCameraChoice::Robust;
   double bending = 0.01;           ///< bending stiffness (see DeformSettings::bending)

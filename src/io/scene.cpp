@@ -129,7 +129,7 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       const json& mode = p["deform"];
       const std::string text = mode.is_string() ? mode.get<std::string>() : mode.dump();
       if (const auto parsed = parse_deform_mode(text)) scene.params.deform = *parsed;
-      else throw InputError(name + "params.deform must be \"arap\", \"laplacian\" or \"sr-arap\", not " + mode.dump());
+      else throw InputError(name + "params.deform must be \"arap\", \"asap\", \"laplacian\" or \"sr-arap\", not " + mode.dump());
     }
   }
 
@@ -301,6 +301,7 @@ const char* deform_mode_name(core::DeformMode mode) {
   case core::DeformMode::Arap: return "arap";
   case core::DeformMode::SrArap: return "sr-arap";
   case core::DeformMode::Laplacian: return "laplacian";
+  case core::DeformMode::Asap: return "asap";
   }
   return "arap";
 }
@@ -309,6 +310,7 @@ std::optional<core::DeformMode> parse_deform_mode(std::string_view name) {
   if (name == "arap") return core::DeformMode::Arap;
   if (name == "laplacian") return core::DeformMode::Laplacian;
   if (name == "sr-arap") return core::DeformMode::SrArap;
+  if (name == "asap") return core::DeformMode::Asap;
   return std::nullopt;
 }
 

@@ -94,7 +94,7 @@ TEST_F(SolveCommand, DeformedResultKeepsCountAndReplacesEarlierResult) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(out / "report.json"));
   EXPECT_DOUBLE_EQ(report["params"]["alpha"].get<double>(), 0.6);
-  EXPECT_EQ(report["params"]["deform"], "arap");
+  EXPECT_EQ(report["params"]["deform"], "asap") << "the default mode";
   EXPECT_LE(report["iterations"].size(), 5u);
   // A failing run into the same folder leaves the earlier result whole.
   json bad = scene_;

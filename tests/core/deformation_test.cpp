@@ -270,3 +270,56 @@ TEST(Deformation, SrArapRotationsAreSmootherThanAraps) {
   const auto once = b.fit_rotations(noisy, {});
   EXPECT_LE(b.detail_energy(noisy, smoothed), b.detail_energy(noisy, once) + 1e-12);
 }
+
+// As-similar-as-possible: a part that grows uniformly costs nothing, where
+// ARAP charges it as stretch; and pulled towards a larger copy of itself the
+// shape gets there, keeping its proportions.
+TEST(Deformation, AsapTakesAUniformlyScaledShapeAtNoDetailCost) {
+  const Shape& s = shape();
+  DeformSettings arap, asap;
+  arap.mode = DeformMode::Arap;
+  asap.mode = DeformMode::Asap;
+  asap.scale_prior = 0; // nothing pulls the size back here
+  std::mt19937 rng(4);
+  const Eigen::Matrix3d R = random_rotation(rng);
+  const Eigen::MatrixXd grown = 1.3 * s.V0 * R.transpose();
+  const Deformer a(s.V0, s.operators, all_movable(), arap);
+  const Deformer b(s.V0, s.operators, all_movable(), asap);
+  const auto transforms = b.fit_rotations(grown, {});
+  for (std::size_t i = 0; i < transforms.size(); i += 17)
+    EXPECT_NEAR(std::cbrt(transforms[i].determinant()), 1.3, 1e-6) << "vertex " << i;
+  const double scale = (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).squaredNorm();
+  EXPECT_LT(b.detail_energy(grown, transforms), 1e-9 * scale);
+  EXPECT_GT(a.detail_energy(grown, a.fit_rotations(grown, {})), 1e-3 * scale) << "ARAP pays for the growth";
+}
+
+TEST(Deformation, AsapFollowsFeaturesThatAskForALargerShape) {
+  const Shape& s = shape();
+  const Eigen::MatrixXd target = 1.4 * s.V0;
+  // Every 7th vertex seen by an orthographic camera along z, pulled to the larger copy's projection.
+  ConstraintSet features;
+  AffineCamera camera;
+  camera.M << 1, 0, 0, 0, 1, 0;
+  camera.c.setZero();
+  for (Eigen::Index v = 0; v < s.V0.rows(); v += 7)
+    features.add({SurfacePoint::at_vertex(static_cast<int>(v)), camera, target.row(v).head<2>().transpose()});
+  const auto solve = [&](DeformMode mode) {
+    DeformSettings settings;
+    settings.mode = mode;
+    settings.alpha = 0.8;
+    const Deformer d(s.V0, s.operators, all_movable(), settings);
+    Eigen::MatrixXd V = s.V0;
+    std::vector<Eigen::Matrix3d> rotations;
+    for (int round = 0; round < 30; ++round) {
+      auto result = d.deform(V, rotations, features);
+      V = std::move(result.V);
+      rotations = std::move(result.rotations);
+    }
+    return V;
+  };
+  const auto error = [&](const Eigen::MatrixXd& V) { // in the image plane, over every vertex
+    return (V.leftCols<2>() - target.leftCols<2>()).rowwise().norm().mean();
+  };
+  const double arap = error(solve(DeformMode::Arap)), asap = error(solve(DeformMode::Asap));
+  EXPECT_LT(asap, 0.5 * arap) << "asap " << asap << ", arap " << arap;
+}

@@ -39,6 +39,7 @@ double median_error(const SyntheticScene& scene, const Snapshot& snap) {
 TEST(Solver, DeformationBeatsTextureOnlyOnKnownBend) {
   const SyntheticScene& scene = bent_tube();
   SolverParams params;
+  params.iterations = 60; // asap's scales settle slowly: about 47 steps on this tube (arap: 18)
   const Snapshot deformed = solve(scene.problem, params);
   params.deform = false;
   const Snapshot texture_only = solve(scene.problem, params);

@@ -1,0 +1,164 @@
+// The deformation modes on ground-truth cases made from CGAL's real meshes:
+// each mesh posed by a known bend, twist or taper, seen by a known camera
+// (the photo rendered from the posed mesh, with its silhouette), P features
+// from that projection. For texture only and each deformation mode, solved to
+// convergence (at most 40 iterations) with the cases' params (alpha 0.5,
+// beta 2, epsilon 0.001): the median distance, in photo pixels, from each
+// visible vertex's photo coordinate to its true one, and the result's
+// silhouette IoU under the global camera. Prints the table of docs/accuracy.md.
+//   morphotex_deformation_accuracy [P] [MESH.off...]   (default: 24; the fetched cow, camel, homer)
+#include "core/operators.h"
+#include "core/raster.h"
+#include "core/shapes.h"
+#include "core/solver.h"
+#include "core/synthetic_scene.h"
+#include "io/mesh_io.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+using namespace morphotex;
+using namespace morphotex::core;
+
+namespace {
+
+Mesh normalised(Mesh m) {
+  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+  m.V.rowwise() -= 0.5 * (lo + hi);
+  Eigen::Index longest = 0;
+  (hi - lo).maxCoeff(&longest);
+  if (longest != 0) m.V.col(0).swap(m.V.col(longest));
+  if (longest != 0) m.F.col(1).swap(m.F.col(2)); // a swap of axes mirrors: keep the faces outward
+  m.V /= bounding_box_diagonal(m.V);
+  return m;
+}
+
+Eigen::MatrixXd twist_about_x(const Eigen::MatrixXd& V, double angle) {
+  const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
+  Eigen::MatrixXd out = V;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double a = angle * (V(v, 0) - lo) / (hi - lo);
+    out(v, 1) = std::cos(a) * V(v, 1) - std::sin(a) * V(v, 2);
+    out(v, 2) = std::sin(a) * V(v, 1) + std::cos(a) * V(v, 2);
+  }
+  return out;
+}
+
+Eigen::MatrixXd taper_along_x(const Eigen::MatrixXd& V, double amount) {
+  const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
+  Eigen::MatrixXd out = V;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double s = 1 - amount * (V(v, 0) - lo) / (hi - lo);
+    out(v, 1) *= s;
+    out(v, 2) *= s;
+  }
+  return out;
+}
+
+/// The posed mesh uniformly larger at one end: a part that grows, not only turns.
+Eigen::MatrixXd grow_along_x(const Eigen::MatrixXd& V, double amount) {
+  const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
+  Eigen::MatrixXd out = V;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double t = (V(v, 0) - lo) / (hi - lo), s = 1 + amount * t * t;
+    out.row(v) = V.row(v) * s;
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Outcome {
+  double median_px = 0, iou = 0;
+  int iterations = 0;
+};
+
+Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode) {
+  SolverParams params;
+  params.deform = deform;
+  params.deform_mode = mode;
+  params.epsilon = 1e-3;
+  params.iterations = 40;
+  Solver solver(scene.problem, params);
+  std::optional<Snapshot> last;
+  while (!solver.converged() && solver.iteration() < params.iterations) last = solver.step();
+  Outcome o;
+  std::vector<double> e;
+  for (Eigen::Index v = 0; v < last->uv.rows(); ++v)
+    if (scene.seen[v]) e.push_back((last->uv.row(v) - scene.true_uv.row(v)).norm());
+  o.median_px = median(e);
+  // The result's outline under the global camera against the photo subject's, as report.json's silhouette_iou.
+  Eigen::MatrixXd projected(last->V.rows(), 2);
+  for (Eigen::Index i = 0; i < last->V.rows(); ++i)
+    projected.row(i) = last->global_camera.project(last->V.row(i).transpose()).transpose();
+  const auto& p = scene.problem;
+  const auto seen = covered_pixels(p.mesh.F, projected, {}, p.image_width, p.image_height);
+  std::size_t both = 0, either = 0;
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const bool subject = p.alpha[k] >= 128;
+    both += seen[k] && subject;
+    either += seen[k] || subject;
+  }
+  o.iou = either ? double(both) / double(either) : 0.0;
+  o.iterations = last->iteration;
+  return o;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  int P = 24;
+  std::vector<std::string> paths;
+  for (int k = 1; k < argc; ++k) {
+    if (k == 1 && std::atoi(argv[k]) > 0) P = std::atoi(argv[k]);
+    else paths.emplace_back(argv[k]);
+  }
+  if (paths.empty())
+    for (const char* name : {"cow", "camel", "homer"})
+      paths.push_back(std::string(MORPHOTEX_SOURCE_DIR) + "/assets/fetched/cgal/" + name + ".off");
+  const std::vector<std::pair<const char*, DeformMode>> modes = {{"arap", DeformMode::Arap}, {"asap", DeformMode::Asap}};
+  std::printf("P = %d. Each cell: median texture error (px) / silhouette IoU / iterations.\n\n", P);
+  std::printf("| mesh | pose | texture only | arap | asap |\n|---|---|---|---|---|\n");
+  std::vector<double> arap_px, asap_px;
+  for (const auto& path : paths) {
+    const Mesh mesh = normalised(io::load_mesh(path));
+    const std::string name = std::filesystem::path(path).stem().string();
+    const std::vector<std::pair<std::string, Eigen::MatrixXd>> poses = {
+        {"bend 40°", bend_about_z(mesh.V, 40 * std::numbers::pi / 180, 0.1, 0.15)},
+        {"twist 45°", twist_about_x(mesh.V, 45 * std::numbers::pi / 180)},
+        {"taper 30 %", taper_along_x(mesh.V, 0.3)},
+        {"grow 40 %", grow_along_x(mesh.V, 0.4)},
+    };
+    for (const auto& [pose, posed] : poses) {
+      SyntheticSceneOptions o;
+      o.features = P;
+      const SyntheticScene scene = make_posed_scene(mesh, posed, o);
+      const Outcome texture = solve(scene, false, DeformMode::Arap);
+      std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), pose.c_str(), texture.median_px, texture.iou);
+      for (const auto& [mode_name, mode] : modes) {
+        const Outcome d = solve(scene, true, mode);
+        (mode == DeformMode::Arap ? arap_px : asap_px).push_back(d.median_px);
+        std::printf(" %.2f / %.3f / %d |", d.median_px, d.iou, d.iterations);
+      }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+  }
+  int asap_better = 0;
+  for (std::size_t k = 0; k < arap_px.size(); ++k) asap_better += asap_px[k] < arap_px[k];
+  std::printf("\nmedian over the cases: arap %.2f px, asap %.2f px; asap better on %d of %zu\n", median(arap_px),
+              median(asap_px), asap_better, arap_px.size());
+  return 0;
+}
