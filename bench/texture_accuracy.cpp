@@ -9,6 +9,7 @@
 #include "core/cameras.h"
 #include "core/operators.h"
 #include "core/shapes.h"
+#include "poses.h"
 #include "core/solver.h"
 #include "core/synthetic_scene.h"
 #include "io/mesh_io.h"
@@ -31,6 +32,7 @@
 
 using namespace morphotex;
 using namespace morphotex::core;
+using namespace morphotex::bench;
 
 namespace {
 
@@ -63,40 +65,6 @@ private:
   std::vector<SurfaceMesh::Vertex_index> vertices_;
   std::map<int, Eigen::VectorXd> cache_;
 };
-
-/// The mesh centred, its longest extent along x, scaled to a unit bounding-box diagonal.
-Mesh normalised(Mesh m) {
-  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
-  m.V.rowwise() -= 0.5 * (lo + hi);
-  Eigen::Index longest = 0;
-  (hi - lo).maxCoeff(&longest);
-  if (longest != 0) m.V.col(0).swap(m.V.col(longest));
-  if (longest != 0) m.F.col(1).swap(m.F.col(2)); // a swap of axes mirrors: keep the faces outward
-  m.V /= bounding_box_diagonal(m.V);
-  return m;
-}
-
-Eigen::MatrixXd twist_about_x(const Eigen::MatrixXd& V, double angle) {
-  const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
-  Eigen::MatrixXd out = V;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const double a = angle * (V(v, 0) - lo) / (hi - lo);
-    out(v, 1) = std::cos(a) * V(v, 1) - std::sin(a) * V(v, 2);
-    out(v, 2) = std::sin(a) * V(v, 1) + std::cos(a) * V(v, 2);
-  }
-  return out;
-}
-
-Eigen::MatrixXd taper_along_x(const Eigen::MatrixXd& V, double amount) {
-  const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
-  Eigen::MatrixXd out = V;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const double s = 1 - amount * (V(v, 0) - lo) / (hi - lo);
-    out(v, 1) *= s;
-    out(v, 2) *= s;
-  }
-  return out;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;

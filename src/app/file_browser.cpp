@@ -25,19 +25,18 @@ fs::path expand_home(const std::string& typed) {
   return typed;
 }
 
-/// True when `inner` is `outer` or lies under it (both made absolute and normal, links resolved where they exist).
-bool inside(const fs::path& inner, const fs::path& outer) {
+} // namespace
+
+bool path_inside(const fs::path& inner, const fs::path& outer) {
   std::error_code ec;
   const fs::path a = fs::weakly_canonical(inner, ec), b = fs::weakly_canonical(outer, ec);
   auto i = a.begin(), j = b.begin();
   for (; j != b.end(); ++i, ++j) {
-    if (j->empty()) continue; // a trailing separator
+    if (j->empty()) break; // a trailing separator: the last element
     if (i == a.end() || *i != *j) return false;
   }
   return true;
 }
-
-} // namespace
 
 FileBrowser::FileBrowser(Mode mode, const fs::path& folder, std::vector<std::string> extensions)
     : mode_(mode), extensions_(std::move(extensions)) {
@@ -69,7 +68,7 @@ bool FileBrowser::of_kind(const fs::path& path) const {
 
 std::string FileBrowser::protected_reason(const fs::path& path) const {
   for (const auto& [folder, reason] : protected_)
-    if (inside(path, folder)) return reason;
+    if (path_inside(path, folder)) return reason;
   return {};
 }
 

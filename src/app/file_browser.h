@@ -65,6 +65,10 @@ private:
   std::string listing_error_;
 };
 
+/// True when `inner` is `outer` or lies under it (both made absolute and
+/// normal, links resolved where they exist).
+[[nodiscard]] bool path_inside(const std::filesystem::path& inner, const std::filesystem::path& outer);
+
 /// The files opened or saved lately, newest first, kept in a small text file
 /// (one path per line) so that File > Open Recent lives across sessions.
 class RecentFiles {

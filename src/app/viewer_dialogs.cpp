@@ -17,25 +17,18 @@ namespace morphotex::app {
 
 namespace {
 
-bool inside(const fs::path& inner, const fs::path& outer) {
-  std::error_code ec;
-  const fs::path a = fs::weakly_canonical(inner, ec), b = fs::weakly_canonical(outer, ec);
-  const auto [end_b, at_a] = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
-  return end_b == b.end() || (std::next(end_b) == b.end() && end_b->empty());
-}
-
 constexpr const char* kDemoNote = "The demos are part of morphotex: save your copy somewhere else.";
 
 } // namespace
 
-bool Viewer::is_demo() const { return !scene_.path.empty() && inside(scene_.path, examples_dir()); }
+bool Viewer::is_demo() const { return !scene_.path.empty() && path_inside(scene_.path, examples_dir()); }
 
 fs::path Viewer::output_folder() const {
   // Beside the scene; for a demo, the folder morphotex was started in (unless that is the demos' own).
   std::error_code ec;
   if (!is_demo()) return fs::absolute(scene_.path, ec).parent_path();
   const fs::path here = fs::current_path(ec);
-  if (!inside(here, examples_dir())) return here;
+  if (!path_inside(here, examples_dir())) return here;
   const char* home = std::getenv("HOME");
   return home ? fs::path(home) : here;
 }

@@ -105,6 +105,19 @@ TEST(FileBrowser, FolderModeTakesANewOrAnExistingFolder) {
   fs::remove_all(dir);
 }
 
+TEST(FileBrowser, PathInsideFollowsTheFoldersNotTheSpelling) {
+  const fs::path dir = fresh("inside");
+  fs::create_directories(dir / "examples" / "landmarks");
+  using morphotex::app::path_inside;
+  EXPECT_TRUE(path_inside(dir / "examples" / "elephant.json", dir / "examples"));
+  EXPECT_TRUE(path_inside(dir / "examples" / "landmarks" / "x.txt", dir / "examples/"));
+  EXPECT_TRUE(path_inside(dir / "examples", dir / "examples"));
+  EXPECT_FALSE(path_inside(dir / "examples" / ".." / "mine.json", dir / "examples"));
+  EXPECT_FALSE(path_inside(dir / "examples-copy" / "a.json", dir / "examples")) << "a name that only begins alike";
+  EXPECT_FALSE(path_inside(dir, dir / "examples"));
+  fs::remove_all(dir);
+}
+
 TEST(RecentFiles, KeepsTheNewestFirstWithoutRepeatsAcrossSessionsAndHidesWhatIsGone) {
   const fs::path dir = fresh("recent");
   const fs::path store = dir / "config" / "morphotex" / "recent.txt";
