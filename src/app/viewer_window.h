@@ -1,10 +1,14 @@
 #pragma once
 
 // The viewer's window state, shared by its parts:
-//   viewer_scene.cpp   the scene, its features and autosave, the solver worker, saving and exporting
-//   viewer_view.cpp    the 3D view: cameras, picking, drawing, overlays, input, screenshots
-//   viewer_panels.cpp  the ImGui panels: solver, display, features, photo, the quit dialog
+//   viewer_scene.cpp   the scene (loaded in the background), its features and autosave, the solver
+//                      worker, saving and exporting
+//   viewer_view.cpp    the 3D view: cameras, framing, picking, drawing, overlays, input, screenshots
+//   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, photo, help, the quit dialog
+//   viewer_dialogs.cpp the file dialogs (New scene, Open, Save As, Export) over FileBrowser
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
+// GL-free parts, tested on their own: camera_controller, feature_editor,
+// file_browser, new_scene, progress, solver_worker (and its should_adopt).
 
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
