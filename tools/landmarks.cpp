@@ -15,6 +15,8 @@
 //   frame SCALE DX DY  optional: zoom and shift of the render frame
 //   param NAME VALUE   optional, copied into the scene's params
 //   camera frame       optional: the render frame's camera is the scene's known camera
+//   mask  X,Y X,Y ...  optional: a polygon around the photo's subject (for a photo
+//                      without alpha), written as the scene's "mask"
 //   NAME  RX RY  PX PY one landmark: render pixel, photo pixel
 //   NAME  vI    PX PY  one landmark on mesh vertex I (for generated meshes)
 #include "core/mesh.h"
@@ -22,7 +24,7 @@
 #include "core/raster.h"
 #include "core/shapes.h"
 #include "io/image.h"
-#include "io/image.h"
+#include "io/subject_mask.h"
 #include "io/mesh_io.h"
 #include "io/preview.h"
 
@@ -54,6 +56,7 @@ struct Spec {
   double frame_scale = 1, frame_dx = 0, frame_dy = 0;
   nlohmann::json params = nlohmann::json::object();
   bool frame_is_camera = false;
+  io::SubjectMask mask;
   std::vector<Landmark> landmarks;
 };
 
@@ -84,6 +87,17 @@ Spec read_spec(const fs::path& file) {
       std::string which;
       if (!(words >> which) || which != "frame") fail();
       spec.frame_is_camera = true;
+    } else if (key == "mask") {
+      io::MaskPolygon polygon;
+      std::string point;
+      while (words >> point) {
+        Eigen::Vector2d p;
+        char comma = 0;
+        if (!(std::istringstream(point) >> p.x() >> comma >> p.y()) || comma != ',') fail();
+        polygon.push_back(p);
+      }
+      if (polygon.size() < 3) fail();
+      spec.mask.polygons.push_back(polygon);
     } else if (key == "param") {
       std::string name;
       double value = 0;
@@ -275,6 +289,7 @@ int scene(const Spec& spec, const fs::path& out) {
   }
   if (failures) return 1;
   if (!spec.params.empty()) doc["params"] = spec.params;
+  if (!spec.mask.empty()) doc["mask"] = io::mask_to_json(spec.mask);
   if (spec.frame_is_camera)
     doc["camera"] = {{"M", {{frame.M(0, 0), frame.M(0, 1), frame.M(0, 2)}, {frame.M(1, 0), frame.M(1, 1), frame.M(1, 2)}}},
                      {"c", {frame.c(0), frame.c(1)}}};

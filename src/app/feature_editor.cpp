@@ -2,20 +2,23 @@
 
 namespace morphotex::app {
 
-void FeatureEditor::reset(Features features) {
+void FeatureEditor::reset(Features features, Mask mask) {
   features_ = std::move(features);
+  mask_ = std::move(mask);
   undo_.clear();
   redo_.clear();
   dirty_ = false;
   ++revision_;
 }
 
-void FeatureEditor::record() {
-  undo_.push_back(features_);
+void FeatureEditor::push_undo(State before) {
+  undo_.push_back(std::move(before));
   redo_.clear();
   dirty_ = true;
   ++revision_;
 }
+
+void FeatureEditor::record() { push_undo({features_, mask_}); }
 
 void FeatureEditor::add(const io::FeatureSpec& feature) {
   record();
@@ -53,17 +56,31 @@ void FeatureEditor::preview(Features features) {
   ++revision_;
 }
 
-void FeatureEditor::commit_drag(const Features& before) {
-  undo_.push_back(before);
-  redo_.clear();
-  dirty_ = true;
-  ++revision_;
+void FeatureEditor::commit_drag(const Features& before) { push_undo({before, mask_}); }
+
+void FeatureEditor::add_mask_polygon(io::MaskPolygon polygon) {
+  if (polygon.size() < 3) return;
+  record();
+  mask_.push_back(std::move(polygon));
+}
+
+void FeatureEditor::clear_mask() {
+  if (mask_.empty()) return;
+  record();
+  mask_.clear();
+}
+
+void FeatureEditor::replace_all(Features features, Mask mask) {
+  record();
+  features_ = std::move(features);
+  mask_ = std::move(mask);
 }
 
 bool FeatureEditor::undo() {
   if (undo_.empty()) return false;
-  redo_.push_back(features_);
-  features_ = undo_.back();
+  redo_.push_back({features_, mask_});
+  features_ = std::move(undo_.back().features);
+  mask_ = std::move(undo_.back().mask);
   undo_.pop_back();
   dirty_ = true;
   ++revision_;
@@ -72,8 +89,9 @@ bool FeatureEditor::undo() {
 
 bool FeatureEditor::redo() {
   if (redo_.empty()) return false;
-  undo_.push_back(features_);
-  features_ = redo_.back();
+  undo_.push_back({features_, mask_});
+  features_ = std::move(redo_.back().features);
+  mask_ = std::move(redo_.back().mask);
   redo_.pop_back();
   dirty_ = true;
   ++revision_;

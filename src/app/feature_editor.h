@@ -7,14 +7,19 @@
 
 namespace morphotex::app {
 
-/// The scene's feature pairs with undo and redo of every edit. Each edit
-/// stores the whole list before it, so undo restores it exactly.
+/// The scene's feature pairs and the subject outlines drawn on its photo,
+/// with undo and redo of every edit. Each edit stores the whole state before
+/// it, so undo restores it exactly.
 class FeatureEditor {
 public:
   using Features = std::vector<io::FeatureSpec>;
+  using Mask = std::vector<io::MaskPolygon>;
 
-  void reset(Features features); ///< a newly loaded scene: no history, not dirty
+  /// A newly loaded scene: no history, not dirty.
+  void reset(Features features, Mask mask = {});
   [[nodiscard]] const Features& features() const { return features_; }
+  /// The polygons drawn around the photo's subject (io::SubjectMask::polygons).
+  [[nodiscard]] const Mask& mask() const { return mask_; }
 
   void add(const io::FeatureSpec& feature);
   void remove(int index);
@@ -24,6 +29,11 @@ public:
   /// Replaces the list without recording (a drag in progress); commit_drag records it.
   void preview(Features features);
   void commit_drag(const Features& before);
+
+  void add_mask_polygon(io::MaskPolygon polygon);
+  void clear_mask();
+  /// Replaces the features and the polygons as one undoable step (an autosave restored).
+  void replace_all(Features features, Mask mask);
 
   bool undo();
   bool redo();
@@ -35,9 +45,15 @@ public:
   [[nodiscard]] int revision() const { return revision_; }
 
 private:
+  struct State {
+    Features features;
+    Mask mask;
+  };
   void record();
+  void push_undo(State before);
   Features features_;
-  std::vector<Features> undo_, redo_;
+  Mask mask_;
+  std::vector<State> undo_, redo_;
   bool dirty_ = false;
   int revision_ = 0;
 };

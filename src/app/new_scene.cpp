@@ -80,7 +80,7 @@ std::string new_scene_path(const std::string& mesh, const std::string& photo) {
 io::Scene new_scene(const std::string& mesh, const std::string& photo) {
   io::Scene scene;
   scene.mesh = io::load_mesh(mesh);
-  scene.image = io::load_image(photo);
+  io::set_photo(scene, io::load_image(photo, false));
   scene.path = new_scene_path(mesh, photo);
   const fs::path folder = fs::path(scene.path).parent_path();
   scene.mesh_path = fs::absolute(mesh).string();

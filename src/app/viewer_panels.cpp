@@ -165,6 +165,7 @@ void Viewer::build_help_window() {
       {"  click", "the photo point of the pair being made"},
       {"  drag a marker", "move that pair's pixel"},
       {"  wheel / right drag", "zoom about the cursor / pan"},
+      {"  with \"draw subject\" on", "click or drag around the subject; the first point, a double-click or Enter closes"},
       {"Keys", ""},
       {"  R", "frame the model from the front"},
       {"  G", "view from the global camera (as the photo sees it)"},
@@ -397,7 +398,67 @@ void Viewer::build_feature_list() {
   ImGui::EndChild();
 }
 
+void Viewer::build_mask_tools() {
+  if (ImGui::Checkbox("draw subject", &drawing_mask_)) {
+    lasso_.clear();
+    if (drawing_mask_) {
+      if (pending_) end_pair();
+      say("outline the photo's subject: click points around it (or drag), then click the first point, "
+          "double-click or press Enter");
+    }
+  }
+  hint("Say what the photo's subject is where the photo has no alpha (a JPEG) or a wrong one:\n"
+       "click points around it or drag freehand; the first point, a double-click or Enter closes it,\n"
+       "Backspace takes the last point back, Esc drops the outline. Outlines add up; the scene saves\n"
+       "them as its \"mask\". The texture stops at the subject, and the outline term pulls the mesh's\n"
+       "contour onto it.");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(editor_.mask().empty());
+  if (ImGui::Button("clear")) {
+    const std::size_t n = editor_.mask().size();
+    editor_.clear_mask();
+    sync_mask();
+    say("cleared " + std::to_string(n) + " subject outlines (Ctrl+Z brings them back)");
+  }
+  ImGui::EndDisabled();
+  hint("Removes the outlines drawn here (a mask file named by the scene stays)");
+  ImGui::SameLine();
+  const std::size_t n = editor_.mask().size();
+  if (n > 0) ImGui::TextDisabled("%zu outline%s", n, n == 1 ? "" : "s");
+  else if (!scene_.mask.file_entry.empty()) ImGui::TextDisabled("mask %s", scene_.mask.file_entry.c_str());
+  else if (scene_.image.has_alpha) ImGui::TextDisabled("subject: the photo's alpha");
+  else ImGui::TextDisabled("no subject: the whole photo");
+}
+
+void Viewer::close_lasso() {
+  if (lasso_.size() < 3) {
+    say("an outline needs 3 points or more");
+    return;
+  }
+  editor_.add_mask_polygon(std::move(lasso_));
+  lasso_.clear();
+  sync_mask();
+  say("subject outline " + std::to_string(editor_.mask().size()) +
+      " added: the texture and the outline term follow the new subject (Ctrl+Z undoes)");
+}
+
+bool Viewer::handle_mask_input(bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom) {
+  if (!drawing_mask_) return false;
+  const auto near_first = [&] { return lasso_.size() >= 3 && (lasso_.front() - mouse_pixel).norm() * zoom < 8; };
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && lasso_.size() >= 3) {
+    close_lasso();
+  } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    if (near_first()) close_lasso();
+    else lasso_.push_back(mouse_pixel);
+  } else if (hovered && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !lasso_.empty() &&
+             (lasso_.back() - mouse_pixel).norm() * zoom > 5 && !near_first()) {
+    lasso_.push_back(mouse_pixel); // freehand
+  }
+  return true;
+}
+
 void Viewer::build_photo_panel() {
+  build_mask_tools();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float fit = 0.94f * std::min(avail.x / scene_.image.width, avail.y / scene_.image.height); // room for markers at the border
@@ -411,10 +472,27 @@ void Viewer::build_photo_panel() {
   draw->PushClipRect(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), true);
   draw->AddRectFilled(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), IM_COL32(40, 42, 46, 255));
   const ImVec2 end(photo_origin_.x + scene_.image.width * zoom, photo_origin_.y + scene_.image.height * zoom);
-  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), photo_origin_, end);
+  const auto texture = [](unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id)); };
+  // A scene's mask: the whole photo dimmed behind its subject, so that what is left out still shows.
+  if (!scene_.mask.empty() && view_->photo_as_loaded_texture())
+    draw->AddImage(texture(view_->photo_as_loaded_texture()), photo_origin_, end, ImVec2(0, 0), ImVec2(1, 1),
+                   IM_COL32(255, 255, 255, 90));
+  draw->AddImage(texture(view_->photo_texture()), photo_origin_, end);
   auto to_panel = [&](const Eigen::Vector2d& p) {
     return ImVec2(photo_origin_.x + float(p.x()) * zoom, photo_origin_.y + float(p.y()) * zoom);
   };
+  if (drawing_mask_) {
+    for (const auto& polygon : editor_.mask())
+      for (std::size_t k = 0; k < polygon.size(); ++k)
+        draw->AddLine(to_panel(polygon[k]), to_panel(polygon[(k + 1) % polygon.size()]), IM_COL32(255, 90, 220, 230),
+                      1.5f);
+    for (std::size_t k = 0; k < lasso_.size(); ++k) {
+      if (k + 1 < lasso_.size()) draw->AddLine(to_panel(lasso_[k]), to_panel(lasso_[k + 1]), IM_COL32(255, 230, 60, 255), 2.0f);
+      draw->AddCircleFilled(to_panel(lasso_[k]), k == 0 ? 5.0f : 2.5f, IM_COL32(255, 230, 60, 255));
+    }
+    if (!lasso_.empty())
+      draw->AddLine(to_panel(lasso_.back()), ImGui::GetIO().MousePos, IM_COL32(255, 230, 60, 150), 1.0f);
+  }
   if (show_outline_ && snapshot_) draw_outline(draw, to_panel);
   const auto& features = editor_.features();
   for (std::size_t j = 0; j < features.size(); ++j) {
@@ -445,6 +523,7 @@ void Viewer::build_photo_panel() {
   const Eigen::Vector2d mouse_pixel((io.MousePos.x - photo_origin_.x) / zoom, (io.MousePos.y - photo_origin_.y) / zoom);
   const bool inside = mouse_pixel.x() >= 0 && mouse_pixel.y() >= 0 && mouse_pixel.x() <= scene_.image.width &&
                       mouse_pixel.y() <= scene_.image.height;
+  if (handle_mask_input(hovered, mouse_pixel, zoom)) return; // the outline tool has the clicks
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     // Grab a marker, or finish a pending pair.
     photo_drag_ = -1;

@@ -65,7 +65,9 @@ bool Viewer::finish_loading() {
 
 void Viewer::adopt(io::Scene scene) {
   scene_ = std::move(scene);
-  editor_.reset(scene_.features);
+  editor_.reset(scene_.features, scene_.mask.polygons);
+  drawing_mask_ = false;
+  lasso_.clear();
   // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
@@ -73,14 +75,7 @@ void Viewer::adopt(io::Scene scene) {
   io::apply_scene_params(scene_.params, params_);
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
-  view_->set_photo(scene_.image.width, scene_.image.height, scene_.image.rgba);
-  if (scene_.image.has_alpha) {
-    // The subject's outline, per fragment: each pixel's distance to the subject.
-    std::vector<std::uint8_t> inside(static_cast<std::size_t>(scene_.image.width) * scene_.image.height);
-    for (std::size_t k = 0; k < inside.size(); ++k) inside[k] = scene_.image.rgba[4 * k + 3] >= 128;
-    view_->set_subject_distance(scene_.image.width, scene_.image.height,
-                                core::nearest_inside_pixels(inside, scene_.image.width, scene_.image.height).distance);
-  }
+  upload_photo();
   camera_.reset(scene_.mesh.V);
   if (view_rect_.z > 1 && view_rect_.w > 1) camera_.frame(scene_.mesh.V, view_rect_.z / view_rect_.w);
   snapshot_.reset();
@@ -91,6 +86,44 @@ void Viewer::adopt(io::Scene scene) {
   upload_original();
 }
 
+io::Scene Viewer::scene_file() const {
+  // What the file holds: no mesh or photo (copied on every edit, they would cost a frame).
+  io::Scene file;
+  file.path = scene_.path;
+  file.mesh_entry = scene_.mesh_entry;
+  file.image_entry = scene_.image_entry;
+  file.features = scene_.features;
+  file.params = scene_.params;
+  file.mask.file_entry = scene_.mask.file_entry;
+  file.mask.file_path = scene_.mask.file_path;
+  file.mask.polygons = scene_.mask.polygons;
+  return file;
+}
+
+void Viewer::upload_photo() {
+  const io::Image& image = scene_.image;
+  view_->set_photo(image.width, image.height, image.rgba);
+  if (!scene_.mask.empty()) view_->set_photo_as_loaded(scene_.photo.width, scene_.photo.height, scene_.photo.rgba);
+  if (!image.has_alpha) {
+    view_->set_subject_distance(0, 0, {});
+    return;
+  }
+  // The subject's outline, per fragment: each pixel's distance to the subject.
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(image.width) * image.height);
+  for (std::size_t k = 0; k < inside.size(); ++k) inside[k] = image.rgba[4 * k + 3] >= 128;
+  view_->set_subject_distance(image.width, image.height,
+                              core::nearest_inside_pixels(inside, image.width, image.height).distance);
+}
+
+bool Viewer::sync_mask() {
+  if (editor_.mask() == scene_.mask.polygons) return false;
+  scene_.mask.polygons = editor_.mask();
+  io::update_subject(scene_);
+  upload_photo();
+  restart(false, true);
+  return true;
+}
+
 std::string Viewer::autosave_path() const {
   const fs::path p(scene_.path);
   return (p.parent_path() / (p.stem().string() + ".autosave.json")).string();
@@ -99,7 +132,7 @@ std::string Viewer::autosave_path() const {
 void Viewer::write_autosave() {
   if (!editor_.dirty()) return;
   try {
-    io::Scene copy = scene_;
+    io::Scene copy = scene_file();
     copy.features = editor_.features();
     io::save_scene(autosave_path(), copy);
   } catch (const std::exception& e) {
@@ -114,9 +147,8 @@ bool Viewer::restore_autosave() {
   try {
     // The autosave sits beside the scene and names the same mesh and photo.
     const io::Scene saved = io::load_scene(path, false);
-    const auto before = editor_.features();
-    editor_.preview(saved.features);
-    editor_.commit_drag(before); // one undoable step, and unsaved
+    editor_.replace_all(saved.features, saved.mask.polygons); // one undoable step, and unsaved
+    sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
   } catch (const std::exception& e) {
@@ -125,14 +157,16 @@ bool Viewer::restore_autosave() {
   }
 }
 
-void Viewer::restart(bool from_original) {
+void Viewer::restart(bool from_original, bool photo_changed) {
   scene_.features = editor_.features();
   write_autosave();
   try {
-    // An edit goes to the worker's living solver as features only; a scene
-    // (or a reset to its original shape) as a whole problem.
-    requested_generation_ = from_original ? worker_.set_problem(io::to_problem(scene_), params_, true)
-                                          : worker_.set_features(io::to_features(scene_));
+    // An edit goes to the worker's living solver as features only; a scene,
+    // a new subject (the mesh the same: the solver lives on) or a reset to
+    // the original shape as a whole problem.
+    requested_generation_ = from_original || photo_changed
+                                ? worker_.set_problem(io::to_problem(scene_), params_, from_original)
+                                : worker_.set_features(io::to_features(scene_));
     if (auto_run_) worker_.run();
   } catch (const std::exception& e) {
     say(e.what());
@@ -215,12 +249,13 @@ void Viewer::save_scene_as(const std::string& path) {
     const fs::path relative = fs::relative(absolute, folder, ec);
     return ec || relative.empty() ? absolute.string() : relative.generic_string();
   };
-  io::Scene copy = scene_;
+  io::Scene copy = scene_file();
   copy.path = target.string();
   copy.features = editor_.features();
   copy.params = io::scene_params_of(params_, scene_.params);
   copy.mesh_entry = entry(scene_.mesh_path);
   copy.image_entry = entry(scene_.image_path);
+  if (!scene_.mask.file_entry.empty()) copy.mask.file_entry = entry(scene_.mask.file_path);
   try {
     io::save_scene(copy.path, copy);
   } catch (const std::exception& e) {
@@ -232,6 +267,7 @@ void Viewer::save_scene_as(const std::string& path) {
   scene_.path = copy.path;
   scene_.mesh_entry = copy.mesh_entry;
   scene_.image_entry = copy.image_entry;
+  scene_.mask.file_entry = copy.mask.file_entry;
   scene_.features = copy.features;
   scene_.params = copy.params;
   fs::remove(autosave_path(), ec);
@@ -295,6 +331,10 @@ void Viewer::say(const std::string& message) {
 }
 
 void Viewer::begin_pair(const Pick& pick) {
+  if (drawing_mask_) { // the photo's clicks are the pair's again
+    drawing_mask_ = false;
+    lasso_.clear();
+  }
   if (!pending_) {
     const auto status = worker_.status();
     resume_after_pair_ = status.running || status.busy;
@@ -317,6 +357,12 @@ void Viewer::undo(bool redo) {
     return;
   }
   selected_ = -1; // the rows may have moved
+  const std::size_t outlines = scene_.mask.polygons.size();
+  if (sync_mask()) {
+    say(std::string(redo ? "redone" : "undone") + ": " + std::to_string(editor_.mask().size()) +
+        " subject outlines (were " + std::to_string(outlines) + ")");
+    return;
+  }
   restart(false);
   say(std::string(redo ? "redone" : "undone") + ": " + std::to_string(editor_.features().size()) + " pairs (were " +
       std::to_string(before) + ")");

@@ -105,10 +105,18 @@ private:
   /// Edits not yet saved also go to SCENE.autosave.json after every change, so
   /// that a crash or a killed session loses nothing; a successful save removes it.
   [[nodiscard]] std::string autosave_path() const;
+  /// The scene as its file holds it: entries, features, params, mask; no mesh or pixels.
+  [[nodiscard]] io::Scene scene_file() const;
   void write_autosave();
   bool restore_autosave();
-  /// Sends the current features and parameters to the worker.
-  void restart(bool from_original);
+  /// Sends the current features and parameters to the worker (and the
+  /// photo's subject when the mask changed).
+  void restart(bool from_original, bool photo_changed = false);
+  /// The photo textures and the subject's distance field, from the scene's image.
+  void upload_photo();
+  /// Takes the editor's subject outlines into the scene (its image composed
+  /// again, the solver told) when they differ from it; true when they did.
+  bool sync_mask();
   void upload_original();
   void upload();
   /// Ctrl+S: in place, or through Save As for a demo (never overwritten).
@@ -183,6 +191,11 @@ private:
   void build_display_panel();
   void build_feature_list();
   void build_photo_panel();
+  /// The subject outline tool above the photo: draw, clear, what it does.
+  void build_mask_tools();
+  /// Clicks and drags on the photo while the outline tool is on; true when it took the mouse.
+  bool handle_mask_input(bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom);
+  void close_lasso();
   void build_quit_dialog();
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
@@ -225,6 +238,8 @@ private:
   std::string title_, reported_progress_, reported_error_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
+  bool drawing_mask_ = false;  ///< the photo panel's clicks draw the subject's outline
+  io::MaskPolygon lasso_;      ///< the outline being drawn, photo pixels
   std::future<io::Scene> loading_;
   std::string loading_what_;
   bool loading_fresh_ = false;

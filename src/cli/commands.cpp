@@ -28,7 +28,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (options.threads > 0) core::set_thread_count(options.threads);
   const io::Scene scene = io::load_scene(options.scene);
   // Before any work: the result must not replace the inputs or unrelated files.
-  io::check_result_folder(options.out, {options.scene, scene.mesh_path, scene.image_path});
+  io::check_result_folder(options.out, {options.scene, scene.mesh_path, scene.image_path, scene.mask.file_path});
   core::SolverParams params = options.params;
   // Scene params under command-line flags.
   core::SolverParams from_scene = params;

@@ -9,6 +9,7 @@ add_library(morphotex_io
   preview.cpp
   result_writer.cpp
   scene.cpp
+  subject_mask.cpp
 )
 target_include_directories(morphotex_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(morphotex_io PUBLIC morphotex::core morphotex::json PRIVATE morphotex::openmesh morphotex::stb morphotex::tinygltf)

@@ -160,14 +160,14 @@ void check_photo_header(const std::string& path, const std::string& bytes) {
   if (format == PhotoFormat::Tga) check_tga(path, bytes);
 }
 
-Image load_image(const std::string& path) {
+Image load_image(const std::string& path, bool bleed) {
   std::error_code ec;
   if (path.empty()) throw IoError("the scene names no photo file (\"image\" is empty)");
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": photo not found");
-  return decode_image(path, read_file(path, "photo"));
+  return decode_image(path, read_file(path, "photo"), bleed);
 }
 
-Image decode_image(const std::string& path, const std::string& bytes) {
+Image decode_image(const std::string& path, const std::string& bytes, bool bleed) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw IoError(path + ": the photo file is over 2 GB");
   check_photo_header(path, bytes);
@@ -182,7 +182,7 @@ Image decode_image(const std::string& path, const std::string& bytes) {
   image.rgba.assign(data, data + static_cast<std::size_t>(w) * h * 4);
   stbi_image_free(data);
   if (w <= 0 || h <= 0) throw IoError(path + ": the photo is empty");
-  if (image.has_alpha) bleed_subject_colours(image);
+  if (bleed && image.has_alpha) bleed_subject_colours(image);
   return image;
 }
 

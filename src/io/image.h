@@ -28,11 +28,12 @@ void check_photo_header(const std::string& path, const std::string& bytes);
 /// channel the colours under the transparent background are replaced by the
 /// nearest subject colour (alpha kept), so that texture filtering and faces
 /// that overlap the outline take the subject's colour, not the background's.
+/// \param bleed false: the colours as in the file (a scene's mask may replace the alpha later)
 /// \throw IoError naming the file when it is missing or cannot be decoded
-[[nodiscard]] Image load_image(const std::string& path);
+[[nodiscard]] Image load_image(const std::string& path, bool bleed = true);
 
 /// load_image on bytes already read; `path` names them in messages.
-[[nodiscard]] Image decode_image(const std::string& path, const std::string& bytes);
+[[nodiscard]] Image decode_image(const std::string& path, const std::string& bytes, bool bleed = true);
 
 /// The colour replacement that load_image does for photos with alpha.
 void bleed_subject_colours(Image& image);

@@ -209,6 +209,7 @@ void check_result_folder(const std::string& dir, const std::vector<std::string>&
   const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
   if (ec) throw InputError(dir + ": cannot resolve the output folder (" + ec.message() + ")");
   for (const auto& input : inputs) {
+    if (input.empty()) continue; // none (a scene without a mask file)
     const fs::path in = fs::weakly_canonical(fs::absolute(input), ec);
     if (ec) continue; // an input that cannot be resolved was refused when it was read
     const auto mismatch = std::mismatch(target.begin(), target.end(), in.begin(), in.end());

@@ -150,6 +150,10 @@ Scene parse_scene(const std::string& path, std::string_view text) {
     scene.params.camera = camera;
   }
 
+  if (doc.contains("mask") && !doc["mask"].is_null()) {
+    scene.mask = parse_mask(doc["mask"], name);
+    if (!scene.mask.file_entry.empty()) scene.mask.file_path = resolve(path, scene.mask.file_entry);
+  }
   return scene;
 }
 
@@ -201,10 +205,19 @@ Scene load_scene(const std::string& path, bool solvable) {
   if (!fs::is_regular_file(path, ec)) throw IoError(path + ": scene file not found");
   Scene scene = parse_scene(path, read_file(path, "scene file"));
   scene.mesh = load_mesh(scene.mesh_path);
-  scene.image = load_image(scene.image_path);
+  Image photo = load_image(scene.image_path, false);
+  load_mask_file(scene.mask, photo.width, photo.height);
+  set_photo(scene, std::move(photo));
   check_scene_features(scene, solvable);
   return scene;
 }
+
+void set_photo(Scene& scene, Image photo) {
+  scene.photo = std::move(photo);
+  update_subject(scene);
+}
+
+void update_subject(Scene& scene) { scene.image = compose_subject(scene.photo, scene.mask); }
 
 std::vector<core::Feature> to_features(const Scene& scene) {
   std::vector<core::Feature> features;
@@ -257,6 +270,7 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
   if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);
   if (!params.empty()) doc["params"] = params;
+  if (!scene.mask.empty()) doc["mask"] = mask_to_json(scene.mask);
   if (const auto& cam = scene.params.camera)
     doc["camera"] = {{"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
                      {"c", {cam->c(0), cam->c(1)}}};

@@ -2,6 +2,7 @@
 
 #include "core/solver.h"
 #include "io/image.h"
+#include "io/subject_mask.h"
 
 #include <nlohmann/json.hpp>
 
@@ -42,8 +43,8 @@ struct SceneParams {
 };
 
 /// SCENE.json: {"mesh": ..., "image": ..., "features": [...], "params": {...},
-/// "camera": {"M": [[3], [3]], "c": [2]}}, paths relative to the scene file;
-/// params and camera optional.
+/// "camera": {"M": [[3], [3]], "c": [2]}, "mask": ...}, paths relative to the
+/// scene file; params, camera and mask (SubjectMask) optional.
 struct Scene {
   std::string path;       ///< the scene file
   std::string mesh_path;  ///< as resolved against the scene's folder
@@ -51,7 +52,9 @@ struct Scene {
   std::string mesh_entry; ///< as written in the file
   std::string image_entry;
   core::Mesh mesh;
-  Image image;
+  Image photo;      ///< as decoded: the colours and alpha of the file
+  SubjectMask mask; ///< where the scene says what the subject is
+  Image image;      ///< what is textured with: the photo, the mask as its alpha (set_photo, update_subject)
   std::vector<FeatureSpec> features;
   SceneParams params;
 };
@@ -74,6 +77,13 @@ void check_scene_features(Scene& scene, bool solvable);
 /// \throw IoError for files that are missing or unreadable
 /// \throw InputError naming the file and feature for bad content
 [[nodiscard]] Scene load_scene(const std::string& path, bool solvable = true);
+
+/// Sets the scene's photo (as decoded, colours untouched) and composes the
+/// image textured with from it and the scene's mask.
+void set_photo(Scene& scene, Image photo);
+
+/// Composes the image again after the mask changed.
+void update_subject(Scene& scene);
 
 /// The scene's features as surface points with their pixels.
 [[nodiscard]] std::vector<core::Feature> to_features(const Scene& scene);

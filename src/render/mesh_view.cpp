@@ -61,6 +61,7 @@ MeshView::~MeshView() {
   glDeleteBuffers(6, buffers);
   unsigned textures[] = {textured_texture_, stretch_texture_, photo_, outside_};
   glDeleteTextures(4, textures);
+  if (photo_as_loaded_) glDeleteTextures(1, &photo_as_loaded_);
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -94,8 +95,10 @@ void MeshView::set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, con
   glBindTexture(GL_TEXTURE_BUFFER, 0);
 }
 
-void MeshView::set_photo(int width, int height, const std::vector<std::uint8_t>& rgba) {
-  glBindTexture(GL_TEXTURE_2D, photo_);
+namespace {
+
+void upload_rgba(unsigned texture, int width, int height, const std::vector<std::uint8_t>& rgba) {
+  glBindTexture(GL_TEXTURE_2D, texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   glGenerateMipmap(GL_TEXTURE_2D);
@@ -104,7 +107,18 @@ void MeshView::set_photo(int width, int height, const std::vector<std::uint8_t>&
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+} // namespace
+
+void MeshView::set_photo(int width, int height, const std::vector<std::uint8_t>& rgba) {
+  upload_rgba(photo_, width, height, rgba);
   photo_size_ = glm::vec2(width, height);
+}
+
+void MeshView::set_photo_as_loaded(int width, int height, const std::vector<std::uint8_t>& rgba) {
+  if (!photo_as_loaded_) glGenTextures(1, &photo_as_loaded_);
+  upload_rgba(photo_as_loaded_, width, height, rgba);
 }
 
 void MeshView::set_subject_distance(int width, int height, const std::vector<float>& distance) {

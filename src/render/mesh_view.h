@@ -37,6 +37,10 @@ public:
   /// RGBA rows top to bottom.
   void set_photo(int width, int height, const std::vector<std::uint8_t>& rgba);
   [[nodiscard]] unsigned photo_texture() const { return photo_; }
+  /// The photo before a scene's mask set its alpha (the photo panel shows
+  /// it dimmed behind the subject); 0 until set.
+  void set_photo_as_loaded(int width, int height, const std::vector<std::uint8_t>& rgba);
+  [[nodiscard]] unsigned photo_as_loaded_texture() const { return photo_as_loaded_; }
   /// Per photo pixel, its distance in pixels to the photo's subject (0
   /// inside; width x height, rows top first), or nothing for a photo without
   /// a silhouette. A textured face's fragments fade to the untextured colour
@@ -51,7 +55,7 @@ private:
   std::unique_ptr<GlProgram> program_;
   unsigned vao_ = 0, positions_ = 0, normals_ = 0, cameras_ = 0, indices_ = 0;
   unsigned textured_buffer_ = 0, textured_texture_ = 0, stretch_buffer_ = 0, stretch_texture_ = 0;
-  unsigned photo_ = 0, outside_ = 0;
+  unsigned photo_ = 0, outside_ = 0, photo_as_loaded_ = 0;
   float outline_band_ = 0;
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};

@@ -85,3 +85,31 @@ TEST(FeatureEditor, RenameIsAnUndoableEdit) {
   EXPECT_TRUE(same(editor.features(), start));
   EXPECT_FALSE(editor.undo());
 }
+
+TEST(FeatureEditor, SubjectOutlinesAreUndoneLikeFeatures) {
+  FeatureEditor editor;
+  FeatureEditor::Features start(1);
+  start[0].vertex = 2;
+  editor.reset(start, {{{0, 0}, {5, 0}, {5, 5}}});
+  const auto original = editor.mask();
+  editor.add_mask_polygon({{10, 10}, {20, 10}}); // two points close nothing
+  EXPECT_FALSE(editor.dirty());
+  editor.add_mask_polygon({{10, 10}, {20, 10}, {20, 20}});
+  FeatureSpec added;
+  added.vertex = 7;
+  editor.add(added);
+  editor.clear_mask();
+  EXPECT_TRUE(editor.mask().empty());
+  EXPECT_EQ(editor.features().size(), 2u);
+  ASSERT_TRUE(editor.undo()); // the clear
+  EXPECT_EQ(editor.mask().size(), 2u);
+  ASSERT_TRUE(editor.undo()); // the feature
+  EXPECT_EQ(editor.mask().size(), 2u);
+  EXPECT_EQ(editor.features().size(), 1u);
+  ASSERT_TRUE(editor.undo()); // the polygon
+  EXPECT_EQ(editor.mask(), original);
+  EXPECT_FALSE(editor.undo());
+  ASSERT_TRUE(editor.redo());
+  EXPECT_EQ(editor.mask().size(), 2u);
+  EXPECT_EQ(editor.mask()[1][2], Eigen::Vector2d(20, 20));
+}

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -336,6 +337,58 @@ TEST(ViewerInput, MissesAndTheIterationLimitAreSaidAndParametersAreKeptWithTheSc
   const auto reopened = nlohmann::json::parse(slurp(dir / "reopened.json"));
   EXPECT_DOUBLE_EQ(reopened["params"]["alpha"].get<double>(), 0.25) << "restored on opening";
   EXPECT_EQ(reopened["params"]["iterations"].get<int>(), 3);
+  fs::remove_all(dir);
+}
+
+// The photo panel's outline tool: clicks around the subject, Enter closes
+// the outline, Ctrl+S saves it as the scene's mask; Ctrl+Z takes it back.
+TEST(ViewerInput, ASubjectOutlineDrawnOnThePhotoIsSavedAsTheScenesMask) {
+  const fs::path dir = fresh("mask");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    tap() { xdotool mousemove $1 $2; sleep 0.2; xdotool mousedown 1; sleep 0.1; xdotool mouseup 1; sleep 0.3; }
+    tap 1083 55                           # "draw subject", above the photo
+    tap 1273 387; tap 1393 387; tap 1393 507; tap 1273 507   # a square around the photo's middle
+    xdotool keydown Return; sleep 0.2; xdotool keyup Return
+    sleep 1
+    xdotool mousemove 698 447 key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/drawn.json
+    xdotool key ctrl+z
+    sleep 1
+    xdotool key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/undone.json
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string() +
+                               " OUT=" + dir.string(),
+                           script),
+            0);
+  const std::string log = slurp(dir / "viewer.log");
+  EXPECT_NE(log.find("subject outline 1 added"), std::string::npos) << log;
+  const auto drawn = nlohmann::json::parse(slurp(dir / "drawn.json"));
+  ASSERT_TRUE(drawn.contains("mask")) << drawn.dump() << "\n" << log;
+  ASSERT_EQ(drawn["mask"]["polygons"].size(), 1u);
+  const auto& square = drawn["mask"]["polygons"][0];
+  ASSERT_EQ(square.size(), 4u);
+  // Its corners on the photo: 120 screen pixels apart, and the photo's middle inside.
+  const io::Scene opened = io::load_scene(scene.string(), false);
+  const double side = square[1][0].get<double>() - square[0][0].get<double>();
+  EXPECT_GT(side, 50.0);
+  EXPECT_NEAR(square[2][1].get<double>() - square[1][1].get<double>(), side, 2.0);
+  EXPECT_FALSE(nlohmann::json::parse(slurp(dir / "undone.json")).contains("mask")) << "undone, then saved";
+  // The saved mask read back: the subject is the square.
+  auto doc = drawn;
+  std::ofstream(dir / "scene" / "drawn.json") << doc.dump();
+  const io::Scene with_mask = io::load_scene((dir / "scene" / "drawn.json").string(), false);
+  const auto alpha = with_mask.image.alpha();
+  const long inside = std::count(alpha.begin(), alpha.end(), 255);
+  EXPECT_NEAR(double(inside), side * side, 4 * side);
+  EXPECT_EQ(opened.image.width, with_mask.image.width);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 // Drives the real `morphotex` executable: bad input gets one clear line on
 // stderr, a non-zero exit and no output folder; good input writes the contract.
 #include "cli/cli_harness.h"
+#include "io/image.h"
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
@@ -255,4 +256,44 @@ TEST_F(SolveCommand, RefusesAnOutputFolderThatWouldLoseFiles) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("is not an earlier morphotex output"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(mine / "notes.txt"));
+}
+
+// A photo whose alpha says nothing (opaque everywhere, as a JPEG) gets its
+// subject from the scene's mask: the same mask as the lost alpha gives the
+// same result as the photo with its alpha.
+TEST_F(SolveCommand, AMaskGivesAnOpaquePhotoTheSubjectItsAlphaHad) {
+  const fs::path dir = work_ / "scene";
+  const morphotex::io::Image original = morphotex::io::load_image((dir / "photo.png").string(), false);
+  morphotex::io::Image opaque = original, mask = original;
+  for (std::size_t k = 0; k < original.rgba.size(); k += 4) {
+    opaque.rgba[k + 3] = 255;
+    const std::uint8_t v = original.rgba[k + 3] >= 128 ? 255 : 0;
+    mask.rgba[k] = mask.rgba[k + 1] = mask.rgba[k + 2] = v;
+    mask.rgba[k + 3] = 255;
+  }
+  morphotex::io::save_png((dir / "opaque.png").string(), opaque);
+  morphotex::io::save_png((dir / "subject.png").string(), mask);
+  const auto solve = [&](const json& doc, const std::string& name) {
+    std::ofstream(dir / (name + ".json")) << doc.dump();
+    const Outcome r = run("solve " + (dir / (name + ".json")).string() + " --out " + (work_ / name).string(), work_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(slurp(work_ / name / "report.json"));
+  };
+  const json with_alpha = solve(scene_, "alpha");
+  json doc = scene_;
+  doc["image"] = "opaque.png";
+  const json without = solve(doc, "opaque");
+  doc["mask"] = "subject.png";
+  const json masked = solve(doc, "masked");
+  // Without the subject the whole photo is the silhouette the result is compared with.
+  EXPECT_LT(without["silhouette_iou"].get<double>(), with_alpha["silhouette_iou"].get<double>() - 0.2);
+  EXPECT_EQ(masked["textured_faces"], with_alpha["textured_faces"]);
+  ASSERT_TRUE(masked.contains("silhouette_iou"));
+  EXPECT_NEAR(masked["silhouette_iou"].get<double>(), with_alpha["silhouette_iou"].get<double>(), 1e-9);
+  EXPECT_NEAR(masked["reprojection_error"]["mean"].get<double>(), with_alpha["reprojection_error"]["mean"].get<double>(),
+              1e-9);
+  // The photo written beside the result carries the subject as its alpha.
+  const morphotex::io::Image written = morphotex::io::load_image((work_ / "masked" / "photo.png").string(), false);
+  ASSERT_TRUE(written.has_alpha);
+  EXPECT_EQ(written.alpha(), morphotex::io::load_image((work_ / "alpha" / "photo.png").string(), false).alpha());
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iterator>
 #include <regex>
 
@@ -172,5 +173,98 @@ TEST(ImageIo, TransparentBackgroundTakesTheNearestSubjectColour) {
   EXPECT_EQ(far[0], 200);
   EXPECT_EQ(far[1], 10);
   EXPECT_EQ(far[3], 0); // still transparent: the silhouette is unchanged
+  fs::remove_all(dir);
+}
+
+TEST(SubjectMask, PolygonsCoverThePixelsWhoseCentresTheyHold) {
+  // A 10 x 10 square from (10, 10): exactly the pixels 10..19 in both axes.
+  const std::vector<io::MaskPolygon> square{{{10, 10}, {20, 10}, {20, 20}, {10, 20}}};
+  const std::vector<std::uint8_t> m = io::rasterize_polygons(square, 40, 30);
+  int count = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const bool in = m[static_cast<std::size_t>(y) * 40 + x] == 255;
+      count += in;
+      EXPECT_EQ(in, x >= 10 && x < 20 && y >= 10 && y < 20) << x << ", " << y;
+    }
+  EXPECT_EQ(count, 100);
+  // A triangle reaching past the photo's border is clipped, its area kept inside.
+  const std::vector<io::MaskPolygon> triangle{{{-50, 0}, {100, 0}, {100, 150}}};
+  const auto t = io::rasterize_polygons(triangle, 100, 100);
+  const long covered = std::count(t.begin(), t.end(), 255);
+  // Inside the photo it leaves out the corner y > x + 50: 100^2 - 50^2 / 2.
+  EXPECT_NEAR(double(covered), 8750.0, 60.0);
+}
+
+// A photo without alpha (as JPEG or RGB PNG) gets its subject from a mask
+// file and drawn polygons; the scene writes both back.
+TEST(SubjectMask, AMaskGivesAPhotoWithoutAlphaItsSubject) {
+  const fs::path dir = fresh_folder("mask");
+  const auto synthetic = core::make_bent_tube_scene({.segments = 16, .rings = 8, .width = 200, .height = 150});
+  io::save_mesh((dir / "m.off").string(), synthetic.problem.mesh);
+  // Opaque everywhere (save_png writes RGBA): the mask replaces the alpha, as for a JPEG's none.
+  io::Image photo{200, 150, synthetic.rgba, false};
+  for (std::size_t k = 0; k < photo.rgba.size(); k += 4) photo.rgba[k + 3] = 255;
+  io::save_png((dir / "p.png").string(), photo);
+  io::Image mask{200, 150, std::vector<std::uint8_t>(200 * 150 * 4, 0), false};
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 50; ++x)
+      for (int c = 0; c < 4; ++c) mask.rgba[4 * (static_cast<std::size_t>(y) * 200 + x) + c] = 255; // white left quarter
+  io::save_png((dir / "mask.png").string(), mask);
+  std::string features = "[";
+  for (std::size_t j = 0; j < synthetic.problem.features.size(); ++j)
+    features += (j ? "," : "") + std::string("{\"vertex\": ") + std::to_string(synthetic.problem.features[j].point.vertices(0)) +
+                ", \"pixel\": [" + std::to_string(synthetic.problem.features[j].pixel.x()) + ", " +
+                std::to_string(synthetic.problem.features[j].pixel.y()) + "]}";
+  features += "]";
+  const auto write = [&](const std::string& name, const std::string& mask_entry) {
+    std::ofstream(dir / name) << R"({"mesh": "m.off", "image": "p.png", "features": )" << features
+                              << ", \"mask\": " << mask_entry << "}";
+    return (dir / name).string();
+  };
+
+  const io::Scene from_file = io::load_scene(write("file.json", R"("mask.png")"));
+  ASSERT_TRUE(from_file.image.has_alpha);
+  const std::vector<std::uint8_t> a = from_file.image.alpha();
+  EXPECT_EQ(a[10], 255);
+  EXPECT_EQ(a[100], 0);
+  EXPECT_EQ(std::count(a.begin(), a.end(), 255), 50 * 150);
+  EXPECT_EQ(io::to_problem(from_file).alpha.size(), 200u * 150u) << "the solver gets the mask as the silhouette";
+  // The colours under the new background are the subject's, the photo's own are kept beside.
+  EXPECT_EQ(from_file.photo.rgba[4 * 100], photo.rgba[4 * 100]);
+
+  // Polygons unite with the file; written back, they read the same.
+  io::Scene both = io::load_scene(
+      write("both.json", R"({"file": "mask.png", "polygons": [[[100, 0], [110, 0], [110, 10], [100, 10]]]})"));
+  EXPECT_EQ(std::count(both.image.rgba.begin() + 3, both.image.rgba.end(), 255) > 0, true);
+  const std::vector<std::uint8_t> b = both.image.alpha();
+  EXPECT_EQ(std::count(b.begin(), b.end(), 255), 50 * 150 + 100);
+  io::save_scene((dir / "again.json").string(), both);
+  const io::Scene again = io::load_scene((dir / "again.json").string());
+  EXPECT_EQ(again.mask.file_entry, "mask.png");
+  ASSERT_EQ(again.mask.polygons.size(), 1u);
+  EXPECT_EQ(again.mask.polygons[0][2], Eigen::Vector2d(110, 10));
+  EXPECT_EQ(again.image.alpha(), b);
+
+  // Drawn later (the viewer): update_subject composes again.
+  both.mask.polygons.clear();
+  io::update_subject(both);
+  EXPECT_EQ(both.image.alpha(), a);
+
+  // Refused with the file, polygon and point named.
+  const auto refused = [&](const std::string& entry, const std::string& expected) {
+    try {
+      (void)io::load_scene(write("bad.json", entry));
+      ADD_FAILURE() << entry << " was read";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  io::save_png((dir / "small.png").string(), io::Image{20, 15, std::vector<std::uint8_t>(20 * 15 * 4, 255), false});
+  refused(R"("small.png")", "small.png: the mask is 20 x 15 pixels, but the photo is 200 x 150");
+  refused(R"("none.png")", "none.png: mask not found");
+  refused(R"({"polygons": [[[0, 0], [1, 0]]]})", "mask polygon 0 must be an array of at least 3 points");
+  refused(R"({"polygons": [[[0, 0], [1, 0], [1, "a"]]]})", "mask polygon 0 point 2");
+  refused("12", "bad.json: mask must be a file name");
   fs::remove_all(dir);
 }
