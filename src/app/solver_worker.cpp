@@ -1,6 +1,7 @@
 #include "app/solver_worker.h"
 
 #include "core/error.h"
+#include "core/raster.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -207,6 +208,11 @@ void SolverWorker::loop(std::stop_token stop) {
         std::lock_guard lock(mutex_);
         status_.phase = done == core::Phase::Visibility ? nullptr : core::to_string(static_cast<core::Phase>(static_cast<int>(done) + 1));
       });
+      // What the viewer draws from a snapshot is made here, not on its UI thread
+      // (15 ms for the 30 k lion: a dropped frame at every step).
+      if (snap)
+        snap->textured_outline = core::textured_region_outline(problem.mesh.F, snap->uv, snap->textured,
+                                                               problem.image_width, problem.image_height);
     } catch (const std::bad_alloc&) {
       error = "not enough memory for this step";
     } catch (const std::exception& e) {

@@ -217,7 +217,6 @@ void Viewer::upload() {
     view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();
-  rebuild_outline();
 }
 
 void Viewer::save_scene() {
@@ -389,19 +388,6 @@ void Viewer::solve_now(int max_iterations) {
   }
   std::fflush(stdout);
   upload();
-}
-
-void Viewer::rebuild_outline() {
-  outline_.clear();
-  if (!snapshot_) return;
-  // The photo pixels the textured faces take their colour from, outlined; at
-  // most 1024 cells on the long side, so that large photos stay cheap.
-  const double scale = std::min(1.0, 1024.0 / std::max(scene_.image.width, scene_.image.height));
-  const int w = std::max(1, static_cast<int>(scene_.image.width * scale));
-  const int h = std::max(1, static_cast<int>(scene_.image.height * scale));
-  const Eigen::MatrixXd grid_uv = snapshot_->uv * scale;
-  const auto mask = core::covered_pixels(scene_.mesh.F, grid_uv, snapshot_->textured, w, h);
-  for (const auto& [p, q] : core::mask_outline(mask, w, h)) outline_.emplace_back(p / scale, q / scale);
 }
 
 } // namespace morphotex::app

@@ -125,9 +125,6 @@ private:
   void save_scene_as(const std::string& path);
   void export_obj(const std::string& folder);
   void export_glb(const std::string& path);
-  /// The outline, on the photo, of the pixels the textured faces use. Rebuilt
-  /// per snapshot, not per frame.
-  void rebuild_outline();
 
   // The 3D view (viewer_view.cpp).
   [[nodiscard]] const Eigen::MatrixXd& shape() const;
@@ -210,7 +207,9 @@ private:
   void say(const std::string& message);
   template <typename ToPanel>
   void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
-    for (const auto& [a, b] : outline_) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
+    if (!snapshot_) return;
+    // Made with the snapshot on the worker's thread.
+    for (const auto& [a, b] : snapshot_->textured_outline) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
   }
 
   GLFWwindow* window_;
@@ -248,7 +247,6 @@ private:
   std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> outline_;
   std::optional<PhotoFrame> global_bounds_;
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
   std::string message_;

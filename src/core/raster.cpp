@@ -61,4 +61,16 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> mask_outline(const std:
   return segments;
 }
 
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>
+textured_region_outline(const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv, const std::vector<std::uint8_t>& textured,
+                        int width, int height) {
+  const double scale = std::min(1.0, 1024.0 / std::max(width, height));
+  const int w = std::max(1, static_cast<int>(width * scale));
+  const int h = std::max(1, static_cast<int>(height * scale));
+  const Eigen::MatrixXd grid_uv = uv * scale;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments = mask_outline(covered_pixels(F, grid_uv, textured, w, h), w, h);
+  for (auto& [p, q] : segments) p /= scale, q /= scale;
+  return segments;
+}
+
 } // namespace morphotex::core

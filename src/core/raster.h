@@ -68,4 +68,12 @@ struct DepthBuffer {
 [[nodiscard]] std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>
 mask_outline(const std::vector<std::uint8_t>& mask, int width, int height);
 
+/// The outline, on a width x height photo, of the pixels the textured faces
+/// take their colour from (uv: #V by 2 photo pixels), as segments in photo
+/// pixels; rastered at most 1024 cells on the long side, so that large
+/// photos stay cheap.
+[[nodiscard]] std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>
+textured_region_outline(const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv, const std::vector<std::uint8_t>& textured,
+                        int width, int height);
+
 } // namespace morphotex::core

@@ -110,6 +110,9 @@ struct Snapshot {
   Eigen::MatrixXd normals;     ///< #V by 3 unit vertex normals of V (area-weighted)
   std::vector<float> stretch;  ///< #F: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch
   std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets the photo
+  /// The outline of the textured region on the photo (core::textured_region_outline):
+  /// made for the viewer by its worker thread, empty from Solver::step.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> textured_outline;
   AffineCamera global_camera;  ///< mesh units to pixels
   double energy = 0, detail_term = 0, photo_term = 0;
   double silhouette_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units

@@ -1,6 +1,7 @@
 // Also built with ThreadSanitizer (worker_tsan_test): the UI thread posts
 // commands and reads snapshots while the worker steps.
 #include "app/solver_worker.h"
+#include "core/raster.h"
 #include "core/synthetic_scene.h"
 
 #include <gtest/gtest.h>
@@ -82,6 +83,26 @@ TEST(SolverWorker, StepAndResetAndBadFeaturesReportAnError) {
   worker.run();
   ASSERT_TRUE(wait_for([&] { return !worker.status().error.empty(); }));
   EXPECT_NE(worker.status().error.find("at least 4 features"), std::string::npos);
+}
+
+// What the viewer draws from a snapshot comes made with it, off the UI
+// thread: the outline of the textured region on the photo.
+TEST(SolverWorker, SnapshotsComeWithTheTexturedRegionsOutline) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  worker.set_problem(problem, core::SolverParams{}, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != nullptr; }));
+  const auto snap = worker.latest();
+  ASSERT_FALSE(snap->textured_outline.empty());
+  const auto expected = core::textured_region_outline(problem.mesh.F, snap->uv, snap->textured, problem.image_width,
+                                                      problem.image_height);
+  ASSERT_EQ(snap->textured_outline.size(), expected.size());
+  EXPECT_EQ(snap->textured_outline.front().first, expected.front().first);
+  // Every segment on the photo.
+  for (const auto& [p, q] : snap->textured_outline)
+    for (const auto& x : {p, q})
+      EXPECT_TRUE(x.x() >= 0 && x.y() >= 0 && x.x() <= problem.image_width && x.y() <= problem.image_height);
 }
 
 // The hand-off the viewer relies on: after a new problem or a reset, nothing
