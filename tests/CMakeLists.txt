@@ -45,6 +45,7 @@ target_compile_definitions(real_geodesic_tests PRIVATE MORPHOTEX_SOURCE_DIR="${P
 if(MORPHOTEX_BUILD_VIEWER)
   morphotex_test(app_tests
     app/camera_controller_test.cpp
+    app/background_writer_test.cpp
     app/feature_editor_test.cpp
     app/file_browser_test.cpp
     app/new_scene_test.cpp

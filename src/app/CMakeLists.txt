@@ -1,4 +1,5 @@
 add_library(morphotex_app
+  background_writer.cpp
   camera_controller.cpp
   demo_scenes.cpp
   feature_editor.cpp

@@ -22,6 +22,7 @@ void hint(const char* text) {
 } // namespace
 
 void Viewer::build_ui() {
+  if (const std::string failed = autosave_writer_.take_error(); !failed.empty()) say("autosave failed: " + failed);
   ImGuiIO& io = ImGui::GetIO();
   const float W = io.DisplaySize.x, H = io.DisplaySize.y;
   const float menu_h = ImGui::GetFrameHeight(), status_h = ImGui::GetFrameHeight() + 6;
@@ -585,8 +586,7 @@ void Viewer::build_quit_dialog() {
     ImGui::SameLine();
     if (ImGui::Button("Quit without saving (D)") || (no_typing && ImGui::IsKeyPressed(GLFW_KEY_D, false))) {
       // Discarded means discarded: the next open must not bring the edits back.
-      std::error_code ec;
-      std::filesystem::remove(autosave_path(), ec);
+      autosave_writer_.remove(autosave_path());
       quit_confirmed_ = true;
       glfwSetWindowShouldClose(window_, GLFW_TRUE);
       ImGui::CloseCurrentPopup();

@@ -134,7 +134,7 @@ void Viewer::write_autosave() {
   try {
     io::Scene copy = scene_file();
     copy.features = editor_.features();
-    io::save_scene(autosave_path(), copy);
+    autosave_writer_.write(autosave_path(), io::scene_to_json(copy).dump(2) + "\n");
   } catch (const std::exception& e) {
     say(std::string("autosave failed: ") + e.what());
   }
@@ -142,6 +142,7 @@ void Viewer::write_autosave() {
 
 bool Viewer::restore_autosave() {
   const std::string path = autosave_path();
+  autosave_writer_.flush(); // an autosave of this scene still on its way is part of it
   std::error_code ec;
   if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
   try {
@@ -229,8 +230,7 @@ void Viewer::save_scene() {
   try {
     io::save_scene(scene_.path, scene_);
     editor_.mark_saved();
-    std::error_code ec;
-    fs::remove(autosave_path(), ec);
+    autosave_writer_.remove(autosave_path());
     recent_.add(scene_.path);
     say("saved " + scene_.path);
   } catch (const std::exception& e) {
@@ -262,14 +262,14 @@ void Viewer::save_scene_as(const std::string& path) {
     return;
   }
   // The edits now live in the new file: the old scene's autosave would bring them back there.
-  fs::remove(autosave_path(), ec);
+  autosave_writer_.remove(autosave_path());
   scene_.path = copy.path;
   scene_.mesh_entry = copy.mesh_entry;
   scene_.image_entry = copy.image_entry;
   scene_.mask.file_entry = copy.mask.file_entry;
   scene_.features = copy.features;
   scene_.params = copy.params;
-  fs::remove(autosave_path(), ec);
+  autosave_writer_.remove(autosave_path());
   editor_.mark_saved();
   recent_.add(scene_.path);
   say("saved " + scene_.path);

@@ -8,8 +8,9 @@
 //   viewer_dialogs.cpp the file dialogs (New scene, Open, Save As, Export) over FileBrowser
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
 // GL-free parts, tested on their own: camera_controller, feature_editor,
-// file_browser, new_scene, progress, solver_worker (and its should_adopt).
+// file_browser, new_scene, progress, solver_worker (and its should_adopt), background_writer.
 
+#include "app/background_writer.h"
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
@@ -244,6 +245,7 @@ private:
   bool loading_fresh_ = false;
   std::chrono::steady_clock::time_point loading_since_;
   RecentFiles recent_{RecentFiles::default_store()};
+  BackgroundWriter autosave_writer_; ///< the autosave after every edit, off the UI thread
   std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
