@@ -75,6 +75,7 @@ double median(std::vector<double> v) {
 struct Score {
   double median = 0;       ///< over the vertices the photo shows
   double feature_max = 0;  ///< the texture at the features
+  double feature_mean = 0;
 };
 
 Score score(const SyntheticScene& scene, const Eigen::MatrixXd& uv) {
@@ -83,8 +84,11 @@ Score score(const SyntheticScene& scene, const Eigen::MatrixXd& uv) {
   for (Eigen::Index v = 0; v < uv.rows(); ++v)
     if (scene.seen[v]) e.push_back((uv.row(v) - scene.true_uv.row(v)).norm());
   s.median = median(e);
-  for (const auto& f : scene.problem.features)
-    s.feature_max = std::max(s.feature_max, (uv.row(f.point.vertices(0)).transpose() - f.pixel).norm());
+  for (const auto& f : scene.problem.features) {
+    const double d = (uv.row(f.point.vertices(0)).transpose() - f.pixel).norm();
+    s.feature_max = std::max(s.feature_max, d);
+    s.feature_mean += d / static_cast<double>(scene.problem.features.size());
+  }
   return s;
 }
 
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
       paths.push_back(std::string(MORPHOTEX_SOURCE_DIR) + "/assets/fetched/cgal/" + name + ".off");
   constexpr double epsilon = 1e-3; // the cases' scene params: alpha 0.5, beta 2, epsilon 0.001
   std::printf("| mesh | pose | P | morphotex median (px) | reference median (px) | morphotex / reference | "
-              "morphotex max at features (px) | reference max at features (px) |\n");
+              "morphotex at features, mean / max (px) | reference at features, mean / max (px) |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
   std::vector<double> ratios;
   for (const auto& path : paths) {
@@ -158,8 +162,9 @@ int main(int argc, char** argv) {
         const Score ours = score(scene, snap.uv);
         const Score ref = score(scene, reference_uv(scene, exact, epsilon));
         ratios.push_back(ours.median / ref.median);
-        std::printf("| %s | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(), pose.c_str(), P,
-                    ours.median, ref.median, ours.median / ref.median, ours.feature_max, ref.feature_max);
+        std::printf("| %s | %s | %d | %.2f | %.2f | %.2f | %.2f / %.2f | %.2f / %.2f |\n", name.c_str(), pose.c_str(), P,
+                    ours.median, ref.median, ours.median / ref.median, ours.feature_mean, ours.feature_max,
+                    ref.feature_mean, ref.feature_max);
         std::fflush(stdout);
       }
   }

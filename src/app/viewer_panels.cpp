@@ -166,6 +166,7 @@ void Viewer::build_help_window() {
       {"  click", "the photo point of the pair being made"},
       {"  drag a marker", "move that pair's pixel"},
       {"  wheel / right drag", "zoom about the cursor / pan"},
+      {"  click / right-click a ghost", "take / drop a pair proposed by Suggest (Features panel)"},
       {"  with \"draw subject\" on", "click or drag around the subject; the first point, a double-click or Enter closes"},
       {"Keys", ""},
       {"  R", "frame the model from the front"},
@@ -378,6 +379,22 @@ void Viewer::build_feature_list() {
   ImGui::BeginDisabled(features.empty());
   if (ImGui::Button("Clear all")) clear_features();
   ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!snapshot_ || !scene_.image.has_alpha);
+  if (ImGui::Button("Suggest")) suggest_features();
+  ImGui::EndDisabled();
+  hint("Proposes pairs along the photo subject's outline where the model's contour, seen from the\n"
+       "global camera, misses it: ghost markers on the photo. Click a ghost to take it as a feature,\n"
+       "right-click to drop it. Needs a subject (the photo's alpha or a drawn outline).");
+  if (!suggestions_.empty()) {
+    ImGui::SameLine();
+    if (ImGui::Button("Accept all")) accept_suggestions(-1);
+    ImGui::SameLine();
+    if (ImGui::Button("Drop all")) {
+      say("dropped " + std::to_string(suggestions_.size()) + " suggestions");
+      suggestions_.clear();
+    }
+  }
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Remove every feature pair (one undoable step: Ctrl+Z)");
   ImGui::BeginChild("feature list", ImVec2(0, 0), true);
@@ -429,6 +446,52 @@ void Viewer::build_mask_tools() {
   else if (!scene_.mask.file_entry.empty()) ImGui::TextDisabled("mask %s", scene_.mask.file_entry.c_str());
   else if (scene_.image.has_alpha) ImGui::TextDisabled("subject: the photo's alpha");
   else ImGui::TextDisabled("no subject: the whole photo");
+}
+
+void Viewer::suggest_features() {
+  if (!snapshot_ || !scene_.image.has_alpha) return;
+  const int W = scene_.image.width, H = scene_.image.height;
+  const double diagonal = std::hypot(W, H);
+  std::vector<Eigen::Vector2d> taken;
+  for (const auto& f : editor_.features()) taken.push_back(f.pixel);
+  // Gaps over 2 px and within 8 % of the photo; 4 % apart: a handful along the outline, not a fringe.
+  suggestions_ = core::suggest_outline_pairs(scene_.mesh.F, snapshot_->V, snapshot_->global_camera, scene_.image.alpha(),
+                                             W, H, taken, 8, 2.0, 0.08 * diagonal, 0.04 * diagonal);
+  say(suggestions_.empty()
+          ? std::string("no suggestions: the model's contour follows the subject's outline (or is too far from it)")
+          : std::to_string(suggestions_.size()) +
+                " pairs suggested along the outline: click a ghost on the photo to take it, right-click to drop it");
+}
+
+void Viewer::accept_suggestions(int k) {
+  if (suggestions_.empty() || k >= static_cast<int>(suggestions_.size())) return;
+  const auto before = editor_.features();
+  auto features = before;
+  const std::size_t first = k < 0 ? 0 : static_cast<std::size_t>(k), last = k < 0 ? suggestions_.size() : first + 1;
+  for (std::size_t s = first; s < last; ++s) {
+    io::FeatureSpec spec;
+    spec.vertex = suggestions_[s].vertex;
+    spec.pixel = suggestions_[s].pixel;
+    spec.name = "outline " + std::to_string(features.size());
+    features.push_back(spec);
+  }
+  suggestions_.erase(suggestions_.begin() + static_cast<std::ptrdiff_t>(first),
+                     suggestions_.begin() + static_cast<std::ptrdiff_t>(last));
+  editor_.preview(std::move(features));
+  editor_.commit_drag(before); // one undoable step
+  say("took " + std::to_string(last - first) + " suggested pairs (Ctrl+Z undoes)");
+  restart(false);
+}
+
+int Viewer::suggestion_at(ImVec2 point, const std::function<ImVec2(const Eigen::Vector2d&)>& to_panel) const {
+  int best = -1;
+  float best_distance = 8.0f;
+  for (std::size_t k = 0; k < suggestions_.size(); ++k) {
+    const ImVec2 p = to_panel(suggestions_[k].pixel);
+    const float d = std::hypot(p.x - point.x, p.y - point.y);
+    if (d < best_distance) best_distance = d, best = static_cast<int>(k);
+  }
+  return best;
 }
 
 void Viewer::close_lasso() {
@@ -505,6 +568,14 @@ void Viewer::build_photo_panel() {
     std::snprintf(number, sizeof number, "%zu", j);
     draw->AddText(ImVec2(p.x + 6, p.y - 8), IM_COL32(255, 255, 255, 230), number);
   }
+  if (snapshot_)
+    for (const auto& s : suggestions_) {
+      // A ghost: where the outline is, and where the model's contour is now.
+      const ImVec2 p = to_panel(s.pixel);
+      const ImVec2 from = to_panel(snapshot_->global_camera.project(snapshot_->V.row(s.vertex).transpose()));
+      draw->AddLine(from, p, IM_COL32(255, 90, 220, 160), 1.0f);
+      draw->AddCircle(p, 5.5f, IM_COL32(255, 90, 220, 255), 12, 2.0f);
+    }
   draw->PopClipRect();
 
   // Zoom about the cursor, pan with the right or middle button.
@@ -525,6 +596,17 @@ void Viewer::build_photo_panel() {
   const bool inside = mouse_pixel.x() >= 0 && mouse_pixel.y() >= 0 && mouse_pixel.x() <= scene_.image.width &&
                       mouse_pixel.y() <= scene_.image.height;
   if (handle_mask_input(hovered, mouse_pixel, zoom)) return; // the outline tool has the clicks
+  if (hovered && !pending_ && (ImGui::IsMouseClicked(ImGuiMouseButton_Left) || ImGui::IsMouseClicked(ImGuiMouseButton_Right))) {
+    if (const int k = suggestion_at(io.MousePos, to_panel); k >= 0) {
+      if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        accept_suggestions(k);
+      } else {
+        suggestions_.erase(suggestions_.begin() + k);
+        say("suggestion dropped (" + std::to_string(suggestions_.size()) + " left)");
+      }
+      return;
+    }
+  }
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     // Grab a marker, or finish a pending pair.
     photo_drag_ = -1;

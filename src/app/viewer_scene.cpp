@@ -68,6 +68,7 @@ void Viewer::adopt(io::Scene scene) {
   editor_.reset(scene_.features, scene_.mask.polygons);
   drawing_mask_ = false;
   lasso_.clear();
+  suggestions_.clear();
   // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
@@ -356,6 +357,7 @@ void Viewer::undo(bool redo) {
     return;
   }
   selected_ = -1; // the rows may have moved
+  suggestions_.clear(); // made for the features that were
   const std::size_t outlines = scene_.mask.polygons.size();
   if (sync_mask()) {
     say(std::string(redo ? "redone" : "undone") + ": " + std::to_string(editor_.mask().size()) +

@@ -16,6 +16,7 @@
 #include "app/file_browser.h"
 #include "app/picking.h"
 #include "app/solver_worker.h"
+#include "core/contour.h"
 #include "core/solver.h"
 #include "io/scene.h"
 #include "render/mesh_view.h"
@@ -194,6 +195,12 @@ private:
   /// Clicks and drags on the photo while the outline tool is on; true when it took the mouse.
   bool handle_mask_input(bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom);
   void close_lasso();
+  /// Proposes pairs along the photo subject's outline (core::suggest_outline_pairs) on the shown shape.
+  void suggest_features();
+  /// Takes suggestion k (or all of them, -1) as features: one undoable edit.
+  void accept_suggestions(int k);
+  /// The suggestion drawn nearest the photo panel's point, within a marker's reach; -1 if none.
+  [[nodiscard]] int suggestion_at(ImVec2 panel_point, const std::function<ImVec2(const Eigen::Vector2d&)>& to_panel) const;
   void build_quit_dialog();
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
@@ -238,6 +245,7 @@ private:
   std::string title_, reported_progress_, reported_error_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
+  std::vector<core::OutlineSuggestion> suggestions_; ///< ghost pairs, until accepted or dropped
   bool drawing_mask_ = false;  ///< the photo panel's clicks draw the subject's outline
   io::MaskPolygon lasso_;      ///< the outline being drawn, photo pixels
   std::future<io::Scene> loading_;

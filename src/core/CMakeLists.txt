@@ -1,5 +1,6 @@
 add_library(morphotex_core
   cameras.cpp
+  contour.cpp
   deformation.cpp
   dense_product.cpp
   heat_geodesics.cpp

@@ -1,5 +1,6 @@
 #include "core/solver.h"
 
+#include "core/contour.h"
 #include "core/error.h"
 #include "core/heat_geodesics.h"
 #include "core/nearest_pixel.h"
@@ -52,30 +53,6 @@ Eigen::MatrixXd cameras_to_mesh_units(const Eigen::MatrixXd& cameras, const Eige
   return out;
 }
 
-
-/// Every edge once: its two vertices, the face on one side and the face on the other (-1 on a boundary).
-std::vector<Eigen::Vector4i> edge_faces(const Eigen::MatrixXi& F) {
-  std::vector<std::tuple<int, int, int>> halves; // (min, max, face)
-  halves.reserve(static_cast<std::size_t>(3 * F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      halves.emplace_back(std::min(a, b), std::max(a, b), static_cast<int>(f));
-    }
-  std::sort(halves.begin(), halves.end());
-  std::vector<Eigen::Vector4i> edges;
-  for (std::size_t k = 0; k < halves.size();) {
-    const auto [a, b, f] = halves[k];
-    if (k + 1 < halves.size() && std::get<0>(halves[k + 1]) == a && std::get<1>(halves[k + 1]) == b) {
-      edges.emplace_back(a, b, f, std::get<2>(halves[k + 1]));
-      k += 2;
-    } else {
-      edges.emplace_back(a, b, f, -1);
-      k += 1;
-    }
-  }
-  return edges;
-}
 
 /// Per face: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch.
 std::vector<float> face_stretch(const Snapshot& snap, const Eigen::MatrixXi& F) {
@@ -203,45 +180,6 @@ struct DistanceField {
   Eigen::VectorXd omega;             // per-feature photo weight of the global-camera deformation
 };
 
-/// The photo subject's outline, for the silhouette term: for every pixel the
-/// nearest outline pixel (a subject pixel beside a background one) and, per
-/// outline pixel, the outward normal (minus the alpha gradient).
-struct Outline {
-  NearestPixels nearest;
-  std::vector<Eigen::Vector2f> normal; // per pixel; meaningful on outline pixels
-  int width = 0, height = 0;
-
-  static Outline build(const std::vector<std::uint8_t>& alpha, int width, int height) {
-    Outline o;
-    o.width = width;
-    o.height = height;
-    const auto inside = [&](int x, int y) {
-      return x >= 0 && y >= 0 && x < width && y < height && alpha[static_cast<std::size_t>(y) * width + x] >= 128;
-    };
-    std::vector<std::uint8_t> border(alpha.size(), 0);
-    o.normal.assign(alpha.size(), Eigen::Vector2f::Zero());
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        if (!inside(x, y)) continue;
-        if (inside(x - 1, y) && inside(x + 1, y) && inside(x, y - 1) && inside(x, y + 1)) continue;
-        border[static_cast<std::size_t>(y) * width + x] = 1;
-        // Sobel on the silhouette: the outward normal points to where it is not.
-        float gx = 0, gy = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const float v = inside(x + dx, y + dy) ? 1.f : 0.f;
-            const float w = (dx == 0 || dy == 0) ? 2.f : 1.f;
-            gx += static_cast<float>(dx) * w * v;
-            gy += static_cast<float>(dy) * w * v;
-          }
-        const Eigen::Vector2f n(-gx, -gy);
-        if (n.norm() > 0) o.normal[static_cast<std::size_t>(y) * width + x] = n.normalized();
-      }
-    o.nearest = nearest_inside_pixels(border, width, height);
-    return o;
-  }
-};
-
 /// The most contour vertices the silhouette term pulls per step.
 constexpr std::size_t kMaxOutlinePairs = 64;
 
@@ -282,7 +220,7 @@ struct Solver::State {
   std::uint64_t heat_shape_id = 0, next_shape_id = 0;
   std::shared_ptr<DistanceField> field;                        // shape (edge lengths), features, beta/epsilon
   std::unique_ptr<Deformer> deformer;                          // features' components, mode, alpha, bending
-  std::shared_ptr<const Outline> outline;                      // photo
+  std::shared_ptr<const SubjectOutline> outline;               // photo
   std::vector<Eigen::Vector4i> edges;                          // v0, v1, face, other face (-1: boundary); the mesh
   CacheCounters counters;
   mutable std::vector<std::string> all_warnings;
@@ -619,47 +557,16 @@ struct Solver::State {
   /// subject and pulled across the outline's tangent there (point to line).
   /// Pairs farther apart than the reach are outliers and left out.
   OutlinePairs outline_pairs(const AffineCamera& global, const DistanceField& f) {
-    if (!outline) outline = std::make_shared<const Outline>(Outline::build(problem.alpha, problem.image_width, problem.image_height));
-    const Mesh& mesh = problem.mesh;
-    const Eigen::Vector3d view = global.view_direction();
-    const Eigen::MatrixXd N = face_normals(V, mesh.F);
-    std::vector<std::uint8_t> rim(static_cast<std::size_t>(V.rows()), 0);
-    for (const auto& e : edges) {
-      const bool contour = e(3) < 0 || (N.row(e(2)).dot(view) < 0) != (N.row(e(3)).dot(view) < 0);
-      if (contour) rim[e(0)] = rim[e(1)] = 1;
-    }
-    // Which rim vertices the camera sees: a coarse depth buffer (at most 512 pixels across).
+    if (!outline)
+      outline = std::make_shared<const SubjectOutline>(
+          SubjectOutline::build(problem.alpha, problem.image_width, problem.image_height));
     const int W = problem.image_width, H = problem.image_height;
-    const double coarse = std::min(1.0, 512.0 / std::max(W, H));
-    const int cw = std::max(1, static_cast<int>(W * coarse)), ch = std::max(1, static_cast<int>(H * coarse));
-    Eigen::MatrixXd P(V.rows(), 2);
-    Eigen::VectorXd depth(V.rows());
-    for (Eigen::Index i = 0; i < V.rows(); ++i) {
-      const Eigen::Vector3d x = V.row(i).transpose();
-      P.row(i) = global.project(x).transpose();
-      depth(i) = view.dot(x);
-    }
-    DepthBuffer buffer(cw, ch);
-    for (Eigen::Index t = 0; t < mesh.F.rows(); ++t)
-      buffer.draw(coarse * P.row(mesh.F(t, 0)).transpose(), coarse * P.row(mesh.F(t, 1)).transpose(),
-                  coarse * P.row(mesh.F(t, 2)).transpose(),
-                  Eigen::Vector3d(depth(mesh.F(t, 0)), depth(mesh.F(t, 1)), depth(mesh.F(t, 2))));
-    const double slack = 2.0 * mean_edge_length(V, mesh.F);
     const double reach = params.silhouette_reach * std::hypot(W, H);
     OutlinePairs pairs;
-    for (Eigen::Index i = 0; i < V.rows(); ++i) {
-      if (!rim[i] || !movable[i]) continue;
-      const Eigen::Vector2d p = P.row(i).transpose();
-      if (!(p.x() >= 0 && p.y() >= 0 && p.x() < W && p.y() < H)) continue;
-      const int bx = std::min(cw - 1, static_cast<int>(p.x() * coarse)), by = std::min(ch - 1, static_cast<int>(p.y() * coarse));
-      // Hidden behind another part: never pulled (the nearest depth around it, for pixel-wide contours).
-      float nearest_depth = std::numeric_limits<float>::infinity();
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = bx + dx, y = by + dy;
-          if (x >= 0 && y >= 0 && x < cw && y < ch) nearest_depth = std::min(nearest_depth, buffer.at(x, y));
-        }
-      if (depth(i) > nearest_depth + slack) continue;
+    // Hidden contour vertices are never pulled.
+    for (int i : visible_contour_vertices(problem.mesh.F, edges, V, global, W, H)) {
+      if (!movable[i]) continue;
+      const Eigen::Vector2d p = global.project(V.row(i).transpose());
       const std::size_t pixel = static_cast<std::size_t>(static_cast<int>(p.y())) * W + static_cast<int>(p.x());
       const int source = outline->nearest.source[pixel];
       if (source < 0) continue;

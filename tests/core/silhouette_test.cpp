@@ -1,6 +1,7 @@
 // The outline term: a bar whose photo shows one end bent, with features only
 // on its middle. The features alone leave the end straight; the outline
 // pulls it into the photo's silhouette.
+#include "core/contour.h"
 #include "core/operators.h"
 #include "core/raster.h"
 #include "core/shapes.h"
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 using namespace morphotex::core;
@@ -109,4 +111,47 @@ TEST(Silhouette, IsOffByDefaultAndWithoutAnAlphaChannel) {
   EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
   params.silhouette = -1;
   EXPECT_THROW(Solver(scene.problem, params), std::exception);
+}
+
+// Fewer clicks: pairs suggested along the outline where the contour misses
+// it (the bent end), taken as features, pull the end in without the term.
+TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
+  const BentEnd scene = bent_end_scene();
+  const Problem& p = scene.problem;
+  SolverParams params;
+  params.iterations = 40;
+  const Snapshot features_only = solve(p, params);
+  std::vector<Eigen::Vector2d> taken;
+  for (const auto& f : p.features) taken.push_back(f.pixel);
+  const double spacing = 15, reach = 60;
+  const std::vector<OutlineSuggestion> suggested = suggest_outline_pairs(
+      p.mesh.F, features_only.V, features_only.global_camera, p.alpha, kWidth, kHeight, taken, 8, 2.0, reach, spacing);
+  ASSERT_GE(suggested.size(), 3u);
+  ASSERT_LE(suggested.size(), 8u);
+  const std::vector<int> contour = visible_contour_vertices(p.mesh.F, edge_faces(p.mesh.F), features_only.V,
+                                                            features_only.global_camera, kWidth, kHeight);
+  const auto subject = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < kWidth && y < kHeight && scene.subject[static_cast<std::size_t>(y) * kWidth + x];
+  };
+  for (std::size_t k = 0; k < suggested.size(); ++k) {
+    const OutlineSuggestion& s = suggested[k];
+    EXPECT_NE(std::find(contour.begin(), contour.end(), s.vertex), contour.end()) << "not a visible contour vertex";
+    const int x = static_cast<int>(s.pixel.x()), y = static_cast<int>(s.pixel.y());
+    EXPECT_TRUE(subject(x, y) && !(subject(x - 1, y) && subject(x + 1, y) && subject(x, y - 1) && subject(x, y + 1)))
+        << "suggestion " << k << " at (" << x << ", " << y << ") is not on the subject's outline";
+    const double gap = (features_only.global_camera.project(features_only.V.row(s.vertex).transpose()) - s.pixel).norm();
+    EXPECT_NEAR(gap, s.gap, 1e-9);
+    EXPECT_GT(gap, 2.0);
+    EXPECT_LE(gap, reach);
+    EXPECT_GT(p.mesh.V(s.vertex, 0), 0.3) << "the middle and the left end already match";
+    for (const auto& t : taken) EXPECT_GE((t - s.pixel).norm(), spacing);
+    for (std::size_t j = 0; j < k; ++j) EXPECT_GE((suggested[j].pixel - s.pixel).norm(), spacing);
+    if (k > 0) EXPECT_LE(s.gap, suggested[k - 1].gap) << "widest gaps first";
+  }
+  // Taken as features, they bring the bent end into the silhouette.
+  Problem more = p;
+  for (const auto& s : suggested) more.features.push_back({SurfacePoint::at_vertex(s.vertex), s.pixel});
+  const double before = iou(scene, features_only), after = iou(scene, solve(more, params));
+  EXPECT_GT(after, before + 0.02) << "IoU " << before << " with the features alone, " << after << " with the suggestions";
+  std::printf("%zu suggestions: IoU %.3f -> %.3f\n", suggested.size(), before, after);
 }

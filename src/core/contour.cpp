@@ -1,0 +1,149 @@
+#include "core/contour.h"
+
+#include "core/operators.h"
+#include "core/raster.h"
+#include "core/shapes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+namespace morphotex::core {
+
+std::vector<Eigen::Vector4i> edge_faces(const Eigen::MatrixXi& F) {
+  std::vector<std::tuple<int, int, int>> halves; // (min, max, face)
+  halves.reserve(static_cast<std::size_t>(3 * F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      halves.emplace_back(std::min(a, b), std::max(a, b), static_cast<int>(f));
+    }
+  std::sort(halves.begin(), halves.end());
+  std::vector<Eigen::Vector4i> edges;
+  for (std::size_t k = 0; k < halves.size();) {
+    const auto [a, b, f] = halves[k];
+    if (k + 1 < halves.size() && std::get<0>(halves[k + 1]) == a && std::get<1>(halves[k + 1]) == b) {
+      edges.emplace_back(a, b, f, std::get<2>(halves[k + 1]));
+      k += 2;
+    } else {
+      edges.emplace_back(a, b, f, -1);
+      k += 1;
+    }
+  }
+  return edges;
+}
+
+SubjectOutline SubjectOutline::build(const std::vector<std::uint8_t>& alpha, int width, int height) {
+  SubjectOutline o;
+  o.width = width;
+  o.height = height;
+  const auto inside = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < width && y < height && alpha[static_cast<std::size_t>(y) * width + x] >= 128;
+  };
+  std::vector<std::uint8_t> border(alpha.size(), 0);
+  o.normal.assign(alpha.size(), Eigen::Vector2f::Zero());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      if (!inside(x, y)) continue;
+      if (inside(x - 1, y) && inside(x + 1, y) && inside(x, y - 1) && inside(x, y + 1)) continue;
+      border[static_cast<std::size_t>(y) * width + x] = 1;
+      // Sobel on the silhouette: the outward normal points to where it is not.
+      float gx = 0, gy = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const float v = inside(x + dx, y + dy) ? 1.f : 0.f;
+          const float w = (dx == 0 || dy == 0) ? 2.f : 1.f;
+          gx += static_cast<float>(dx) * w * v;
+          gy += static_cast<float>(dy) * w * v;
+        }
+      const Eigen::Vector2f n(-gx, -gy);
+      if (n.norm() > 0) o.normal[static_cast<std::size_t>(y) * width + x] = n.normalized();
+    }
+  o.nearest = nearest_inside_pixels(border, width, height);
+  return o;
+}
+
+std::vector<int> visible_contour_vertices(const Eigen::MatrixXi& F, const std::vector<Eigen::Vector4i>& edges,
+                                          const Eigen::MatrixXd& V, const AffineCamera& camera, int width,
+                                          int height) {
+  const Eigen::Vector3d view = camera.view_direction();
+  const Eigen::MatrixXd N = face_normals(V, F);
+  std::vector<std::uint8_t> rim(static_cast<std::size_t>(V.rows()), 0);
+  for (const auto& e : edges) {
+    const bool contour = e(3) < 0 || (N.row(e(2)).dot(view) < 0) != (N.row(e(3)).dot(view) < 0);
+    if (contour) rim[e(0)] = rim[e(1)] = 1;
+  }
+  // Which rim vertices the camera sees: a coarse depth buffer (at most 512 pixels across).
+  const double coarse = std::min(1.0, 512.0 / std::max(width, height));
+  const int cw = std::max(1, static_cast<int>(width * coarse)), ch = std::max(1, static_cast<int>(height * coarse));
+  Eigen::MatrixXd P(V.rows(), 2);
+  Eigen::VectorXd depth(V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const Eigen::Vector3d x = V.row(i).transpose();
+    P.row(i) = camera.project(x).transpose();
+    depth(i) = view.dot(x);
+  }
+  DepthBuffer buffer(cw, ch);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    buffer.draw(coarse * P.row(F(t, 0)).transpose(), coarse * P.row(F(t, 1)).transpose(),
+                coarse * P.row(F(t, 2)).transpose(), Eigen::Vector3d(depth(F(t, 0)), depth(F(t, 1)), depth(F(t, 2))));
+  const double slack = 2.0 * mean_edge_length(V, F);
+  std::vector<int> seen;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    if (!rim[i]) continue;
+    const Eigen::Vector2d p = P.row(i).transpose();
+    if (!(p.x() >= 0 && p.y() >= 0 && p.x() < width && p.y() < height)) continue;
+    const int bx = std::min(cw - 1, static_cast<int>(p.x() * coarse)), by = std::min(ch - 1, static_cast<int>(p.y() * coarse));
+    // Hidden behind another part (the nearest depth around it, for pixel-wide contours).
+    float nearest_depth = std::numeric_limits<float>::infinity();
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = bx + dx, y = by + dy;
+        if (x >= 0 && y >= 0 && x < cw && y < ch) nearest_depth = std::min(nearest_depth, buffer.at(x, y));
+      }
+    if (depth(i) > nearest_depth + slack) continue;
+    seen.push_back(static_cast<int>(i));
+  }
+  return seen;
+}
+
+std::vector<OutlineSuggestion>
+suggest_outline_pairs(const Eigen::MatrixXi& F, const Eigen::MatrixXd& V, const AffineCamera& camera,
+                      const std::vector<std::uint8_t>& alpha, int width, int height,
+                      const std::vector<Eigen::Vector2d>& existing_pixels, int count, double min_gap, double reach,
+                      double spacing) {
+  if (alpha.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) || count <= 0) return {};
+  const SubjectOutline outline = SubjectOutline::build(alpha, width, height);
+  std::vector<OutlineSuggestion> candidates;
+  for (int i : visible_contour_vertices(F, edge_faces(F), V, camera, width, height)) {
+    const Eigen::Vector2d p = camera.project(V.row(i).transpose());
+    const std::size_t pixel = static_cast<std::size_t>(static_cast<int>(p.y())) * width + static_cast<int>(p.x());
+    const int source = outline.nearest.source[pixel];
+    if (source < 0) continue;
+    const Eigen::Vector2d q((source % width) + 0.5, (source / width) + 0.5);
+    const double gap = (p - q).norm();
+    if (gap <= min_gap || gap > reach) continue;
+    const bool crowded = std::any_of(existing_pixels.begin(), existing_pixels.end(),
+                                     [&](const Eigen::Vector2d& e) { return (e - q).norm() < spacing; });
+    if (!crowded) candidates.push_back({i, q, gap});
+  }
+  if (candidates.empty()) return {};
+  // Spread along the outline: farthest points among the targets, seeded by the widest gap.
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.gap > b.gap; });
+  Eigen::MatrixXd at(static_cast<Eigen::Index>(candidates.size()), 3);
+  for (std::size_t k = 0; k < candidates.size(); ++k) at.row(k) << candidates[k].pixel.transpose(), 0.0;
+  std::vector<int> all(candidates.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  std::vector<OutlineSuggestion> chosen;
+  for (int k : farthest_point_samples(at, all, std::min(count, static_cast<int>(all.size())))) {
+    const auto near_chosen = std::any_of(chosen.begin(), chosen.end(), [&](const OutlineSuggestion& c) {
+      return (c.pixel - candidates[k].pixel).norm() < spacing;
+    });
+    if (!near_chosen) chosen.push_back(candidates[k]);
+  }
+  std::sort(chosen.begin(), chosen.end(), [](const auto& a, const auto& b) { return a.gap > b.gap; });
+  return chosen;
+}
+
+} // namespace morphotex::core
