@@ -16,7 +16,7 @@ add_library(morphotex_app
 )
 target_include_directories(morphotex_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(morphotex_app
-  PUBLIC morphotex::core morphotex::io morphotex::cli11 morphotex::threads
+  PUBLIC morphotex::core morphotex::io morphotex::threads
   PRIVATE morphotex::render morphotex::imgui morphotex::gl morphotex::stb)
 # `morphotex` without arguments opens examples/elephant.json from the source tree.
 target_compile_definitions(morphotex_app PRIVATE MORPHOTEX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

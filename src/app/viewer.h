@@ -1,12 +1,11 @@
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 
 namespace morphotex::app {
 
+/// What `morphotex view` was asked for (its flags: cli/view_command.h).
 struct ViewerOptions {
   std::string scene;           ///< a scene file, or a mesh (with `photo`); empty: the default scene
   std::string photo;           ///< with a mesh in `scene`: a new scene from the two
@@ -21,9 +20,6 @@ struct ViewerOptions {
   double orbit_degrees = 0;    ///< scripted capture: turn the view this far about the vertical
   std::optional<double> elevation_degrees; ///< scripted capture: look from this far above the horizon
 };
-
-/// Adds `morphotex view [SCENE.json | MESH PHOTO] [--solve --screenshot out.png ...]`.
-CLI::App* add_view_command(CLI::App& app, ViewerOptions& options);
 
 /// Opens the viewer, or runs the scripted capture when a screenshot is asked
 /// for. Returns the process exit code.

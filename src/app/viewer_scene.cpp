@@ -8,11 +8,13 @@
 #include "io/gltf_writer.h"
 #include "io/image.h"
 #include "io/mesh_io.h"
+#include "io/read_file.h"
 #include "io/result_writer.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <filesystem>
 
@@ -125,9 +127,21 @@ bool Viewer::sync_mask() {
   return true;
 }
 
+namespace {
+
+/// Where a demo's unsaved edits wait: the demos' folder is never written.
+fs::path demo_autosave_folder() {
+  if (const char* state = std::getenv("XDG_STATE_HOME"); state && *state) return fs::path(state) / "morphotex";
+  const char* home = std::getenv("HOME");
+  return fs::path(home && *home ? home : ".") / ".local" / "state" / "morphotex";
+}
+
+} // namespace
+
 std::string Viewer::autosave_path() const {
   const fs::path p(scene_.path);
-  return (p.parent_path() / (p.stem().string() + ".autosave.json")).string();
+  const std::string name = p.stem().string() + ".autosave.json";
+  return ((is_demo() ? demo_autosave_folder() : p.parent_path()) / name).string();
 }
 
 void Viewer::write_autosave() {
@@ -135,6 +149,14 @@ void Viewer::write_autosave() {
   try {
     io::Scene copy = scene_file();
     copy.features = editor_.features();
+    std::error_code ec;
+    if (is_demo()) {
+      // Kept in the user's state folder: entries that open from there too.
+      fs::create_directories(fs::path(autosave_path()).parent_path(), ec);
+      copy.mesh_entry = fs::absolute(scene_.mesh_path, ec).string();
+      copy.image_entry = fs::absolute(scene_.image_path, ec).string();
+      if (!copy.mask.file_entry.empty()) copy.mask.file_entry = fs::absolute(scene_.mask.file_path, ec).string();
+    }
     autosave_writer_.write(autosave_path(), io::scene_to_json(copy).dump(2) + "\n");
   } catch (const std::exception& e) {
     say(std::string("autosave failed: ") + e.what());
@@ -147,8 +169,11 @@ bool Viewer::restore_autosave() {
   std::error_code ec;
   if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
   try {
-    // The autosave sits beside the scene and names the same mesh and photo.
-    const io::Scene saved = io::load_scene(path, false);
+    // Only its features and outlines are taken, checked against the open scene's mesh and photo.
+    io::Scene saved = io::parse_scene(path, io::read_file(path, "autosave"));
+    saved.mesh = scene_.mesh;
+    saved.image = scene_.image;
+    io::check_scene_features(saved, false);
     editor_.replace_all(saved.features, saved.mask.polygons); // one undoable step, and unsaved
     sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");

@@ -6,6 +6,7 @@ add_executable(morphotex main.cpp)
 target_link_libraries(morphotex PRIVATE morphotex_commands morphotex::cli11)
 target_compile_definitions(morphotex PRIVATE MORPHOTEX_VERSION="${PROJECT_VERSION}")
 if(TARGET morphotex_app)
+  target_sources(morphotex PRIVATE view_command.cpp) # the viewer's flags
   target_link_libraries(morphotex PRIVATE morphotex_app)
   target_compile_definitions(morphotex PRIVATE MORPHOTEX_HAS_VIEWER=1)
 endif()

@@ -12,7 +12,7 @@
 #include <new>
 
 #ifdef MORPHOTEX_HAS_VIEWER
-#include "app/viewer.h"
+#include "cli/view_command.h"
 #endif
 
 using namespace morphotex;
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
 
 #ifdef MORPHOTEX_HAS_VIEWER
   app::ViewerOptions view;
-  auto* view_cmd = app::add_view_command(app, view);
+  auto* view_cmd = cli::add_view_command(app, view);
 #endif
 
   try {

@@ -340,6 +340,42 @@ TEST(ViewerInput, MissesAndTheIterationLimitAreSaidAndParametersAreKeptWithTheSc
   fs::remove_all(dir);
 }
 
+// A killed viewer loses nothing: the edits made before are brought back from
+// the autosave when the scene is opened again, features and drawn outlines.
+TEST(ViewerInput, EditsOfAKilledViewerAreRestoredWhenTheSceneOpensAgain) {
+  const fs::path dir = fresh("restore");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    tap() { xdotool mousemove $1 $2; sleep 0.2; xdotool mousedown 1; sleep 0.1; xdotool mouseup 1; sleep 0.3; }
+    xdotool mousemove 698 447 key r
+    sleep 1
+    tap 698 447; tap 1333 447             # a new pair
+    tap 1083 55                           # an outline around the photo's middle
+    tap 1273 387; tap 1393 387; tap 1393 507
+    xdotool keydown Return; sleep 0.2; xdotool keyup Return
+    sleep 1
+    kill -9 $VPID; wait $VPID 2>/dev/null || true
+    DISPLAY=:$D $BIN view $SCENE >$LOG.2 2>&1 & VPID=$!
+    sleep 8
+    xdotool mousemove 698 447 key ctrl+s
+    sleep 1
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string(),
+                           script),
+            0);
+  const std::string log = slurp(dir / "viewer.log.2");
+  EXPECT_NE(log.find("restored unsaved edits from"), std::string::npos) << log;
+  const auto saved = nlohmann::json::parse(slurp(scene));
+  EXPECT_EQ(saved["features"].size(), 13u) << saved.dump();
+  ASSERT_TRUE(saved.contains("mask")) << saved.dump();
+  EXPECT_EQ(saved["mask"]["polygons"].size(), 1u);
+  fs::remove_all(dir);
+}
+
 // The photo panel's outline tool: clicks around the subject, Enter closes
 // the outline, Ctrl+S saves it as the scene's mask; Ctrl+Z takes it back.
 TEST(ViewerInput, ASubjectOutlineDrawnOnThePhotoIsSavedAsTheScenesMask) {
@@ -402,7 +438,7 @@ TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
   const std::string demo = slurp(dir / "examples" / "scene.json");
   const std::string script = R"(
     cd $DIR   # where morphotex starts: a demo's copy is offered here
-    DISPLAY=:$D MORPHOTEX_EXAMPLES=$DIR/examples XDG_CONFIG_HOME=$DIR/config $BIN view $DIR/examples/scene.json >$LOG 2>&1 & VPID=$!
+    DISPLAY=:$D MORPHOTEX_EXAMPLES=$DIR/examples XDG_CONFIG_HOME=$DIR/config XDG_STATE_HOME=$DIR/state $BIN view $DIR/examples/scene.json >$LOG 2>&1 & VPID=$!
     sleep 8
     export DISPLAY=:$D
     hold() { xdotool keydown $1; sleep 0.2; xdotool keyup $1; sleep 0.5; }
@@ -412,6 +448,8 @@ TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
     sleep 1
     xdotool mousemove 1333 447 click 1
     sleep 1
+    ls $DIR/examples > $DIR/examples_after_edit.txt
+    cp $DIR/state/morphotex/scene.autosave.json $DIR/demo_autosave.json || true
     xdotool key ctrl+s                    # a demo: the Save As dialog, not the demo's file
     sleep 1
     xdotool key ctrl+a type mine.json
@@ -435,6 +473,13 @@ TEST(ViewerInput, NewSceneThroughTheDialogAndADemoIsSavedElsewhere) {
   EXPECT_EQ(mine["mesh"], "examples/mesh.off") << "entries made relative to the new place";
   EXPECT_EQ(slurp(dir / "examples" / "scene.json"), demo) << "the demo is never written";
   EXPECT_FALSE(fs::exists(dir / "examples" / "scene.autosave.json")) << "its edits went with the copy";
+  // A demo's unsaved edits wait in the user's state folder, never in the demos' own.
+  EXPECT_EQ(slurp(dir / "examples_after_edit.txt").find("autosave"), std::string::npos);
+  ASSERT_TRUE(fs::exists(dir / "demo_autosave.json")) << log;
+  const auto autosave = nlohmann::json::parse(slurp(dir / "demo_autosave.json"));
+  EXPECT_EQ(autosave["features"].size(), 13u);
+  EXPECT_TRUE(fs::path(autosave["mesh"].get<std::string>()).is_absolute()) << "openable from where it is";
+  EXPECT_FALSE(fs::exists(dir / "state" / "morphotex" / "scene.autosave.json")) << "the copy took the edits";
   EXPECT_NE(log.find("loading " + (dir / "files" / "mesh.off").string()), std::string::npos)
       << "read in the background, said while it lasts: " << log;
   EXPECT_NE(log.find("new scene " + (dir / "files" / "mesh.json").string()), std::string::npos) << log;

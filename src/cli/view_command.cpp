@@ -1,0 +1,29 @@
+#include "cli/view_command.h"
+
+namespace morphotex::cli {
+
+CLI::App* add_view_command(CLI::App& app, app::ViewerOptions& options) {
+  auto* view = app.add_subcommand("view", "Open the interactive viewer (the default with no arguments)");
+  view->add_option("scene", options.scene,
+                   "SCENE.json, or a MESH to start a new scene with PHOTO (default: the elephant demo, or the "
+                   "generated default scene without the fetched assets)");
+  view->add_option("photo", options.photo, "With a mesh: the photo of the new scene (either order)");
+  view->add_flag("--solve", options.solve, "Solve to convergence before the screenshot");
+  view->add_option("--screenshot", options.screenshot, "Save the 3D view as this PNG and exit (scripted capture)");
+  view->add_option("--size", options.size, "Screenshot size WIDTHxHEIGHT");
+  view->add_option("--view", options.view, "Screenshot view: global, front, side or back")
+      ->check(CLI::IsMember({"global", "front", "side", "back"}));
+  view->add_option("--turntable", options.turntable, "Save N screenshots around the model, the first from --view, all at one framing (name_000.png ...)");
+  view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
+  view->add_flag("--no-deform", options.no_deform, "Texture only: keep the shape (as solve --no-deform)");
+  view->add_option("--orbit", options.orbit_degrees,
+                   "Screenshot: turn the view this many degrees about the vertical (from the photo's view with "
+                   "--view global: the model seen from another side)");
+  view->add_option("--elevation", options.elevation_degrees,
+                   "Screenshot: look from this many degrees above the horizon (leaves the photo's view)");
+  view->add_option("--benchmark-frames", options.benchmark_frames,
+                   "Measure N frames while the solver runs and N idle, print median and 99th percentile");
+  return view;
+}
+
+} // namespace morphotex::cli
