@@ -43,10 +43,11 @@ struct Outcome {
   int iterations = 0;
 };
 
-Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode) {
+Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode, double silhouette = 0) {
   SolverParams params;
   params.deform = deform;
   params.deform_mode = mode;
+  params.silhouette = silhouette;
   params.epsilon = 1e-3;
   params.iterations = 40;
   Solver solver(scene.problem, params);
@@ -78,9 +79,11 @@ Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode) {
 
 int main(int argc, char** argv) {
   int P = 24;
+  double outline_weight = 1.0; // --outline W: the last column's silhouette weight
   std::vector<std::string> paths;
   for (int k = 1; k < argc; ++k) {
     if (k == 1 && std::atoi(argv[k]) > 0) P = std::atoi(argv[k]);
+    else if (std::string(argv[k]) == "--outline" && k + 1 < argc) outline_weight = std::atof(argv[++k]);
     else paths.emplace_back(argv[k]);
   }
   if (paths.empty())
@@ -88,8 +91,8 @@ int main(int argc, char** argv) {
       paths.push_back(std::string(MORPHOTEX_SOURCE_DIR) + "/assets/fetched/cgal/" + name + ".off");
   const std::vector<std::pair<const char*, DeformMode>> modes = {{"arap", DeformMode::Arap}, {"asap", DeformMode::Asap}};
   std::printf("P = %d. Each cell: median texture error (px) / silhouette IoU / iterations.\n\n", P);
-  std::printf("| mesh | pose | texture only | arap | asap |\n|---|---|---|---|---|\n");
-  std::vector<double> arap_px, asap_px;
+  std::printf("| mesh | pose | texture only | arap | asap | asap, outline %g |\n|---|---|---|---|---|---|\n", outline_weight);
+  std::vector<double> arap_px, asap_px, outline_px, asap_iou, outline_iou;
   for (const auto& path : paths) {
     const Mesh mesh = normalised(io::load_mesh(path));
     const std::string name = std::filesystem::path(path).stem().string();
@@ -108,8 +111,14 @@ int main(int argc, char** argv) {
       for (const auto& [mode_name, mode] : modes) {
         const Outcome d = solve(scene, true, mode);
         (mode == DeformMode::Arap ? arap_px : asap_px).push_back(d.median_px);
+        if (mode == DeformMode::Asap) asap_iou.push_back(d.iou);
         std::printf(" %.2f / %.3f / %d |", d.median_px, d.iou, d.iterations);
       }
+      // The photo's silhouette is exact here: what the outline term adds.
+      const Outcome outlined = solve(scene, true, DeformMode::Asap, outline_weight);
+      outline_px.push_back(outlined.median_px);
+      outline_iou.push_back(outlined.iou);
+      std::printf(" %.2f / %.3f / %d |", outlined.median_px, outlined.iou, outlined.iterations);
       std::printf("\n");
       std::fflush(stdout);
     }
@@ -118,5 +127,14 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < arap_px.size(); ++k) asap_better += asap_px[k] < arap_px[k];
   std::printf("\nmedian over the cases: arap %.2f px, asap %.2f px; asap better on %d of %zu\n", median(arap_px),
               median(asap_px), asap_better, arap_px.size());
+  int outline_better = 0;
+  double iou_without = 0, iou_with = 0;
+  for (std::size_t k = 0; k < asap_px.size(); ++k) {
+    outline_better += outline_px[k] < asap_px[k];
+    iou_without += asap_iou[k] / static_cast<double>(asap_px.size());
+    iou_with += outline_iou[k] / static_cast<double>(asap_px.size());
+  }
+  std::printf("asap with the outline term: median %.2f px (without %.2f), better on %d of %zu; mean IoU %.3f (without %.3f)\n",
+              median(outline_px), median(asap_px), outline_better, asap_px.size(), iou_with, iou_without);
   return 0;
 }
