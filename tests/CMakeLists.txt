@@ -50,6 +50,7 @@ if(MORPHOTEX_BUILD_VIEWER)
     app/file_browser_test.cpp
     app/new_scene_test.cpp
     app/progress_test.cpp
+    app/scene_model_test.cpp
     app/solver_worker_test.cpp
   )
   target_link_libraries(app_tests PRIVATE morphotex_app)

@@ -7,6 +7,7 @@ add_library(morphotex_app
   new_scene.cpp
   picking.cpp
   progress.cpp
+  scene_model.cpp
   solver_worker.cpp
   viewer.cpp
   viewer_dialogs.cpp

@@ -21,7 +21,6 @@ constexpr const char* kDemoNote = "The demos are part of morphotex: save your co
 
 } // namespace
 
-bool Viewer::is_demo() const { return !scene_.path.empty() && path_inside(scene_.path, examples_dir()); }
 
 fs::path Viewer::output_folder() const {
   // Beside the scene; for a demo, the folder morphotex was started in (unless that is the demos' own).

@@ -243,7 +243,7 @@ void Viewer::build_solver_panel() {
     params_.epsilon = epsilon;
     params_.silhouette = outline;
     params_.deform_mode = static_cast<core::DeformMode>(mode);
-    apply_params();
+    apply_params(restart_from_original_);
   }
   if (ImGui::Button("Run")) {
     auto_run_ = true;
@@ -264,10 +264,7 @@ void Viewer::build_solver_panel() {
   hint("One alternation step, then pause");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) {
-    auto_run_ = false;
-    history_.clear();
-    requested_generation_ = worker_.reset();
-    snapshot_.reset();
+    reset_solve();
     upload_original();
     say("back to the original shape, paused: Run or Step to solve");
   }
@@ -294,18 +291,12 @@ void Viewer::build_solver_panel() {
   }
 }
 
-void Viewer::apply_params() {
-  history_.clear();
-  requested_generation_ = worker_.set_params(params_, restart_from_original_);
-  if (auto_run_) worker_.run();
-}
-
 void Viewer::reset_params(bool as_saved) {
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
   if (as_saved) io::apply_scene_params(scene_.params, params_);
-  apply_params();
+  apply_params(restart_from_original_);
   say(as_saved ? "parameters as saved with the scene" : "default parameters");
 }
 

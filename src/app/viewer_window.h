@@ -7,14 +7,16 @@
 //   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, photo, help, the quit dialog
 //   viewer_dialogs.cpp the file dialogs (New scene, Open, Save As, Export) over FileBrowser
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
-// GL-free parts, tested on their own: camera_controller, feature_editor,
-// file_browser, new_scene, progress, solver_worker (and its should_adopt), background_writer.
+// The scene, its edits, the worker hand-off and the autosave are the GL-free
+// SceneModel it derives from; GL-free parts tested on their own besides:
+// camera_controller, feature_editor, file_browser, new_scene, progress,
+// solver_worker (and its should_adopt), background_writer.
 
-#include "app/background_writer.h"
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
 #include "app/picking.h"
+#include "app/scene_model.h"
 #include "app/solver_worker.h"
 #include "core/contour.h"
 #include "core/solver.h"
@@ -42,8 +44,8 @@
 
 namespace morphotex::app {
 
-/// Everything the viewer shows and edits.
-class Viewer {
+/// The window over a SceneModel: what the viewer shows and how it is edited.
+class Viewer : public SceneModel {
 public:
   /// \param demos the demo scenes for the Demos menu, by name
   /// \param files a scene file, or a mesh and a photo for a new scene (see plan_open)
@@ -77,9 +79,6 @@ public:
   /// framed so that the model fills the picture in every one at one distance.
   void start_turntable(int frames, float aspect);
   void save_screenshot(const std::string& path, int width, int height, bool transparent);
-  SolverWorker& worker() { return worker_; }
-  [[nodiscard]] const core::SolverParams& params() const { return params_; }
-  core::SolverParams& mutable_params() { return params_; }
   [[nodiscard]] double upload_ms() const { return upload_ms_; }
   [[nodiscard]] bool loading() const { return loading_.valid(); }
   CameraController& camera() { return camera_; }
@@ -98,29 +97,17 @@ private:
   void begin_loading(const std::string& what, std::function<io::Scene()> read, bool fresh);
   /// Shows the scene begin_loading read once it is ready; true when it did.
   bool finish_loading();
-  /// Shows the scene: its features, its params over the defaults, the view reset.
-  void adopt(io::Scene scene);
   void clear_features();
   /// Undo (or redo) one edit, and say what it did.
   void undo(bool redo);
   void open(const std::string& path); ///< load, keeping the current scene where that fails
-  /// Edits not yet saved also go to SCENE.autosave.json after every change, so
-  /// that a crash or a killed session loses nothing; a successful save removes it.
-  [[nodiscard]] std::string autosave_path() const;
-  /// The scene as its file holds it: entries, features, params, mask; no mesh or pixels.
-  [[nodiscard]] io::Scene scene_file() const;
-  void write_autosave();
-  bool restore_autosave();
-  /// Sends the current features and parameters to the worker (and the
-  /// photo's subject when the mask changed).
-  void restart(bool from_original, bool photo_changed = false);
   /// The photo textures and the subject's distance field, from the scene's image.
   void upload_photo();
-  /// Takes the editor's subject outlines into the scene (its image composed
-  /// again, the solver told) when they differ from it; true when they did.
-  bool sync_mask();
   void upload_original();
   void upload();
+  // The model's hooks: GPU copies of the scene and of its photo.
+  void on_scene_adopted() override;
+  void on_photo_changed() override { upload_photo(); }
   /// Ctrl+S: in place, or through Save As for a demo (never overwritten).
   void save_scene();
   /// The scene at `path`, its mesh and photo entries made relative to it; it becomes the open scene.
@@ -175,8 +162,6 @@ private:
     char typed[1024] = "";
     bool opened = false, focus_name = false;
   };
-  /// The open scene is one of the demos (inside examples_dir()).
-  [[nodiscard]] bool is_demo() const;
   /// Where dialogs that write start: beside the scene, for a demo the
   /// current folder (or home): never inside the demos' folder.
   [[nodiscard]] std::filesystem::path output_folder() const;
@@ -205,14 +190,10 @@ private:
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
   void draw_stretch_legend(ImDrawList* draw);
-  /// Sends params_ to the worker, restarting as the "restart" choice says.
-  void apply_params();
   /// The defaults, or the scene's saved params over them.
   void reset_params(bool as_saved);
   /// "morphotex - cow.json *": the scene, and a star while edits are unsaved.
   void update_title();
-  /// Puts a message in the status bar (and on stderr when it is new).
-  void say(const std::string& message);
   template <typename ToPanel>
   void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
     if (!snapshot_) return;
@@ -221,20 +202,13 @@ private:
   }
 
   GLFWwindow* window_;
-  io::Scene scene_;
-  FeatureEditor editor_;
-  core::SolverParams params_;
-  SolverWorker worker_;
   std::unique_ptr<render::MeshView> view_;
-  std::shared_ptr<const core::Snapshot> snapshot_;
-  std::uint64_t requested_generation_ = 0; ///< of the worker's last restart: older snapshots are stale
-  std::vector<float> history_;
   CameraController camera_;
   render::DrawOptions draw_options_;
   ImVec4 view_rect_{0, 0, 1, 1};
   ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
   float photo_zoom_ = 1.0f, onion_opacity_ = 0.0f;
-  bool auto_run_ = true, show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
+  bool show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
   bool user_moved_view_ = false;
   bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
   int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
@@ -242,7 +216,7 @@ private:
   std::optional<Pick> pending_;
   bool resume_after_pair_ = false;
   bool restart_from_original_ = true, show_help_ = false;
-  std::string title_, reported_progress_, reported_error_;
+  std::string title_, reported_progress_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
   std::vector<core::OutlineSuggestion> suggestions_; ///< ghost pairs, until accepted or dropped
@@ -253,13 +227,11 @@ private:
   bool loading_fresh_ = false;
   std::chrono::steady_clock::time_point loading_since_;
   RecentFiles recent_{RecentFiles::default_store()};
-  BackgroundWriter autosave_writer_; ///< the autosave after every edit, off the UI thread
   std::vector<char> marker_in_front_;
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
   std::optional<PhotoFrame> global_bounds_;
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
-  std::string message_;
   double upload_ms_ = 0;
 };
 

@@ -1,0 +1,256 @@
+#include "app/scene_model.h"
+
+#include "app/demo_scenes.h"
+#include "app/file_browser.h"
+#include "io/read_file.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace morphotex::app {
+
+void SceneModel::adopt_scene(io::Scene scene) {
+  scene_ = std::move(scene);
+  editor_.reset(scene_.features, scene_.mask.polygons);
+  // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
+  const bool deform = params_.deform;
+  params_ = core::SolverParams{};
+  params_.deform = deform; // a view option (--no-deform), not a scene's
+  io::apply_scene_params(scene_.params, params_);
+  snapshot_.reset();
+  history_.clear();
+  on_scene_adopted();
+}
+
+io::Scene SceneModel::scene_file() const {
+  // What the file holds: no mesh or photo (copied on every edit, they would cost a frame).
+  io::Scene file;
+  file.path = scene_.path;
+  file.mesh_entry = scene_.mesh_entry;
+  file.image_entry = scene_.image_entry;
+  file.features = scene_.features;
+  file.params = scene_.params;
+  file.mask.file_entry = scene_.mask.file_entry;
+  file.mask.file_path = scene_.mask.file_path;
+  file.mask.polygons = scene_.mask.polygons;
+  return file;
+}
+
+bool SceneModel::sync_mask() {
+  if (editor_.mask() == scene_.mask.polygons) return false;
+  scene_.mask.polygons = editor_.mask();
+  io::update_subject(scene_);
+  on_photo_changed();
+  restart(false, true);
+  return true;
+}
+
+bool SceneModel::is_demo() const { return !scene_.path.empty() && path_inside(scene_.path, examples_dir()); }
+
+namespace {
+
+/// Where a demo's unsaved edits wait: the demos' folder is never written.
+fs::path demo_autosave_folder() {
+  if (const char* state = std::getenv("XDG_STATE_HOME"); state && *state) return fs::path(state) / "morphotex";
+  const char* home = std::getenv("HOME");
+  return fs::path(home && *home ? home : ".") / ".local" / "state" / "morphotex";
+}
+
+} // namespace
+
+std::string SceneModel::autosave_path() const {
+  const fs::path p(scene_.path);
+  const std::string name = p.stem().string() + ".autosave.json";
+  return ((is_demo() ? demo_autosave_folder() : p.parent_path()) / name).string();
+}
+
+void SceneModel::write_autosave() {
+  if (!editor_.dirty()) return;
+  try {
+    io::Scene copy = scene_file();
+    copy.features = editor_.features();
+    copy.mask.polygons = editor_.mask();
+    std::error_code ec;
+    if (is_demo()) {
+      // Kept in the user's state folder: entries that open from there too.
+      fs::create_directories(fs::path(autosave_path()).parent_path(), ec);
+      copy.mesh_entry = fs::absolute(scene_.mesh_path, ec).string();
+      copy.image_entry = fs::absolute(scene_.image_path, ec).string();
+      if (!copy.mask.file_entry.empty()) copy.mask.file_entry = fs::absolute(scene_.mask.file_path, ec).string();
+    }
+    autosave_writer_.write(autosave_path(), io::scene_to_json(copy).dump(2) + "\n");
+  } catch (const std::exception& e) {
+    say(std::string("autosave failed: ") + e.what());
+  }
+}
+
+bool SceneModel::restore_autosave() {
+  const std::string path = autosave_path();
+  autosave_writer_.flush(); // an autosave of this scene still on its way is part of it
+  std::error_code ec;
+  if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
+  try {
+    // Only its features and outlines are taken, checked against the open scene's mesh and photo.
+    io::Scene saved = io::parse_scene(path, io::read_file(path, "autosave"));
+    saved.mesh = scene_.mesh;
+    saved.image = scene_.image;
+    io::check_scene_features(saved, false);
+    editor_.replace_all(saved.features, saved.mask.polygons); // one undoable step, and unsaved
+    sync_mask();
+    say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
+    return true;
+  } catch (const std::exception& e) {
+    say("could not read " + path + ": " + e.what());
+    return false;
+  }
+}
+
+void SceneModel::restart(bool from_original, bool photo_changed) {
+  scene_.features = editor_.features();
+  write_autosave();
+  try {
+    // An edit goes to the worker's living solver as features only; a scene,
+    // a new subject (the mesh the same: the solver lives on) or a reset to
+    // the original shape as a whole problem.
+    requested_generation_ = from_original || photo_changed
+                                ? worker_.set_problem(io::to_problem(scene_), params_, from_original)
+                                : worker_.set_features(io::to_features(scene_));
+    if (auto_run_) worker_.run();
+  } catch (const std::exception& e) {
+    say(e.what());
+  }
+  history_.clear();
+}
+
+bool SceneModel::take_snapshot() {
+  auto latest = worker_.latest();
+  if (!should_adopt(latest, snapshot_, requested_generation_, scene_.mesh)) return false;
+  snapshot_ = std::move(latest);
+  if (history_.empty() || snapshot_->iteration <= static_cast<int>(history_.size())) history_.clear();
+  history_.push_back(static_cast<float>(snapshot_->energy));
+  return true;
+}
+
+void SceneModel::report_worker_error() {
+  const auto status = worker_.status();
+  if (status.error == reported_error_) return;
+  reported_error_ = status.error;
+  // Too few pairs is where every new scene starts: say what to do, not what failed.
+  const std::size_t pairs = editor_.features().size();
+  if (!status.error.empty())
+    say(pairs < 4 ? std::to_string(pairs) + " of the 4 pairs the solver needs: click the mesh, then the photo"
+                  : status.error);
+}
+
+bool SceneModel::undo_edit(bool redo) {
+  const std::size_t before = editor_.features().size();
+  if (!(redo ? editor_.redo() : editor_.undo())) {
+    say(redo ? "nothing to redo" : "nothing to undo");
+    return false;
+  }
+  const std::size_t outlines = scene_.mask.polygons.size();
+  const bool features_changed = editor_.features().size() != before || scene_.features.size() != before ||
+                                !std::equal(scene_.features.begin(), scene_.features.end(), editor_.features().begin(),
+                                            [](const io::FeatureSpec& a, const io::FeatureSpec& b) {
+                                              return a.pixel == b.pixel && a.vertex == b.vertex && a.face == b.face &&
+                                                     a.bary == b.bary && a.name == b.name;
+                                            });
+  const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
+  if (!outlines_changed) restart(false);
+  std::string what;
+  if (features_changed || !outlines_changed)
+    what = std::to_string(editor_.features().size()) + " pairs (were " + std::to_string(before) + ")";
+  if (outlines_changed)
+    what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
+            std::to_string(outlines) + ")";
+  say(std::string(redo ? "redone" : "undone") + ": " + what);
+  return true;
+}
+
+void SceneModel::clear_all_features() {
+  if (editor_.features().empty()) return;
+  const auto before = editor_.features();
+  editor_.preview({});
+  editor_.commit_drag(before); // one undoable step
+  restart(false);
+  say("cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)");
+}
+
+void SceneModel::reset_solve() {
+  auto_run_ = false;
+  history_.clear();
+  requested_generation_ = worker_.reset();
+  snapshot_.reset();
+}
+
+void SceneModel::apply_params(bool from_original) {
+  history_.clear();
+  requested_generation_ = worker_.set_params(params_, from_original);
+  if (auto_run_) worker_.run();
+}
+
+bool SceneModel::write_scene() {
+  sync_mask(); // the outlines drawn are part of the file
+  scene_.features = editor_.features();
+  scene_.params = io::scene_params_of(params_, scene_.params); // what the sliders say is kept with the scene
+  try {
+    io::save_scene(scene_.path, scene_);
+  } catch (const std::exception& e) {
+    say(e.what());
+    return false;
+  }
+  editor_.mark_saved();
+  autosave_writer_.remove(autosave_path());
+  say("saved " + scene_.path);
+  return true;
+}
+
+bool SceneModel::write_scene_as(const std::string& path) {
+  std::error_code ec;
+  const fs::path target = fs::absolute(path, ec);
+  const fs::path folder = target.parent_path();
+  // The mesh and the photo stay where they are: the entries point there from the new folder.
+  const auto entry = [&](const std::string& file) {
+    const fs::path absolute = fs::absolute(file, ec);
+    const fs::path relative = fs::relative(absolute, folder, ec);
+    return ec || relative.empty() ? absolute.string() : relative.generic_string();
+  };
+  io::Scene copy = scene_file();
+  copy.path = target.string();
+  copy.features = editor_.features();
+  copy.mask.polygons = editor_.mask();
+  copy.params = io::scene_params_of(params_, scene_.params);
+  copy.mesh_entry = entry(scene_.mesh_path);
+  copy.image_entry = entry(scene_.image_path);
+  if (!scene_.mask.file_entry.empty()) copy.mask.file_entry = entry(scene_.mask.file_path);
+  try {
+    io::save_scene(copy.path, copy);
+  } catch (const std::exception& e) {
+    say(e.what());
+    return false;
+  }
+  // The edits now live in the new file: the old scene's autosave would bring them back there.
+  autosave_writer_.remove(autosave_path());
+  scene_.path = copy.path;
+  scene_.mesh_entry = copy.mesh_entry;
+  scene_.image_entry = copy.image_entry;
+  scene_.mask.file_entry = copy.mask.file_entry;
+  scene_.features = copy.features;
+  scene_.params = copy.params;
+  autosave_writer_.remove(autosave_path());
+  editor_.mark_saved();
+  say("saved " + scene_.path);
+  return true;
+}
+
+void SceneModel::say(const std::string& message) {
+  // Also on stderr, once per new message: a scripted or remote session reads what the status bar says.
+  if (message != message_) std::fprintf(stderr, "morphotex: %s\n", message.c_str());
+  message_ = message;
+}
+
+} // namespace morphotex::app

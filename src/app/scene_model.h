@@ -1,0 +1,96 @@
+#pragma once
+
+#include "app/background_writer.h"
+#include "app/feature_editor.h"
+#include "app/solver_worker.h"
+#include "core/solver.h"
+#include "io/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace morphotex::app {
+
+/// The viewer's scene, its edits and its solve, without a window: the open
+/// scene, the feature editor with undo, the solver worker and the adoption of
+/// its snapshots, the autosave. The Viewer adds the window, the GPU copies
+/// and the panels, which read this state and call these commands; the hooks
+/// tell it what to upload. Driven without a window by tests/app/scene_model_test.cpp.
+class SceneModel {
+public:
+  SceneModel() = default;
+  virtual ~SceneModel() = default;
+  SceneModel(const SceneModel&) = delete;
+  SceneModel& operator=(const SceneModel&) = delete;
+
+  /// Shows the scene: its features and outlines (no history, not dirty), its
+  /// params over the defaults, no snapshot until the worker's first for it.
+  void adopt_scene(io::Scene scene);
+  /// Sends the current features and parameters to the worker (and the
+  /// photo's subject when the mask changed), running it unless paused.
+  void restart(bool from_original, bool photo_changed = false);
+  /// Takes the worker's newest snapshot when should_adopt allows it; true when it did.
+  bool take_snapshot();
+  /// Puts the worker's newest failure in the status message, once.
+  void report_worker_error();
+  /// Undo (or redo) one edit of features or outlines, and say what it did; false if none.
+  bool undo_edit(bool redo);
+  /// Takes the editor's subject outlines into the scene (its image composed
+  /// again, the solver told) when they differ from it; true when they did.
+  bool sync_mask();
+  /// Clears every feature pair, one undoable step.
+  void clear_all_features();
+  /// Back to the original shape, paused; no snapshot of the earlier solve is shown after it.
+  void reset_solve();
+  /// Sends params_ to the worker, from the original shape or the current one.
+  void apply_params(bool from_original);
+
+  /// Writes the scene in place (features, outlines, the sliders' params); the autosave goes.
+  bool write_scene();
+  /// Writes the scene at `path`, its entries made relative to it; it becomes the open scene.
+  bool write_scene_as(const std::string& path);
+  /// Unsaved edits also go to SCENE.autosave.json after every change (a demo's
+  /// to the user's state folder), so that a crash or a killed session loses nothing.
+  [[nodiscard]] std::string autosave_path() const;
+  void write_autosave();
+  /// Brings back the autosave's features and outlines when it is newer than the scene.
+  bool restore_autosave();
+  /// The open scene is one of the demos (inside examples_dir()): never written.
+  [[nodiscard]] bool is_demo() const;
+
+  /// The status bar's message (also on stderr when it is new).
+  void say(const std::string& message);
+
+  [[nodiscard]] const io::Scene& scene() const { return scene_; }
+  [[nodiscard]] const FeatureEditor& editor() const { return editor_; }
+  FeatureEditor& editor() { return editor_; }
+  [[nodiscard]] const std::shared_ptr<const core::Snapshot>& snapshot() const { return snapshot_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
+  SolverWorker& worker() { return worker_; }
+  [[nodiscard]] const core::SolverParams& params() const { return params_; }
+  core::SolverParams& mutable_params() { return params_; }
+
+protected:
+  /// A scene was adopted: the window makes its GPU copies and frames it.
+  virtual void on_scene_adopted() {}
+  /// The photo's pixels or its subject changed.
+  virtual void on_photo_changed() {}
+
+  /// The scene as its file holds it: entries, features, params, mask; no mesh or pixels.
+  [[nodiscard]] io::Scene scene_file() const;
+
+  io::Scene scene_;
+  FeatureEditor editor_;
+  core::SolverParams params_;
+  SolverWorker worker_;
+  std::shared_ptr<const core::Snapshot> snapshot_;
+  std::uint64_t requested_generation_ = 0; ///< of the worker's last restart: older snapshots are stale
+  std::vector<float> history_;             ///< the energy of each step shown, for the plot
+  bool auto_run_ = true;
+  std::string message_, reported_error_;
+  BackgroundWriter autosave_writer_; ///< the autosave after every edit, off the UI thread
+};
+
+} // namespace morphotex::app

@@ -1,0 +1,192 @@
+// The viewer's model without a window: snapshot adoption by generation and
+// mesh, Reset, a switch of scene, edits while a step runs, undo across a
+// switch, outlines and the autosave.
+#include "app/scene_model.h"
+#include "core/synthetic_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace morphotex;
+using namespace std::chrono_literals;
+
+namespace {
+
+/// The model, its protected state readable, the window's hooks counted.
+class TestModel : public app::SceneModel {
+public:
+  int scenes_adopted = 0, photos_changed = 0;
+  [[nodiscard]] std::uint64_t requested() const { return requested_generation_; }
+  void flush_autosave() { autosave_writer_.flush(); }
+
+protected:
+  void on_scene_adopted() override { ++scenes_adopted; }
+  void on_photo_changed() override { ++photos_changed; }
+};
+
+io::Scene scene_of(int segments, const fs::path& path) {
+  core::SyntheticSceneOptions o;
+  o.segments = segments;
+  o.rings = 16;
+  o.width = 320;
+  o.height = 240;
+  const core::SyntheticScene synthetic = core::make_bent_tube_scene(o);
+  io::Scene scene;
+  scene.path = path.string();
+  scene.mesh_entry = "mesh.off";
+  scene.image_entry = "photo.png";
+  scene.mesh = synthetic.problem.mesh;
+  io::set_photo(scene, io::Image{o.width, o.height, synthetic.rgba, true});
+  for (const auto& f : synthetic.problem.features) {
+    io::FeatureSpec spec;
+    spec.vertex = f.point.vertices(0);
+    spec.pixel = f.pixel;
+    scene.features.push_back(spec);
+  }
+  return scene;
+}
+
+template <typename Predicate>
+bool wait_for(Predicate done, std::chrono::milliseconds limit = 20000ms) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return false;
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("morphotex_model_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+} // namespace
+
+TEST(SceneModel, AdoptsOnlySnapshotsOfTheRequestedSolveAndTheShownMesh) {
+  const fs::path dir = fresh("adopt");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  EXPECT_EQ(model.scenes_adopted, 1);
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  EXPECT_EQ(model.snapshot()->V.rows(), model.scene().mesh.V.rows());
+  // A switch to a mesh of another size while the first one solves: nothing of it is shown after.
+  model.adopt_scene(scene_of(32, dir / "b.json"));
+  EXPECT_EQ(model.snapshot(), nullptr) << "the earlier scene's shape stays on screen";
+  model.restart(true);
+  const std::uint64_t asked = model.requested();
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  EXPECT_EQ(model.snapshot()->V.rows(), model.scene().mesh.V.rows());
+  EXPECT_GE(model.snapshot()->generation, asked);
+  model.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
+
+TEST(SceneModel, ResetShowsNoShapeOfTheEarlierSolve) {
+  const fs::path dir = fresh("reset");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  model.reset_solve();
+  EXPECT_EQ(model.snapshot(), nullptr);
+  // Paused at the original shape: for a while, nothing is offered (a step in flight is stale).
+  const auto until = std::chrono::steady_clock::now() + 300ms;
+  while (std::chrono::steady_clock::now() < until) EXPECT_FALSE(model.take_snapshot());
+  EXPECT_FALSE(model.worker().status().running);
+  model.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
+
+TEST(SceneModel, AnEditWhileAStepRunsIsWhatTheNextShownSnapshotSolves) {
+  const fs::path dir = fresh("edit");
+  TestModel model;
+  model.adopt_scene(scene_of(32, dir / "a.json"));
+  model.mutable_params().tolerance = 0; // runs until told otherwise
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.worker().status().busy; }));
+  auto moved = model.editor().features().front();
+  moved.pixel += Eigen::Vector2d(3, -2);
+  model.editor().move_pixel(0, moved.pixel);
+  model.restart(false);
+  const std::uint64_t asked = model.requested();
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  EXPECT_GE(model.snapshot()->generation, asked) << "a step of the features before the edit was shown";
+  EXPECT_EQ(model.scene().features.front().pixel, moved.pixel);
+  model.worker().pause();
+  model.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
+
+TEST(SceneModel, UndoNeverCrossesASwitchOfScene) {
+  const fs::path dir = fresh("undo");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  model.editor().remove(0);
+  model.restart(false);
+  EXPECT_TRUE(model.editor().can_undo());
+  io::Scene b = scene_of(32, dir / "b.json");
+  const std::size_t b_features = b.features.size();
+  model.adopt_scene(std::move(b));
+  EXPECT_FALSE(model.undo_edit(false));
+  EXPECT_EQ(model.message(), "nothing to undo");
+  EXPECT_EQ(model.editor().features().size(), b_features);
+  EXPECT_FALSE(model.editor().dirty());
+  model.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
+
+TEST(SceneModel, AnOutlineRecomposesThePhotoAndUndoTakesItBack) {
+  const fs::path dir = fresh("outline");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  const std::vector<std::uint8_t> alpha = model.scene().image.alpha();
+  model.editor().add_mask_polygon({{10, 10}, {50, 10}, {50, 50}, {10, 50}});
+  ASSERT_TRUE(model.sync_mask());
+  EXPECT_EQ(model.photos_changed, 1);
+  const std::vector<std::uint8_t> square = model.scene().image.alpha();
+  EXPECT_EQ(std::count(square.begin(), square.end(), 255), 40 * 40) << "the drawn outline replaces the photo's alpha";
+  EXPECT_FALSE(model.sync_mask()) << "nothing changed since";
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.photos_changed, 2);
+  EXPECT_EQ(model.scene().image.alpha(), alpha);
+  model.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
+
+TEST(SceneModel, UnsavedEditsComeBackFromTheAutosave) {
+  const fs::path dir = fresh("autosave");
+  {
+    TestModel model;
+    model.adopt_scene(scene_of(24, dir / "a.json"));
+    ASSERT_TRUE(model.write_scene());
+    model.editor().remove(0);
+    model.editor().add_mask_polygon({{10, 10}, {50, 10}, {50, 50}});
+    model.restart(false); // writes the autosave
+    model.flush_autosave();
+    EXPECT_TRUE(fs::exists(model.autosave_path()));
+  }
+  TestModel reopened;
+  io::Scene scene = scene_of(24, dir / "a.json");
+  const std::size_t saved = scene.features.size();
+  reopened.adopt_scene(std::move(scene));
+  ASSERT_TRUE(reopened.restore_autosave());
+  EXPECT_EQ(reopened.editor().features().size(), saved - 1);
+  EXPECT_EQ(reopened.scene().mask.polygons.size(), 1u);
+  EXPECT_TRUE(reopened.editor().dirty());
+  ASSERT_TRUE(reopened.undo_edit(false)) << "the restore is one undoable step";
+  EXPECT_EQ(reopened.editor().features().size(), saved);
+  ASSERT_TRUE(reopened.write_scene());
+  reopened.flush_autosave();
+  EXPECT_FALSE(fs::exists(reopened.autosave_path())) << "a save removes the autosave";
+  reopened.flush_autosave(); // before its folder goes: the writer may still be on it
+  fs::remove_all(dir);
+}
