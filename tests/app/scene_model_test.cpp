@@ -2,6 +2,7 @@
 // mesh, Reset, a switch of scene, edits while a step runs, undo across a
 // switch, outlines and the autosave.
 #include "app/scene_model.h"
+#include "app/wait_for.h"
 #include "core/synthetic_scene.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 namespace fs = std::filesystem;
 using namespace morphotex;
 using namespace std::chrono_literals;
+using morphotex::testing::wait_for;
 
 namespace {
 
@@ -49,16 +51,6 @@ io::Scene scene_of(int segments, const fs::path& path) {
     scene.features.push_back(spec);
   }
   return scene;
-}
-
-template <typename Predicate>
-bool wait_for(Predicate done, std::chrono::milliseconds limit = 20000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return false;
 }
 
 fs::path fresh(const std::string& name) {

@@ -1,6 +1,7 @@
 // Also built with ThreadSanitizer (worker_tsan_test): the UI thread posts
 // commands and reads snapshots while the worker steps.
 #include "app/solver_worker.h"
+#include "app/wait_for.h"
 #include "core/raster.h"
 #include "core/synthetic_scene.h"
 
@@ -11,6 +12,7 @@
 
 using namespace morphotex;
 using namespace std::chrono_literals;
+using morphotex::testing::wait_for;
 
 namespace {
 
@@ -21,16 +23,6 @@ core::Problem small_problem() {
   o.width = 320;
   o.height = 240;
   return core::make_bent_tube_scene(o).problem;
-}
-
-template <typename Predicate>
-bool wait_for(Predicate done, std::chrono::milliseconds limit = 20000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return false;
 }
 
 } // namespace
