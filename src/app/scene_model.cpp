@@ -135,6 +135,10 @@ bool SceneModel::take_snapshot() {
   return true;
 }
 
+bool SceneModel::step_waiting() const {
+  return should_adopt(worker_.latest(), snapshot_, requested_generation_, scene_.mesh);
+}
+
 void SceneModel::report_worker_error() {
   const auto status = worker_.status();
   if (status.error == reported_error_) return;

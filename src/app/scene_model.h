@@ -33,6 +33,8 @@ public:
   void restart(bool from_original, bool photo_changed = false);
   /// Takes the worker's newest snapshot when should_adopt allows it; true when it did.
   bool take_snapshot();
+  /// The worker has a snapshot that take_snapshot would take.
+  [[nodiscard]] bool step_waiting() const;
   /// Puts the worker's newest failure in the status message, once.
   void report_worker_error();
   /// Undo (or redo) one edit of features or outlines, and say what it did; false if none.

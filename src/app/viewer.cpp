@@ -73,6 +73,8 @@ void show_loading_frame(GLFWwindow* window, const std::string& what) {
 
 /// The frame rate at which a running solve is shown when there is no input.
 constexpr double kSolvingFps = 20;
+/// While a long step runs, the status bar's "geodesics, 3 s" is redrawn this often.
+constexpr double kProgressSeconds = 1.0;
 
 bool parse_size(const std::string& text, int& w, int& h) {
   return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 && w <= 16384 && h <= 16384;
@@ -188,12 +190,15 @@ int run_view(const ViewerOptions& options) {
           glfwPollEvents();
           if (busy_frames > 0) --busy_frames;
         } else if (solving) {
-          // While the solver runs and nobody touches the window, steps are shown
-          // at kSolvingFps: software rendering otherwise takes the cores the
-          // solver needs (on 2 cores it settled 2-4x slower than the command line).
-          glfwWaitEventsTimeout(std::max(0.0, 1.0 / kSolvingFps - since_drawn));
+          // While the solver runs and nobody touches the window, a frame is drawn
+          // for each new step (at most kSolvingFps) and otherwise once a second
+          // for the status bar's progress: software rendering takes the cores
+          // the solver needs (on 2 cores drawing flat out settled 2-4x slower
+          // than the command line; at 476 k vertices a frame takes 200 ms).
+          const auto due = [&] { return viewer.step_waiting() ? 1.0 / kSolvingFps : kProgressSeconds; };
+          glfwWaitEventsTimeout(std::max(0.0, due() - since_drawn));
           quiet = !input_seen &&
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - last_drawn).count() < 1.0 / kSolvingFps;
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - last_drawn).count() < due();
         } else {
           // A safety net: input and new steps wake it at once; a load in the background is watched at 10 Hz.
           glfwWaitEventsTimeout(viewer.loading() ? 0.1 : 0.5);
@@ -208,7 +213,9 @@ int run_view(const ViewerOptions& options) {
         if (viewer.poll_solver()) busy_frames = std::max(busy_frames, solving ? 0 : 1);
         else if (quiet) continue; // nothing changed: the last frame is still on screen
         last_drawn = std::chrono::steady_clock::now();
-        if (settling && !solving && viewer.worker().latest()) {
+        // The status read before the wait may be stale: the last step can land while the loop sleeps.
+        const auto now_status = viewer.worker().status();
+        if (settling && !(now_status.running || now_status.busy) && viewer.worker().latest()) {
           settle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - settle_start).count();
           settle_iterations = viewer.worker().status().iteration;
           settling = false;
