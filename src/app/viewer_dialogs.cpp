@@ -35,8 +35,7 @@ fs::path Viewer::output_folder() const {
 void Viewer::ask_file(Purpose purpose, std::string note) {
   std::error_code ec;
   const fs::path scene_folder = fs::absolute(scene_.path, ec).parent_path();
-  FileDialog d{purpose, FileBrowser(FileBrowser::Mode::Open, scene_folder, {})};
-  d.note = std::move(note);
+  FileDialog d{purpose, FileBrowser(FileBrowser::Mode::Open, scene_folder, {}), {}, std::move(note), {}};
   std::string name;
   switch (purpose) {
   case Purpose::NewSceneMesh:

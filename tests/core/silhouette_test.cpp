@@ -146,7 +146,9 @@ TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
     EXPECT_GT(p.mesh.V(s.vertex, 0), 0.3) << "the middle and the left end already match";
     for (const auto& t : taken) EXPECT_GE((t - s.pixel).norm(), spacing);
     for (std::size_t j = 0; j < k; ++j) EXPECT_GE((suggested[j].pixel - s.pixel).norm(), spacing);
-    if (k > 0) EXPECT_LE(s.gap, suggested[k - 1].gap) << "widest gaps first";
+    if (k > 0) {
+      EXPECT_LE(s.gap, suggested[k - 1].gap) << "widest gaps first";
+    }
   }
   // Taken as features, they bring the bent end into the silhouette.
   Problem more = p;
