@@ -69,10 +69,15 @@ Image compose_subject(const Image& photo, const SubjectMask& mask) {
 
 namespace {
 
+/// Pixels this far outside any photo mean a broken file; beyond them the
+/// rasteriser's crossings would overflow to inf and NaN.
+constexpr double kMaxCoordinate = 1e7;
+
 double coordinate(const json& value, const std::string& where) {
   if (!value.is_number()) throw InputError(where + " must be a number");
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw InputError(where + " is not finite");
+  if (std::abs(x) > kMaxCoordinate) throw InputError(where + " is " + value.dump() + " pixels, outside any photo");
   return x;
 }
 

@@ -265,6 +265,7 @@ TEST(SubjectMask, AMaskGivesAPhotoWithoutAlphaItsSubject) {
   refused(R"("none.png")", "none.png: mask not found");
   refused(R"({"polygons": [[[0, 0], [1, 0]]]})", "mask polygon 0 must be an array of at least 3 points");
   refused(R"({"polygons": [[[0, 0], [1, 0], [1, "a"]]]})", "mask polygon 0 point 2");
+  refused(R"({"polygons": [[[0, -1e308], [1, 0], [1e308, 1e308]]]})", "mask polygon 0 point 0 is -1e+308 pixels");
   refused("12", "bad.json: mask must be a file name");
   fs::remove_all(dir);
 }
