@@ -157,6 +157,7 @@ void SolverWorker::loop(std::stop_token stop) {
   std::unique_ptr<core::Solver> solver;
   core::Problem problem; // the last problem asked for, with its latest features
   bool usable = false;   // the solver holds the latest edit and may step
+  core::DrawArrays previous_draw; // what the last step's snapshot drew: unchanged arrays are shared
   while (!stop.stop_requested()) {
     std::stop_token step_token;
     {
@@ -210,9 +211,13 @@ void SolverWorker::loop(std::stop_token stop) {
       });
       // What the viewer draws from a snapshot is made here, not on its UI thread
       // (15 ms for the 30 k lion: a dropped frame at every step).
-      if (snap)
+      if (snap) {
         snap->textured_outline = core::textured_region_outline(problem.mesh.F, snap->uv, snap->textured,
                                                                problem.image_width, problem.image_height);
+        snap->draw = core::DrawArrays::make(snap->V, snap->normals, snap->cameras, snap->textured, snap->stretch,
+                                            &previous_draw);
+        previous_draw = snap->draw;
+      }
     } catch (const std::bad_alloc&) {
       error = "not enough memory for this step";
     } catch (const std::exception& e) {

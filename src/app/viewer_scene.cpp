@@ -117,21 +117,26 @@ bool Viewer::poll_solver() {
 void Viewer::upload_original() {
   global_bounds_.reset();
   const Eigen::MatrixXd& V = scene_.mesh.V;
-  Eigen::MatrixXd cameras(V.rows(), 8);
-  cameras.setZero();
-  view_->set_shape(V, core::vertex_normals(V, scene_.mesh.F), cameras,
-                   std::vector<std::uint8_t>(scene_.mesh.F.rows(), 0), std::vector<float>(scene_.mesh.F.rows(), 0));
+  const Eigen::MatrixXd no_cameras = Eigen::MatrixXd::Zero(V.rows(), 8);
+  const auto faces = static_cast<std::size_t>(scene_.mesh.F.rows());
+  original_draw_ = core::DrawArrays::make(V, core::vertex_normals(V, scene_.mesh.F), no_cameras,
+                                          std::vector<std::uint8_t>(faces, 0), std::vector<float>(faces, 0), nullptr);
+  view_->set_shape(original_draw_.positions, original_draw_.normals, original_draw_.cameras, original_draw_.textured,
+                   original_draw_.stretch);
 }
 
 void Viewer::upload() {
   if (!snapshot_) return upload_original();
   const auto start = std::chrono::steady_clock::now();
-  // Normals and stretch come with the snapshot, computed on the solver's thread.
-  if (show_original_)
-    view_->set_shape(scene_.mesh.V, core::vertex_normals(scene_.mesh.V, scene_.mesh.F), snapshot_->cameras,
-                     snapshot_->textured, snapshot_->stretch);
-  else
-    view_->set_shape(snapshot_->V, snapshot_->normals, snapshot_->cameras, snapshot_->textured, snapshot_->stretch);
+  // The float copies come with the snapshot, made on the solver's thread; a
+  // snapshot from elsewhere (the scripted capture's solve) gets them here.
+  const core::DrawArrays draw =
+      snapshot_->draw.empty() ? core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->cameras,
+                                                       snapshot_->textured, snapshot_->stretch, nullptr)
+                              : snapshot_->draw;
+  const bool original = show_original_ && !original_draw_.empty();
+  view_->set_shape(original ? original_draw_.positions : draw.positions,
+                   original ? original_draw_.normals : draw.normals, draw.cameras, draw.textured, draw.stretch);
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();
 }

@@ -232,6 +232,7 @@ private:
   glm::mat4 frame_view_projection_{1.0f};
   std::optional<PhotoFrame> global_bounds_;
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
+  core::DrawArrays original_draw_; ///< the scene's own shape as drawn (Show original), made with its first upload
   double upload_ms_ = 0;
 };
 

@@ -3,6 +3,7 @@ add_library(morphotex_core
   contour.cpp
   deformation.cpp
   dense_product.cpp
+  draw_arrays.cpp
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
   linear_solver.cpp

@@ -2,6 +2,7 @@
 
 #include "core/cameras.h"
 #include "core/deformation.h"
+#include "core/draw_arrays.h"
 #include "core/mesh.h"
 #include "core/surface_point.h"
 #include "core/visibility.h"
@@ -113,6 +114,9 @@ struct Snapshot {
   /// The outline of the textured region on the photo (core::textured_region_outline):
   /// made for the viewer by its worker thread, empty from Solver::step.
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> textured_outline;
+  /// V, normals, cameras, textured and stretch as the viewer uploads them: also
+  /// made by its worker thread, empty from Solver::step.
+  DrawArrays draw;
   AffineCamera global_camera;  ///< mesh units to pixels
   double energy = 0, detail_term = 0, photo_term = 0;
   double silhouette_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units

@@ -75,24 +75,48 @@ void MeshView::set_faces(const Eigen::MatrixXi& F) {
   index_count_ = static_cast<int>(indices.size());
 }
 
+void MeshView::set_shape(SharedArray<float> positions, SharedArray<float> normals, SharedArray<float> cameras,
+                         SharedArray<std::uint8_t> textured, SharedArray<float> stretch) {
+  last_uploads_ = {};
+  auto send = [this](GLenum target, unsigned buffer, auto& sent, auto& array) {
+    if (!array || array == sent) return false;
+    const auto bytes = static_cast<GLsizeiptr>(array->size() * sizeof(array->front()));
+    glBindBuffer(target, buffer);
+    // Orphaned first: the driver gives fresh storage instead of waiting for draws that read the old.
+    glBufferData(target, bytes, nullptr, GL_STREAM_DRAW);
+    glBufferSubData(target, 0, bytes, array->data());
+    sent = std::move(array);
+    ++last_uploads_.arrays;
+    last_uploads_.bytes += static_cast<std::size_t>(bytes);
+    return true;
+  };
+  send(GL_ARRAY_BUFFER, positions_, positions_sent_, positions);
+  send(GL_ARRAY_BUFFER, normals_, normals_sent_, normals);
+  send(GL_ARRAY_BUFFER, cameras_, cameras_sent_, cameras);
+  // A texture buffer's view is bound to the buffer object, which orphaning keeps.
+  if (send(GL_TEXTURE_BUFFER, textured_buffer_, textured_sent_, textured)) {
+    glBindTexture(GL_TEXTURE_BUFFER, textured_texture_);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, textured_buffer_);
+  }
+  if (send(GL_TEXTURE_BUFFER, stretch_buffer_, stretch_sent_, stretch)) {
+    glBindTexture(GL_TEXTURE_BUFFER, stretch_texture_);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, stretch_buffer_);
+  }
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
 void MeshView::set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
                          const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch) {
   auto as_floats = [](const Eigen::MatrixXd& M) {
-    std::vector<float> out(M.size());
+    auto out = std::make_shared<std::vector<float>>(static_cast<std::size_t>(M.size()));
     for (Eigen::Index r = 0; r < M.rows(); ++r)
-      for (Eigen::Index c = 0; c < M.cols(); ++c) out[r * M.cols() + c] = static_cast<float>(M(r, c));
-    return out;
+      for (Eigen::Index c = 0; c < M.cols(); ++c) (*out)[static_cast<std::size_t>(r * M.cols() + c)] = static_cast<float>(M(r, c));
+    return SharedArray<float>(std::move(out));
   };
-  upload(GL_ARRAY_BUFFER, positions_, as_floats(V));
-  upload(GL_ARRAY_BUFFER, normals_, as_floats(N));
-  upload(GL_ARRAY_BUFFER, cameras_, as_floats(cameras));
-  upload(GL_TEXTURE_BUFFER, textured_buffer_, textured);
-  glBindTexture(GL_TEXTURE_BUFFER, textured_texture_);
-  glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, textured_buffer_);
-  upload(GL_TEXTURE_BUFFER, stretch_buffer_, stretch);
-  glBindTexture(GL_TEXTURE_BUFFER, stretch_texture_);
-  glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, stretch_buffer_);
-  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  set_shape(as_floats(V), as_floats(N), as_floats(cameras), std::make_shared<const std::vector<std::uint8_t>>(textured),
+            std::make_shared<const std::vector<float>>(stretch));
 }
 
 namespace {

@@ -31,9 +31,24 @@ public:
 
   /// #F by 3 faces.
   void set_faces(const Eigen::MatrixXi& F);
-  /// #V by 3 positions, #V by 3 normals, #V by 8 packed cameras, #F flags and log2 stretch.
+  template <typename T>
+  using SharedArray = std::shared_ptr<const std::vector<T>>;
+  /// #V x 3 positions, #V x 3 normals, #V x 8 packed cameras (row major), #F
+  /// flags and log2 stretch. Uploads only the arrays that are not the ones it
+  /// holds from the last call (it keeps them: an array it holds is never
+  /// another's), each into fresh storage, so that no upload waits for a draw
+  /// that still reads the old contents.
+  void set_shape(SharedArray<float> positions, SharedArray<float> normals, SharedArray<float> cameras,
+                 SharedArray<std::uint8_t> textured, SharedArray<float> stretch);
+  /// The same from double matrices: converted, every array uploaded.
   void set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
                  const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch);
+  /// What the last set_shape sent to the GPU.
+  struct Uploads {
+    int arrays = 0;
+    std::size_t bytes = 0;
+  };
+  [[nodiscard]] Uploads last_uploads() const { return last_uploads_; }
   /// RGBA rows top to bottom.
   void set_photo(int width, int height, const std::vector<std::uint8_t>& rgba);
   [[nodiscard]] unsigned photo_texture() const { return photo_; }
@@ -56,6 +71,9 @@ private:
   unsigned vao_ = 0, positions_ = 0, normals_ = 0, cameras_ = 0, indices_ = 0;
   unsigned textured_buffer_ = 0, textured_texture_ = 0, stretch_buffer_ = 0, stretch_texture_ = 0;
   unsigned photo_ = 0, outside_ = 0, photo_as_loaded_ = 0;
+  SharedArray<float> positions_sent_, normals_sent_, cameras_sent_, stretch_sent_;
+  SharedArray<std::uint8_t> textured_sent_;
+  Uploads last_uploads_;
   float outline_band_ = 0;
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};

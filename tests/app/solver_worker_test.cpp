@@ -97,6 +97,47 @@ TEST(SolverWorker, SnapshotsComeWithTheTexturedRegionsOutline) {
       EXPECT_TRUE(x.x() >= 0 && x.y() >= 0 && x.x() <= problem.image_width && x.y() <= problem.image_height);
 }
 
+// The float copies the viewer uploads come made with each snapshot, and an
+// array that a step left as it was is the one of the step before (the
+// upload skips it): texture only, the shape never changes.
+TEST(SolverWorker, SnapshotsComeWithTheirDrawArraysSharedWhereUnchanged) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  core::SolverParams params;
+  params.deform = false;
+  worker.set_problem(problem, params, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() && !worker.status().busy; }));
+  const auto first = worker.latest();
+  ASSERT_FALSE(first->draw.empty());
+  const auto rows = static_cast<std::size_t>(problem.mesh.V.rows());
+  ASSERT_EQ(first->draw.positions->size(), 3 * rows);
+  ASSERT_EQ(first->draw.cameras->size(), 8 * rows);
+  EXPECT_EQ((*first->draw.positions)[3 * 5 + 1], static_cast<float>(first->V(5, 1)));
+  EXPECT_EQ((*first->draw.cameras)[8 * 7 + 3], static_cast<float>(first->cameras(7, 3)));
+  // A slider moved: a new solve from the same shape, which texture only keeps.
+  params.beta = 2 * params.beta;
+  worker.set_params(params);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != first && !worker.status().busy; }));
+  const auto second = worker.latest();
+  EXPECT_NE(second->draw.cameras, first->draw.cameras) << "new weights, new cameras";
+  EXPECT_EQ(second->draw.positions, first->draw.positions) << "the same shape: the same array";
+  EXPECT_EQ(second->draw.normals, first->draw.normals);
+
+  // Deforming: the shape moves, so its positions are new.
+  params.deform = true;
+  worker.set_params(params, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() && worker.latest()->generation == worker.status().generation &&
+                                    !worker.status().busy; }));
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest()->iteration == 2 && !worker.status().busy; }));
+  const auto deformed = worker.latest();
+  EXPECT_NE(deformed->draw.positions, second->draw.positions);
+  EXPECT_NE(*deformed->draw.positions, *second->draw.positions);
+}
+
 // The hand-off the viewer relies on: after a new problem or a reset, nothing
 // of the earlier solve is offered again, and every step that is offered
 // belongs to the generation the last command returned.

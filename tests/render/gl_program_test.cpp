@@ -1,5 +1,6 @@
 // Shader programs in a real OpenGL 3.3 core context (a hidden GLFW window;
 // ctest runs this under xvfb-run with Mesa's software renderer).
+#include "core/draw_arrays.h"
 #include "core/error.h"
 #include "render/embedded_shaders.h"
 #include "render/gl_program.h"
@@ -162,4 +163,64 @@ TEST_F(GlContext, TheTexturedRegionEndsAtTheSubjectsOutlineWithinAFace) {
   draw_square(view, w, h, options, target);
   right = colour_at(56);
   EXPECT_GT(right[0], right[1] + 100);
+}
+
+// A snapshot's arrays reach the GPU only when they are new: the arrays the
+// view already holds are skipped, and a partial upload draws what it says
+// (the cameras alone sent: the picture moves with them, the shape stays).
+TEST_F(GlContext, OnlyTheArraysThatChangedAreUploaded) {
+  const int w = 32, h = 16;
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = &rgba[4 * (std::size_t(y) * w + x)];
+      const bool left = x < w / 2;
+      p[0] = left ? 230 : 20, p[1] = left ? 20 : 220, p[2] = 20, p[3] = 255;
+    }
+  render::MeshView view;
+  view.set_photo(w, h, rgba);
+  render::OffscreenTarget target(64, 32);
+  Eigen::MatrixXd V(4, 3), N = Eigen::MatrixXd::Zero(4, 3), cameras = Eigen::MatrixXd::Zero(4, 8);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  N.col(2).setOnes();
+  for (int i = 0; i < 4; ++i) cameras(i, 0) = w, cameras(i, 5) = -h, cameras(i, 7) = h;
+  Eigen::MatrixXi F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  view.set_faces(F);
+  core::DrawArrays first = core::DrawArrays::make(V, N, cameras, {1, 1}, {0.0f, 0.0f}, nullptr);
+  const auto send = [&](const core::DrawArrays& a) {
+    view.set_shape(a.positions, a.normals, a.cameras, a.textured, a.stretch);
+  };
+  const auto draw_and_read_left = [&] {
+    target.bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    view.draw(glm::mat4(1.0f), glm::ortho(0.0f, 1.0f, 0.0f, 1.0f, -1.0f, 1.0f), render::DrawOptions{});
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const std::vector<std::uint8_t> shot = target.read_rgba();
+    const std::uint8_t* p = &shot[4 * (std::size_t(16) * 64 + 8)];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  send(first);
+  EXPECT_EQ(view.last_uploads().arrays, 5);
+  EXPECT_EQ(view.last_uploads().bytes, (12 + 12 + 32 + 2) * sizeof(float) + 2); // positions, normals, cameras, stretch; 2 flag bytes
+  auto left = draw_and_read_left();
+  EXPECT_GT(left[0], left[1] + 100) << "the photo's left half (red) on the square's left";
+
+  send(first);
+  EXPECT_EQ(view.last_uploads().arrays, 0) << "nothing new, nothing sent";
+  EXPECT_EQ(view.last_uploads().bytes, 0u);
+
+  // New cameras that shift the photo by half its width; the rest shared.
+  Eigen::MatrixXd shifted = cameras;
+  shifted.col(3).setConstant(w / 2.0);
+  const core::DrawArrays second = core::DrawArrays::make(V, N, shifted, {1, 1}, {0.0f, 0.0f}, &first);
+  EXPECT_EQ(second.positions, first.positions);
+  EXPECT_EQ(second.textured, first.textured);
+  EXPECT_NE(second.cameras, first.cameras);
+  send(second);
+  EXPECT_EQ(view.last_uploads().arrays, 1);
+  EXPECT_EQ(view.last_uploads().bytes, 32 * sizeof(float));
+  left = draw_and_read_left();
+  EXPECT_GT(left[1], left[0] + 100) << "the square's left now shows the photo's right half (green)";
 }
