@@ -53,7 +53,7 @@ if(MORPHOTEX_BUILD_VIEWER)
     app/scene_model_test.cpp
     app/solver_worker_test.cpp
   )
-  target_link_libraries(app_tests PRIVATE morphotex_app)
+  target_link_libraries(app_tests PRIVATE morphotex_app_model) # no GL: the model alone
   morphotex_test(viewer_tests app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
   # A file manager's drop, for the viewer's drop test (xdotool cannot drag files).
   find_package(X11 REQUIRED)

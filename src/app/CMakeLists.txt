@@ -1,4 +1,6 @@
-add_library(morphotex_app
+# The viewer's model: the scene, its edits, the solver worker, the camera and
+# picking, file browsing. No window, no GL, no ImGui: tests/app drive it alone.
+add_library(morphotex_app_model
   background_writer.cpp
   camera_controller.cpp
   demo_scenes.cpp
@@ -9,15 +11,21 @@ add_library(morphotex_app
   progress.cpp
   scene_model.cpp
   solver_worker.cpp
+)
+target_include_directories(morphotex_app_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(morphotex_app_model PUBLIC morphotex::core morphotex::io morphotex::threads morphotex::glm)
+# `morphotex` without arguments opens examples/elephant.json from the source tree.
+target_compile_definitions(morphotex_app_model PRIVATE MORPHOTEX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# The window over the model: GLFW, the renderer and the ImGui panels.
+add_library(morphotex_app
+  photo_panel.cpp
   viewer.cpp
   viewer_dialogs.cpp
   viewer_panels.cpp
   viewer_scene.cpp
   viewer_view.cpp
 )
-target_include_directories(morphotex_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(morphotex_app
-  PUBLIC morphotex::core morphotex::io morphotex::threads
+  PUBLIC morphotex_app_model
   PRIVATE morphotex::render morphotex::imgui morphotex::gl morphotex::stb)
-# `morphotex` without arguments opens examples/elephant.json from the source tree.
-target_compile_definitions(morphotex_app PRIVATE MORPHOTEX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -5,6 +5,7 @@
 #include "io/read_file.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +24,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   io::apply_scene_params(scene_.params, params_);
   snapshot_.reset();
   history_.clear();
+  suggestions_.clear();
   on_scene_adopted();
 }
 
@@ -156,6 +158,7 @@ bool SceneModel::undo_edit(bool redo) {
     say(redo ? "nothing to redo" : "nothing to undo");
     return false;
   }
+  suggestions_.clear(); // made for the features that were
   const std::size_t outlines = scene_.mask.polygons.size();
   const bool features_changed = editor_.features().size() != before || scene_.features.size() != before ||
                                 !std::equal(scene_.features.begin(), scene_.features.end(), editor_.features().begin(),
@@ -182,6 +185,72 @@ void SceneModel::clear_all_features() {
   editor_.commit_drag(before); // one undoable step
   restart(false);
   say("cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)");
+}
+
+bool SceneModel::add_subject_outline(io::MaskPolygon polygon) {
+  if (polygon.size() < 3) {
+    say("an outline needs 3 points or more");
+    return false;
+  }
+  editor_.add_mask_polygon(std::move(polygon));
+  sync_mask();
+  say("subject outline " + std::to_string(editor_.mask().size()) +
+      " added: the texture and the outline term follow the new subject (Ctrl+Z undoes)");
+  return true;
+}
+
+void SceneModel::clear_subject_outlines() {
+  const std::size_t n = editor_.mask().size();
+  if (n == 0) return;
+  editor_.clear_mask();
+  sync_mask();
+  say("cleared " + std::to_string(n) + " subject outlines (Ctrl+Z brings them back)");
+}
+
+void SceneModel::suggest_features() {
+  if (!snapshot_ || !scene_.image.has_alpha) return;
+  const int W = scene_.image.width, H = scene_.image.height;
+  const double diagonal = std::hypot(W, H);
+  std::vector<Eigen::Vector2d> taken;
+  for (const auto& f : editor_.features()) taken.push_back(f.pixel);
+  // Gaps over 2 px and within 8 % of the photo; 4 % apart: a handful along the outline, not a fringe.
+  suggestions_ = core::suggest_outline_pairs(scene_.mesh.F, snapshot_->V, snapshot_->global_camera, scene_.image.alpha(),
+                                             W, H, taken, 8, 2.0, 0.08 * diagonal, 0.04 * diagonal);
+  say(suggestions_.empty()
+          ? std::string("no suggestions: the model's contour follows the subject's outline (or is too far from it)")
+          : std::to_string(suggestions_.size()) +
+                " pairs suggested along the outline: click a ghost on the photo to take it, right-click to drop it");
+}
+
+void SceneModel::take_suggestions(int k) {
+  if (suggestions_.empty() || k >= static_cast<int>(suggestions_.size())) return;
+  const auto before = editor_.features();
+  auto features = before;
+  const std::size_t first = k < 0 ? 0 : static_cast<std::size_t>(k), last = k < 0 ? suggestions_.size() : first + 1;
+  for (std::size_t s = first; s < last; ++s) {
+    io::FeatureSpec spec;
+    spec.vertex = suggestions_[s].vertex;
+    spec.pixel = suggestions_[s].pixel;
+    spec.name = "outline " + std::to_string(features.size());
+    features.push_back(spec);
+  }
+  suggestions_.erase(suggestions_.begin() + static_cast<std::ptrdiff_t>(first),
+                     suggestions_.begin() + static_cast<std::ptrdiff_t>(last));
+  editor_.preview(std::move(features));
+  editor_.commit_drag(before); // one undoable step
+  say("took " + std::to_string(last - first) + " suggested pairs (Ctrl+Z undoes)");
+  restart(false);
+}
+
+void SceneModel::drop_suggestions(int k) {
+  if (k >= static_cast<int>(suggestions_.size())) return;
+  if (k < 0) {
+    say("dropped " + std::to_string(suggestions_.size()) + " suggestions");
+    suggestions_.clear();
+    return;
+  }
+  suggestions_.erase(suggestions_.begin() + k);
+  say("suggestion dropped (" + std::to_string(suggestions_.size()) + " left)");
 }
 
 void SceneModel::reset_solve() {

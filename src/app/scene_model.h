@@ -3,6 +3,7 @@
 #include "app/background_writer.h"
 #include "app/feature_editor.h"
 #include "app/solver_worker.h"
+#include "core/contour.h"
 #include "core/solver.h"
 #include "io/scene.h"
 
@@ -44,6 +45,23 @@ public:
   bool sync_mask();
   /// Clears every feature pair, one undoable step.
   void clear_all_features();
+  /// Adds an outline of the photo's subject (photo pixels), one undoable
+  /// step; the photo is composed again and the solver told. False (and
+  /// said) for fewer than 3 points.
+  bool add_subject_outline(io::MaskPolygon polygon);
+  /// Removes every outline drawn (a mask file named by the scene stays), one undoable step.
+  void clear_subject_outlines();
+
+  /// Proposes pairs along the photo subject's outline on the shape shown
+  /// (core::suggest_outline_pairs): at most 8, gaps over 2 px and within 8 %
+  /// of the photo's diagonal, 4 % apart. Nothing without a snapshot or a subject.
+  void suggest_features();
+  /// Takes suggestion k (all of them when k < 0) as features: one undoable edit, the solver told.
+  void take_suggestions(int k);
+  /// Drops suggestion k (all of them when k < 0).
+  void drop_suggestions(int k);
+  /// The pairs suggested and neither taken nor dropped; gone with an edit they were not made for.
+  [[nodiscard]] const std::vector<core::OutlineSuggestion>& suggestions() const { return suggestions_; }
   /// Back to the original shape, paused; no snapshot of the earlier solve is shown after it.
   void reset_solve();
   /// Sends params_ to the worker, from the original shape or the current one.
@@ -90,6 +108,7 @@ protected:
   std::shared_ptr<const core::Snapshot> snapshot_;
   std::uint64_t requested_generation_ = 0; ///< of the worker's last restart: older snapshots are stale
   std::vector<float> history_;             ///< the energy of each step shown, for the plot
+  std::vector<core::OutlineSuggestion> suggestions_; ///< ghost pairs, until taken or dropped
   bool auto_run_ = true;
   std::string message_, reported_error_;
   BackgroundWriter autosave_writer_; ///< the autosave after every edit, off the UI thread

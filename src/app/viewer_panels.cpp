@@ -2,6 +2,7 @@
 
 #include "app/demo_scenes.h"
 #include "app/progress.h"
+#include "app/ui_hint.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,15 +12,6 @@
 namespace fs = std::filesystem;
 
 namespace morphotex::app {
-
-namespace {
-
-/// A one-line explanation when the mouse rests on the last control.
-void hint(const char* text) {
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
-}
-
-} // namespace
 
 void Viewer::build_ui() {
   if (const std::string failed = autosave_writer_.take_error(); !failed.empty()) say("autosave failed: " + failed);
@@ -113,7 +105,27 @@ void Viewer::build_ui() {
   ImGui::SetNextWindowPos(ImVec2(W - photo_w, menu_h));
   ImGui::SetNextWindowSize(ImVec2(photo_w, H - menu_h - status_h));
   ImGui::Begin("Photo", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-  build_photo_panel();
+  {
+    PhotoPanel::Frame frame;
+    frame.photo_texture = view_->photo_texture();
+    frame.dimmed_texture = view_->photo_as_loaded_texture();
+    frame.show_outline = show_outline_;
+    frame.pair_pending = pending_.has_value();
+    frame.feature_uv = [this](const io::FeatureSpec& f) { return feature_uv(f); };
+    frame.finish_pair = [this](const Eigen::Vector2d& pixel) {
+      io::FeatureSpec spec;
+      spec.face = pending_->face;
+      spec.bary = pending_->bary;
+      spec.pixel = pixel;
+      editor_.add(spec);
+      selected_ = static_cast<int>(editor_.features().size()) - 1;
+      say("added feature " + std::to_string(selected_));
+      end_pair();
+      restart(false);
+    };
+    frame.cancel_pair = [this] { end_pair(); };
+    photo_panel_.build(*this, frame, selected_);
+  }
   ImGui::End();
 
   ImGui::SetNextWindowPos(ImVec2(0, H - status_h));
@@ -377,14 +389,11 @@ void Viewer::build_feature_list() {
   hint("Proposes pairs along the photo subject's outline where the model's contour, seen from the\n"
        "global camera, misses it: ghost markers on the photo. Click a ghost to take it as a feature,\n"
        "right-click to drop it. Needs a subject (the photo's alpha or a drawn outline).");
-  if (!suggestions_.empty()) {
+  if (!suggestions().empty()) {
     ImGui::SameLine();
-    if (ImGui::Button("Accept all")) accept_suggestions(-1);
+    if (ImGui::Button("Accept all")) take_suggestions(-1);
     ImGui::SameLine();
-    if (ImGui::Button("Drop all")) {
-      say("dropped " + std::to_string(suggestions_.size()) + " suggestions");
-      suggestions_.clear();
-    }
+    if (ImGui::Button("Drop all")) drop_suggestions(-1);
   }
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Remove every feature pair (one undoable step: Ctrl+Z)");
@@ -405,238 +414,6 @@ void Viewer::build_feature_list() {
          "lands on the photo under the current cameras (the worst in red), and the pixel. Delete removes it.");
   }
   ImGui::EndChild();
-}
-
-void Viewer::build_mask_tools() {
-  if (ImGui::Checkbox("draw subject", &drawing_mask_)) {
-    lasso_.clear();
-    if (drawing_mask_) {
-      if (pending_) end_pair();
-      say("outline the photo's subject: click points around it (or drag), then click the first point, "
-          "double-click or press Enter");
-    }
-  }
-  hint("Say what the photo's subject is where the photo has no alpha (a JPEG) or a wrong one:\n"
-       "click points around it or drag freehand; the first point, a double-click or Enter closes it,\n"
-       "Backspace takes the last point back, Esc drops the outline. Outlines add up; the scene saves\n"
-       "them as its \"mask\". The texture stops at the subject, and the outline term pulls the mesh's\n"
-       "contour onto it.");
-  ImGui::SameLine();
-  ImGui::BeginDisabled(editor_.mask().empty());
-  if (ImGui::Button("clear")) {
-    const std::size_t n = editor_.mask().size();
-    editor_.clear_mask();
-    sync_mask();
-    say("cleared " + std::to_string(n) + " subject outlines (Ctrl+Z brings them back)");
-  }
-  ImGui::EndDisabled();
-  hint("Removes the outlines drawn here (a mask file named by the scene stays)");
-  ImGui::SameLine();
-  const std::size_t n = editor_.mask().size();
-  if (n > 0) ImGui::TextDisabled("%zu outline%s", n, n == 1 ? "" : "s");
-  else if (!scene_.mask.file_entry.empty()) ImGui::TextDisabled("mask %s", scene_.mask.file_entry.c_str());
-  else if (scene_.image.has_alpha) ImGui::TextDisabled("subject: the photo's alpha");
-  else ImGui::TextDisabled("no subject: the whole photo");
-}
-
-void Viewer::suggest_features() {
-  if (!snapshot_ || !scene_.image.has_alpha) return;
-  const int W = scene_.image.width, H = scene_.image.height;
-  const double diagonal = std::hypot(W, H);
-  std::vector<Eigen::Vector2d> taken;
-  for (const auto& f : editor_.features()) taken.push_back(f.pixel);
-  // Gaps over 2 px and within 8 % of the photo; 4 % apart: a handful along the outline, not a fringe.
-  suggestions_ = core::suggest_outline_pairs(scene_.mesh.F, snapshot_->V, snapshot_->global_camera, scene_.image.alpha(),
-                                             W, H, taken, 8, 2.0, 0.08 * diagonal, 0.04 * diagonal);
-  say(suggestions_.empty()
-          ? std::string("no suggestions: the model's contour follows the subject's outline (or is too far from it)")
-          : std::to_string(suggestions_.size()) +
-                " pairs suggested along the outline: click a ghost on the photo to take it, right-click to drop it");
-}
-
-void Viewer::accept_suggestions(int k) {
-  if (suggestions_.empty() || k >= static_cast<int>(suggestions_.size())) return;
-  const auto before = editor_.features();
-  auto features = before;
-  const std::size_t first = k < 0 ? 0 : static_cast<std::size_t>(k), last = k < 0 ? suggestions_.size() : first + 1;
-  for (std::size_t s = first; s < last; ++s) {
-    io::FeatureSpec spec;
-    spec.vertex = suggestions_[s].vertex;
-    spec.pixel = suggestions_[s].pixel;
-    spec.name = "outline " + std::to_string(features.size());
-    features.push_back(spec);
-  }
-  suggestions_.erase(suggestions_.begin() + static_cast<std::ptrdiff_t>(first),
-                     suggestions_.begin() + static_cast<std::ptrdiff_t>(last));
-  editor_.preview(std::move(features));
-  editor_.commit_drag(before); // one undoable step
-  say("took " + std::to_string(last - first) + " suggested pairs (Ctrl+Z undoes)");
-  restart(false);
-}
-
-int Viewer::suggestion_at(ImVec2 point, const std::function<ImVec2(const Eigen::Vector2d&)>& to_panel) const {
-  int best = -1;
-  float best_distance = 8.0f;
-  for (std::size_t k = 0; k < suggestions_.size(); ++k) {
-    const ImVec2 p = to_panel(suggestions_[k].pixel);
-    const float d = std::hypot(p.x - point.x, p.y - point.y);
-    if (d < best_distance) best_distance = d, best = static_cast<int>(k);
-  }
-  return best;
-}
-
-void Viewer::close_lasso() {
-  if (lasso_.size() < 3) {
-    say("an outline needs 3 points or more");
-    return;
-  }
-  editor_.add_mask_polygon(std::move(lasso_));
-  lasso_.clear();
-  sync_mask();
-  say("subject outline " + std::to_string(editor_.mask().size()) +
-      " added: the texture and the outline term follow the new subject (Ctrl+Z undoes)");
-}
-
-bool Viewer::handle_mask_input(bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom) {
-  if (!drawing_mask_) return false;
-  const auto near_first = [&] { return lasso_.size() >= 3 && (lasso_.front() - mouse_pixel).norm() * zoom < 8; };
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && lasso_.size() >= 3) {
-    close_lasso();
-  } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    if (near_first()) close_lasso();
-    else lasso_.push_back(mouse_pixel);
-  } else if (hovered && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !lasso_.empty() &&
-             (lasso_.back() - mouse_pixel).norm() * zoom > 5 && !near_first()) {
-    lasso_.push_back(mouse_pixel); // freehand
-  }
-  return true;
-}
-
-void Viewer::build_photo_panel() {
-  build_mask_tools();
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float fit = 0.94f * std::min(avail.x / scene_.image.width, avail.y / scene_.image.height); // room for markers at the border
-  const float zoom = fit * photo_zoom_;
-  photo_origin_ = ImVec2(origin.x + photo_pan_.x + (avail.x - scene_.image.width * zoom) / 2,
-                         origin.y + photo_pan_.y + (avail.y - scene_.image.height * zoom) / 2);
-  ImGui::InvisibleButton("photo canvas", avail, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
-                                                     ImGuiButtonFlags_MouseButtonMiddle);
-  const bool hovered = ImGui::IsItemHovered();
-  ImDrawList* draw = ImGui::GetWindowDrawList();
-  draw->PushClipRect(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), true);
-  draw->AddRectFilled(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), IM_COL32(40, 42, 46, 255));
-  const ImVec2 end(photo_origin_.x + scene_.image.width * zoom, photo_origin_.y + scene_.image.height * zoom);
-  const auto texture = [](unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id)); };
-  // A scene's mask: the whole photo dimmed behind its subject, so that what is left out still shows.
-  if (!scene_.mask.empty() && view_->photo_as_loaded_texture())
-    draw->AddImage(texture(view_->photo_as_loaded_texture()), photo_origin_, end, ImVec2(0, 0), ImVec2(1, 1),
-                   IM_COL32(255, 255, 255, 90));
-  draw->AddImage(texture(view_->photo_texture()), photo_origin_, end);
-  auto to_panel = [&](const Eigen::Vector2d& p) {
-    return ImVec2(photo_origin_.x + float(p.x()) * zoom, photo_origin_.y + float(p.y()) * zoom);
-  };
-  if (drawing_mask_) {
-    for (const auto& polygon : editor_.mask())
-      for (std::size_t k = 0; k < polygon.size(); ++k)
-        draw->AddLine(to_panel(polygon[k]), to_panel(polygon[(k + 1) % polygon.size()]), IM_COL32(255, 90, 220, 230),
-                      1.5f);
-    for (std::size_t k = 0; k < lasso_.size(); ++k) {
-      if (k + 1 < lasso_.size()) draw->AddLine(to_panel(lasso_[k]), to_panel(lasso_[k + 1]), IM_COL32(255, 230, 60, 255), 2.0f);
-      draw->AddCircleFilled(to_panel(lasso_[k]), k == 0 ? 5.0f : 2.5f, IM_COL32(255, 230, 60, 255));
-    }
-    if (!lasso_.empty())
-      draw->AddLine(to_panel(lasso_.back()), ImGui::GetIO().MousePos, IM_COL32(255, 230, 60, 150), 1.0f);
-  }
-  if (show_outline_ && snapshot_) draw_outline(draw, to_panel);
-  const auto& features = editor_.features();
-  for (std::size_t j = 0; j < features.size(); ++j) {
-    const ImVec2 p = to_panel(features[j].pixel);
-    if (auto uv = feature_uv(features[j])) draw->AddLine(p, to_panel(*uv), IM_COL32(255, 200, 60, 255), 1.5f);
-    const bool sel = static_cast<int>(j) == selected_;
-    draw->AddCircleFilled(p, sel ? 6.0f : 4.5f, sel ? IM_COL32(255, 80, 80, 255) : IM_COL32(40, 220, 255, 255));
-    char number[24];
-    std::snprintf(number, sizeof number, "%zu", j);
-    draw->AddText(ImVec2(p.x + 6, p.y - 8), IM_COL32(255, 255, 255, 230), number);
-  }
-  if (snapshot_)
-    for (const auto& s : suggestions_) {
-      // A ghost: where the outline is, and where the model's contour is now.
-      const ImVec2 p = to_panel(s.pixel);
-      const ImVec2 from = to_panel(snapshot_->global_camera.project(snapshot_->V.row(s.vertex).transpose()));
-      draw->AddLine(from, p, IM_COL32(255, 90, 220, 160), 1.0f);
-      draw->AddCircle(p, 5.5f, IM_COL32(255, 90, 220, 255), 12, 2.0f);
-    }
-  draw->PopClipRect();
-
-  // Zoom about the cursor, pan with the right or middle button.
-  ImGuiIO& io = ImGui::GetIO();
-  if (hovered && io.MouseWheel != 0) {
-    const float old = photo_zoom_;
-    photo_zoom_ = std::clamp(photo_zoom_ * std::pow(1.15f, io.MouseWheel), 0.2f, 40.0f);
-    const float k = photo_zoom_ / old;
-    const ImVec2 centre(origin.x + avail.x / 2 + photo_pan_.x, origin.y + avail.y / 2 + photo_pan_.y);
-    photo_pan_.x += (io.MousePos.x - centre.x) * (1 - k);
-    photo_pan_.y += (io.MousePos.y - centre.y) * (1 - k);
-  }
-  if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
-    photo_pan_.x += io.MouseDelta.x;
-    photo_pan_.y += io.MouseDelta.y;
-  }
-  const Eigen::Vector2d mouse_pixel((io.MousePos.x - photo_origin_.x) / zoom, (io.MousePos.y - photo_origin_.y) / zoom);
-  const bool inside = mouse_pixel.x() >= 0 && mouse_pixel.y() >= 0 && mouse_pixel.x() <= scene_.image.width &&
-                      mouse_pixel.y() <= scene_.image.height;
-  if (handle_mask_input(hovered, mouse_pixel, zoom)) return; // the outline tool has the clicks
-  if (hovered && !pending_ && (ImGui::IsMouseClicked(ImGuiMouseButton_Left) || ImGui::IsMouseClicked(ImGuiMouseButton_Right))) {
-    if (const int k = suggestion_at(io.MousePos, to_panel); k >= 0) {
-      if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-        accept_suggestions(k);
-      } else {
-        suggestions_.erase(suggestions_.begin() + k);
-        say("suggestion dropped (" + std::to_string(suggestions_.size()) + " left)");
-      }
-      return;
-    }
-  }
-  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    // Grab a marker, or finish a pending pair.
-    photo_drag_ = -1;
-    for (std::size_t j = 0; j < features.size(); ++j) {
-      const ImVec2 p = to_panel(features[j].pixel);
-      if (std::hypot(p.x - io.MousePos.x, p.y - io.MousePos.y) < 7) photo_drag_ = static_cast<int>(j);
-    }
-    if (photo_drag_ >= 0 && !pending_) {
-      selected_ = photo_drag_;
-      drag_before_ = features;
-    } else if (pending_ && inside) {
-      io::FeatureSpec spec;
-      spec.face = pending_->face;
-      spec.bary = pending_->bary;
-      spec.pixel = mouse_pixel;
-      editor_.add(spec);
-      selected_ = static_cast<int>(editor_.features().size()) - 1;
-      say("added feature " + std::to_string(selected_));
-      end_pair();
-      photo_drag_ = -1;
-      restart(false);
-    } else if (pending_) {
-      say("outside the photo: click inside it to finish the pair (Esc cancels)");
-    } else if (photo_drag_ < 0) {
-      say("click the mesh first, then the matching point here");
-    }
-  }
-  if (photo_drag_ >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left) && inside) {
-    auto moved = editor_.features();
-    moved[photo_drag_].pixel = mouse_pixel;
-    editor_.preview(moved);
-  }
-  if (photo_drag_ >= 0 && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
-    if (editor_.features()[photo_drag_].pixel != drag_before_[photo_drag_].pixel) {
-      editor_.commit_drag(drag_before_);
-      restart(false);
-    }
-    photo_drag_ = -1;
-  }
 }
 
 void Viewer::build_quit_dialog() {

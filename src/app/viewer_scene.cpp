@@ -66,9 +66,7 @@ bool Viewer::finish_loading() {
 }
 
 void Viewer::on_scene_adopted() {
-  drawing_mask_ = false;
-  lasso_.clear();
-  suggestions_.clear();
+  photo_panel_.stop_drawing();
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
   upload_photo();
@@ -203,10 +201,7 @@ void Viewer::drop(const std::vector<std::string>& paths) {
 
 
 void Viewer::begin_pair(const Pick& pick) {
-  if (drawing_mask_) { // the photo's clicks are the pair's again
-    drawing_mask_ = false;
-    lasso_.clear();
-  }
+  photo_panel_.stop_drawing(); // the photo's clicks are the pair's again
   if (!pending_) {
     const auto status = worker_.status();
     resume_after_pair_ = status.running || status.busy;
@@ -224,8 +219,7 @@ void Viewer::end_pair() {
 
 void Viewer::undo(bool redo) {
   if (!undo_edit(redo)) return;
-  selected_ = -1;       // the rows may have moved
-  suggestions_.clear(); // made for the features that were
+  selected_ = -1; // the rows may have moved
 }
 
 void Viewer::clear_features() {

@@ -287,14 +287,8 @@ void Viewer::handle_shortcuts() {
       reset_view();
     } else if (!ctrl && key == GLFW_KEY_G) {
       global_view_ = !global_view_;
-    } else if (drawing_mask_ && (key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER)) {
-      close_lasso();
-    } else if (drawing_mask_ && key == GLFW_KEY_BACKSPACE && !lasso_.empty()) {
-      lasso_.pop_back();
-    } else if (drawing_mask_ && key == GLFW_KEY_ESCAPE) {
-      if (lasso_.empty()) drawing_mask_ = false;
-      say(lasso_.empty() ? "outline tool off" : "outline dropped");
-      lasso_.clear();
+    } else if (photo_panel_.handle_key(*this, key)) {
+      // the subject outline tool's Enter, Backspace or Esc
     } else if (key == GLFW_KEY_ESCAPE) {
       if (pending_) {
         end_pair();

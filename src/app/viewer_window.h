@@ -4,17 +4,19 @@
 //   viewer_scene.cpp   the scene (loaded in the background), its features and autosave, the solver
 //                      worker, saving and exporting
 //   viewer_view.cpp    the 3D view: cameras, framing, picking, drawing, overlays, input, screenshots
-//   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, photo, help, the quit dialog
+//   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, help, the quit dialog
+//   photo_panel.cpp    the photo panel (its own class: zoom, pan, the outline being drawn)
 //   viewer_dialogs.cpp the file dialogs (New scene, Open, Save As, Export) over FileBrowser
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
 // The scene, its edits, the worker hand-off and the autosave are the GL-free
-// SceneModel it derives from; GL-free parts tested on their own besides:
-// camera_controller, feature_editor, file_browser, new_scene, progress,
-// solver_worker (and its should_adopt), background_writer.
+// SceneModel it derives from (library morphotex_app_model, with the other
+// GL-free parts tested on their own: camera_controller, feature_editor,
+// file_browser, new_scene, progress, solver_worker, background_writer).
 
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
+#include "app/photo_panel.h"
 #include "app/picking.h"
 #include "app/scene_model.h"
 #include "app/solver_worker.h"
@@ -174,18 +176,6 @@ private:
   void build_solver_panel();
   void build_display_panel();
   void build_feature_list();
-  void build_photo_panel();
-  /// The subject outline tool above the photo: draw, clear, what it does.
-  void build_mask_tools();
-  /// Clicks and drags on the photo while the outline tool is on; true when it took the mouse.
-  bool handle_mask_input(bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom);
-  void close_lasso();
-  /// Proposes pairs along the photo subject's outline (core::suggest_outline_pairs) on the shown shape.
-  void suggest_features();
-  /// Takes suggestion k (or all of them, -1) as features: one undoable edit.
-  void accept_suggestions(int k);
-  /// The suggestion drawn nearest the photo panel's point, within a marker's reach; -1 if none.
-  [[nodiscard]] int suggestion_at(ImVec2 panel_point, const std::function<ImVec2(const Eigen::Vector2d&)>& to_panel) const;
   void build_quit_dialog();
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
@@ -194,24 +184,18 @@ private:
   void reset_params(bool as_saved);
   /// "morphotex - cow.json *": the scene, and a star while edits are unsaved.
   void update_title();
-  template <typename ToPanel>
-  void draw_outline(ImDrawList* draw, const ToPanel& to_panel) {
-    if (!snapshot_) return;
-    // Made with the snapshot on the worker's thread.
-    for (const auto& [a, b] : snapshot_->textured_outline) draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
-  }
 
   GLFWwindow* window_;
   std::unique_ptr<render::MeshView> view_;
   CameraController camera_;
   render::DrawOptions draw_options_;
   ImVec4 view_rect_{0, 0, 1, 1};
-  ImVec2 photo_origin_{0, 0}, photo_pan_{0, 0}, press_{0, 0};
-  float photo_zoom_ = 1.0f, onion_opacity_ = 0.0f;
+  ImVec2 press_{0, 0};
+  float onion_opacity_ = 0.0f;
   bool show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
   bool user_moved_view_ = false;
   bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
-  int screenshot_scale_ = 1, selected_ = -1, photo_drag_ = -1, mesh_drag_ = -1;
+  int screenshot_scale_ = 1, selected_ = -1, mesh_drag_ = -1;
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
   bool resume_after_pair_ = false;
@@ -219,9 +203,7 @@ private:
   std::string title_, reported_progress_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
-  std::vector<core::OutlineSuggestion> suggestions_; ///< ghost pairs, until accepted or dropped
-  bool drawing_mask_ = false;  ///< the photo panel's clicks draw the subject's outline
-  io::MaskPolygon lasso_;      ///< the outline being drawn, photo pixels
+  PhotoPanel photo_panel_;
   std::future<io::Scene> loading_;
   std::string loading_what_;
   bool loading_fresh_ = false;

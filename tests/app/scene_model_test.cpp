@@ -182,3 +182,59 @@ TEST(SceneModel, UnsavedEditsComeBackFromTheAutosave) {
   reopened.flush_autosave(); // before its folder goes: the writer may still be on it
   fs::remove_all(dir);
 }
+
+// The photo panel's outline tool and its suggested pairs are commands of the
+// model: an outline of fewer than 3 points is refused and changes nothing;
+// suggestions along a subject wider than the model are on its outline,
+// taken one by one or all as one undoable edit, and go with an undo.
+TEST(SceneModel, SuggestedPairsAlongADrawnSubjectAreTakenAsOneUndoableEdit) {
+  const fs::path dir = fresh("suggest");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  const std::size_t features = model.editor().features().size();
+  EXPECT_FALSE(model.add_subject_outline({{10, 10}, {50, 10}}));
+  EXPECT_TRUE(model.editor().mask().empty());
+  EXPECT_EQ(model.photos_changed, 0);
+
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  // The subject: the model's box on the photo grown by 12 px, so that its contour misses it.
+  const core::AffineCamera& camera = model.snapshot()->global_camera;
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (Eigen::Index i = 0; i < model.snapshot()->V.rows(); ++i) {
+    const Eigen::Vector2d p = camera.project(model.snapshot()->V.row(i).transpose());
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  lo.array() -= 12, hi.array() += 12;
+  ASSERT_TRUE(model.add_subject_outline({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}));
+  EXPECT_EQ(model.photos_changed, 1);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+
+  model.suggest_features();
+  const auto suggested = model.suggestions();
+  ASSERT_GE(suggested.size(), 2u) << model.message();
+  for (const auto& s : suggested) {
+    const bool on_side = std::abs(s.pixel.x() - lo.x()) < 1.5 || std::abs(s.pixel.x() - hi.x()) < 1.5 ||
+                         std::abs(s.pixel.y() - lo.y()) < 1.5 || std::abs(s.pixel.y() - hi.y()) < 1.5;
+    EXPECT_TRUE(on_side) << "not on the subject's outline: " << s.pixel.transpose();
+    EXPECT_GT(s.gap, 2.0);
+  }
+  model.take_suggestions(0);
+  ASSERT_EQ(model.editor().features().size(), features + 1);
+  EXPECT_EQ(model.editor().features().back().vertex, suggested[0].vertex);
+  EXPECT_EQ(model.editor().features().back().pixel, suggested[0].pixel);
+  EXPECT_EQ(model.suggestions().size(), suggested.size() - 1);
+  model.drop_suggestions(0);
+  EXPECT_EQ(model.suggestions().size(), suggested.size() - 2);
+  model.take_suggestions(-1);
+  EXPECT_TRUE(model.suggestions().empty());
+  EXPECT_EQ(model.editor().features().size(), features + suggested.size() - 1);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.editor().features().size(), features + 1) << "all taken at once, undone at once";
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.editor().features().size(), features);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_TRUE(model.editor().mask().empty()) << "then the outline";
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
