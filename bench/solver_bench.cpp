@@ -4,6 +4,7 @@
 // scripts/bench.sh runs each size in its own process and prints the tables.
 #include "core/operators.h"
 #include "core/parallel.h"
+#include "core/raster.h"
 #include "core/shapes.h"
 #include "core/solver.h"
 #include "io/mesh_io.h"
@@ -63,6 +64,33 @@ const core::Problem& lion_problem(int levels) {
   return cache[levels] = std::move(problem);
 }
 
+/// The same with a photo subject: the displaced lion's silhouette, which the
+/// outline term pulls the contour onto.
+const core::Problem& lion_problem_with_subject(int levels) {
+  static std::map<int, core::Problem> cache;
+  if (auto it = cache.find(levels); it != cache.end()) return it->second;
+  core::Problem problem = lion_problem(levels);
+  const core::Mesh& mesh = problem.mesh;
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const double s = 0.8 * 1024 / (hi - lo).maxCoeff(), diag = (hi - lo).norm();
+  core::AffineCamera cam;
+  cam.M << s, 0, 0, 0, -s, 0;
+  cam.c = Eigen::Vector2d(512, 512) - cam.M * (0.5 * (lo + hi)).transpose();
+  problem.alpha.assign(static_cast<std::size_t>(problem.image_width) * problem.image_height, 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    Eigen::Vector2d corner[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = mesh.V.row(mesh.F(f, k));
+      corner[k] = cam.project(p + 0.03 * diag * Eigen::Vector3d(std::sin(6 * p.y() / diag), std::cos(5 * p.x() / diag), 0));
+    }
+    core::rasterize_triangle(corner[0], corner[1], corner[2], problem.image_width, problem.image_height,
+                             [&](int x, int y, const Eigen::Vector3d&) {
+                               problem.alpha[static_cast<std::size_t>(y) * problem.image_width + x] = 255;
+                             });
+  }
+  return cache[levels] = std::move(problem);
+}
+
 double peak_mib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -109,6 +137,23 @@ void BM_Step(benchmark::State& state) {
   std::vector<core::Snapshot> steps;
   for (auto _ : state) steps.push_back(*solver.step());
   report(state, steps);
+}
+
+/// A later step on the lion with a photo subject, the outline term off
+/// (range 1 = 0) or on (`--silhouette 1`): what the term adds to a step.
+void BM_StepWithOutline(benchmark::State& state) {
+  core::set_thread_count(1);
+  const core::Problem& problem = lion_problem_with_subject(static_cast<int>(state.range(0)));
+  core::SolverParams params;
+  params.silhouette = static_cast<double>(state.range(1));
+  core::Solver solver(problem, params);
+  (void)solver.step();
+  std::vector<core::Snapshot> steps;
+  for (auto _ : state) steps.push_back(*solver.step());
+  report(state, steps);
+  double pairs = 0;
+  for (const auto& s : steps) pairs += s.silhouette_pairs / static_cast<double>(steps.size());
+  state.counters["outline_pairs"] = pairs;
 }
 
 /// A later step with the distances of the first shape kept throughout (the
@@ -263,6 +308,7 @@ void BM_CancelLatency(benchmark::State& state) {
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(0.5);
 // {mesh size, threads}: one thread as every row here, and two as the viewer's worker on this machine.
 BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
