@@ -22,9 +22,9 @@ void Viewer::build_ui() {
 
   if (ImGui::BeginMainMenuBar()) {
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("New scene...", "Ctrl+N")) ask_file(Purpose::NewSceneMesh);
+      if (ImGui::MenuItem("New scene...", "Ctrl+N")) ask_file(FilePurpose::NewSceneMesh);
       hint("A mesh, then a photo (or drop both on the window): a scene with no features yet");
-      if (ImGui::MenuItem("Open...", "Ctrl+O")) ask_file(Purpose::Open);
+      if (ImGui::MenuItem("Open...", "Ctrl+O")) ask_file(FilePurpose::Open);
       if (ImGui::BeginMenu("Open Recent")) {
         const auto recent = recent_.existing();
         for (const auto& path : recent)
@@ -36,11 +36,11 @@ void Viewer::build_ui() {
       ImGui::Separator();
       if (ImGui::MenuItem("Save", "Ctrl+S")) save_scene();
       hint("The features and the parameters, in place (a demo asks where to save your copy)");
-      if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) ask_file(Purpose::SaveAs);
+      if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) ask_file(FilePurpose::SaveAs);
       ImGui::Separator();
-      if (ImGui::MenuItem("Export OBJ + MTL + PNG...")) ask_file(Purpose::ExportObj);
+      if (ImGui::MenuItem("Export OBJ + MTL + PNG...")) ask_file(FilePurpose::ExportObj);
       hint("result.obj (with normals), result.mtl, the photo and report.json, as `morphotex solve` writes them");
-      if (ImGui::MenuItem("Export binary glTF...")) ask_file(Purpose::ExportGlb);
+      if (ImGui::MenuItem("Export binary glTF...")) ask_file(FilePurpose::ExportGlb);
       hint("One .glb with the photo embedded as the base-colour texture");
       if (ImGui::MenuItem("Screenshot", "F12")) screenshot();
       hint("The 3D view, into screenshots/ beside the scene");

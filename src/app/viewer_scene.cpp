@@ -141,7 +141,7 @@ void Viewer::upload() {
 
 void Viewer::save_scene() {
   if (is_demo()) {
-    ask_file(Purpose::SaveAs, "The demos are part of morphotex: save your copy somewhere else.");
+    ask_file(FilePurpose::SaveAs, "The demos are part of morphotex: save your copy somewhere else.");
     return;
   }
   if (write_scene()) recent_.add(scene_.path);

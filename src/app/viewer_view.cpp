@@ -270,13 +270,13 @@ void Viewer::handle_shortcuts() {
     } else if (ctrl && key == GLFW_KEY_Y) {
       undo(true);
     } else if (ctrl && shift && key == GLFW_KEY_S) {
-      ask_file(Purpose::SaveAs);
+      ask_file(FilePurpose::SaveAs);
     } else if (ctrl && key == GLFW_KEY_S) {
       save_scene();
     } else if (ctrl && key == GLFW_KEY_N) {
-      ask_file(Purpose::NewSceneMesh);
+      ask_file(FilePurpose::NewSceneMesh);
     } else if (ctrl && key == GLFW_KEY_O) {
-      ask_file(Purpose::Open);
+      ask_file(FilePurpose::Open);
     } else if (ctrl && key == GLFW_KEY_Q) {
       glfwSetWindowShouldClose(window_, GLFW_TRUE); // the quit dialog asks first when edits are unsaved
     } else if (key == GLFW_KEY_F12) {

@@ -6,7 +6,7 @@
 //   viewer_view.cpp    the 3D view: cameras, framing, picking, drawing, overlays, input, screenshots
 //   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, help, the quit dialog
 //   photo_panel.cpp    the photo panel (its own class: zoom, pan, the outline being drawn)
-//   viewer_dialogs.cpp the file dialogs (New scene, Open, Save As, Export) over FileBrowser
+//   viewer_dialogs.cpp what the file dialogs (FileDialog, file_dialog.cpp) start from and do
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
 // The scene, its edits, the worker hand-off and the autosave are the GL-free
 // SceneModel it derives from (library morphotex_app_model, with the other
@@ -16,6 +16,7 @@
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
+#include "app/file_dialog.h"
 #include "app/photo_panel.h"
 #include "app/picking.h"
 #include "app/scene_model.h"
@@ -155,22 +156,12 @@ private:
   void draw_frustum(ImDrawList* draw);
 
   // The file dialogs (viewer_dialogs.cpp).
-  enum class Purpose { NewSceneMesh, NewScenePhoto, Open, SaveAs, ExportObj, ExportGlb };
-  struct FileDialog {
-    Purpose purpose;
-    FileBrowser browser;
-    std::string title, note; ///< note: why the dialog opened (a demo is saved elsewhere)
-    std::string mesh;        ///< New scene: the mesh of step 1
-    char typed[1024] = "";
-    bool opened = false, focus_name = false;
-  };
   /// Where dialogs that write start: beside the scene, for a demo the
   /// current folder (or home): never inside the demos' folder.
   [[nodiscard]] std::filesystem::path output_folder() const;
-  void ask_file(Purpose purpose, std::string note = {});
+  void ask_file(FilePurpose purpose, std::string note = {});
   void build_file_dialog();
-  void file_chosen(Purpose purpose, const std::filesystem::path& path, const std::filesystem::path& folder,
-                   const std::string& mesh);
+  void file_chosen(const FileDialog::Chosen& chosen);
 
   // The panels (viewer_panels.cpp).
   void build_solver_panel();
