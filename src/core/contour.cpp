@@ -108,6 +108,50 @@ std::vector<int> visible_contour_vertices(const Eigen::MatrixXi& F, const std::v
   return seen;
 }
 
+std::optional<Eigen::Vector2d> outline_crossing(const std::vector<std::uint8_t>& alpha, int width, int height,
+                                                const Eigen::Vector2d& p, const Eigen::Vector2d& d, double reach) {
+  const auto inside = [&](double t) {
+    const Eigen::Vector2d q = p + t * d;
+    if (!(q.x() >= 0 && q.y() >= 0 && q.x() < width && q.y() < height)) return false;
+    return alpha[static_cast<std::size_t>(static_cast<int>(q.y())) * width + static_cast<int>(q.x())] >= 128;
+  };
+  // Half-pixel steps outwards from p, both ways at once: the first crossing found is the nearest.
+  constexpr double kStep = 0.5;
+  for (double t = 0; t <= reach; t += kStep) {
+    if (inside(t) && !inside(t + kStep)) return p + (t + 0.5 * kStep) * d;
+    if (t > 0 && inside(-t - kStep) && !inside(-t)) return p + (-t - 0.5 * kStep) * d;
+  }
+  return std::nullopt;
+}
+
+std::optional<OutlineTarget> outline_target(const SubjectOutline& outline, const std::vector<std::uint8_t>& alpha,
+                                            const Eigen::Vector2d& p, const Eigen::Vector2d& rim_out, double reach,
+                                            bool search_along_rim) {
+  const int W = outline.width, H = outline.height;
+  const auto pixel_at = [&](const Eigen::Vector2d& x) {
+    const int px = std::clamp(static_cast<int>(x.x()), 0, W - 1), py = std::clamp(static_cast<int>(x.y()), 0, H - 1);
+    return static_cast<std::size_t>(py) * W + px;
+  };
+  const int source = outline.nearest.source[pixel_at(p)];
+  if (source < 0) return std::nullopt;
+  const auto normal_of = [&](int pixel) { return Eigen::Vector2d(outline.normal[static_cast<std::size_t>(pixel)].cast<double>()); };
+  OutlineTarget target{Eigen::Vector2d((source % W) + 0.5, (source / W) + 0.5), normal_of(source)};
+  const double length = rim_out.norm();
+  const bool facing = !(length > 0) || rim_out.dot(target.normal) >= 0.5 * length;
+  if (!facing && !search_along_rim) return std::nullopt;
+  if (!facing) {
+    const Eigen::Vector2d out = rim_out / length;
+    const auto crossing = outline_crossing(alpha, W, H, p, out, reach);
+    if (!crossing) return std::nullopt;
+    // The outline pixel there (a subject pixel beside the background), as on the direct path.
+    const int near = outline.nearest.source[pixel_at(*crossing)];
+    if (near < 0 || normal_of(near).dot(out) < 0.5) return std::nullopt; // a corner or a sliver: no clear line
+    target = {Eigen::Vector2d((near % W) + 0.5, (near / W) + 0.5), normal_of(near)};
+  }
+  if (target.normal.squaredNorm() == 0 || (p - target.pixel).norm() > reach) return std::nullopt;
+  return target;
+}
+
 std::vector<OutlineSuggestion>
 suggest_outline_pairs(const Eigen::MatrixXi& F, const Eigen::MatrixXd& V, const AffineCamera& camera,
                       const std::vector<std::uint8_t>& alpha, int width, int height,
@@ -116,14 +160,16 @@ suggest_outline_pairs(const Eigen::MatrixXi& F, const Eigen::MatrixXd& V, const 
   if (alpha.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) || count <= 0) return {};
   const SubjectOutline outline = SubjectOutline::build(alpha, width, height);
   std::vector<OutlineSuggestion> candidates;
+  const Eigen::MatrixXd normals = vertex_normals(V, F);
   for (int i : visible_contour_vertices(F, edge_faces(F), V, camera, width, height)) {
     const Eigen::Vector2d p = camera.project(V.row(i).transpose());
-    const std::size_t pixel = static_cast<std::size_t>(static_cast<int>(p.y())) * width + static_cast<int>(p.x());
-    const int source = outline.nearest.source[pixel];
-    if (source < 0) continue;
-    const Eigen::Vector2d q((source % width) + 0.5, (source / width) + 0.5);
+    // Nearest outline pixels that face the rim's way only: a feature pins a
+    // point, and the nearest is where the user would put it.
+    const auto target = outline_target(outline, alpha, p, camera.M * normals.row(i).transpose(), reach, false);
+    if (!target) continue;
+    const Eigen::Vector2d q = target->pixel;
     const double gap = (p - q).norm();
-    if (gap <= min_gap || gap > reach) continue;
+    if (gap <= min_gap) continue;
     const bool crowded = std::any_of(existing_pixels.begin(), existing_pixels.end(),
                                      [&](const Eigen::Vector2d& e) { return (e - q).norm() < spacing; });
     if (!crowded) candidates.push_back({i, q, gap});

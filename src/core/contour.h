@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace morphotex::core {
@@ -35,6 +36,32 @@ struct SubjectOutline {
                                                         const std::vector<Eigen::Vector4i>& edges,
                                                         const Eigen::MatrixXd& V, const AffineCamera& camera,
                                                         int width, int height);
+
+/// Where the photo subject's outline crosses the line p + t d (d a unit
+/// direction, e.g. a rim's outward normal in the photo) going out of the
+/// subject: the subject behind, along -d, the background ahead. The crossing
+/// nearest to p with |t| <= reach, or nothing. An outline facing back at the
+/// rim (the far side of a gap between two parts) is never one.
+/// \param alpha the subject where >= 128, row-major width x height
+[[nodiscard]] std::optional<Eigen::Vector2d> outline_crossing(const std::vector<std::uint8_t>& alpha, int width,
+                                                              int height, const Eigen::Vector2d& p,
+                                                              const Eigen::Vector2d& d, double reach);
+
+/// Where a rim seen at p in the photo, whose outward direction there is
+/// `rim_out` (its normal's projection), meets the photo subject's outline:
+/// the nearest outline pixel when the outline faces the rim's way (within
+/// 60 degrees), else the nearest outline crossing along rim_out that does
+/// (the nearest pixel across a gap between two parts is the other part's,
+/// facing back; without `search_along_rim`, nothing then). Nothing beyond
+/// `reach` pixels.
+struct OutlineTarget {
+  Eigen::Vector2d pixel;  ///< on the outline
+  Eigen::Vector2d normal; ///< the outline's outward unit normal there
+};
+[[nodiscard]] std::optional<OutlineTarget> outline_target(const SubjectOutline& outline,
+                                                          const std::vector<std::uint8_t>& alpha,
+                                                          const Eigen::Vector2d& p, const Eigen::Vector2d& rim_out,
+                                                          double reach, bool search_along_rim = true);
 
 /// A proposed feature pair along the outline: a contour vertex and the
 /// subject's outline pixel nearest to where the camera puts it.

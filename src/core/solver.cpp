@@ -563,20 +563,17 @@ struct Solver::State {
     const int W = problem.image_width, H = problem.image_height;
     const double reach = params.silhouette_reach * std::hypot(W, H);
     OutlinePairs pairs;
+    const Eigen::MatrixXd normals = vertex_normals(V, problem.mesh.F);
     // Hidden contour vertices are never pulled.
     for (int i : visible_contour_vertices(problem.mesh.F, edges, V, global, W, H)) {
       if (!movable[i]) continue;
       const Eigen::Vector2d p = global.project(V.row(i).transpose());
-      const std::size_t pixel = static_cast<std::size_t>(static_cast<int>(p.y())) * W + static_cast<int>(p.x());
-      const int source = outline->nearest.source[pixel];
-      if (source < 0) continue;
-      const Eigen::Vector2d q((source % W) + 0.5, (source / W) + 0.5);
-      if ((p - q).norm() > reach) continue;
-      const Eigen::Vector2f n = outline->normal[static_cast<std::size_t>(source)];
-      if (n.squaredNorm() == 0) continue;
+      // The rim's outward direction in the photo is its normal's projection.
+      const auto target = outline_target(*outline, problem.alpha, p, global.M * normals.row(i).transpose(), reach);
+      if (!target) continue;
       pairs.vertex.push_back(static_cast<int>(i));
-      pairs.target.push_back(q);
-      pairs.normal.push_back(n.cast<double>());
+      pairs.target.push_back(target->pixel);
+      pairs.normal.push_back(target->normal);
     }
     // At most kMaxOutlinePairs, spread along the contour (farthest points in
     // the photo): each new contour vertex costs the deformation one

@@ -157,3 +157,45 @@ TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
   EXPECT_GT(after, before + 0.02) << "IoU " << before << " with the features alone, " << after << " with the suggestions";
   std::printf("%zu suggestions: IoU %.3f -> %.3f\n", suggested.size(), before, after);
 }
+
+// A pair joins a rim to an outline that faces the same way: across a gap,
+// the nearest outline can be another part's, facing back at the rim. Here
+// the photo's subject is the bar made thinner (|y| < 0.15) and, above a gap,
+// a second band (0.33 < y < 0.6) whose lower edge is nearer the bar's upper
+// rim (y = 0.25) than the bar's own outline is. That edge faces down, the
+// rim up: no pair, and the bar does not grow into the gap.
+TEST(Silhouette, ARimIsNeverPulledOntoAnOutlineFacingTheOtherWay) {
+  const Mesh bar = capsule(1.0, 0.25, 32, 24);
+  Problem problem;
+  problem.mesh = bar;
+  problem.image_width = kWidth;
+  problem.image_height = kHeight;
+  const AffineCamera camera = photo_camera();
+  problem.alpha.assign(static_cast<std::size_t>(kWidth) * kHeight, 0);
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const double wx = (x + 0.5 - camera.c.x()) / 120.0, wy = (camera.c.y() - (y + 0.5)) / 120.0;
+      const bool thin_bar = std::abs(wy) < 0.15 && std::abs(wx) < 1.2;
+      const bool band_above = wy > 0.33 && wy < 0.6 && std::abs(wx) < 1.2;
+      if (thin_bar || band_above) problem.alpha[static_cast<std::size_t>(y) * kWidth + x] = 255;
+    }
+  // Features on the front, near the middle line, where the pose is the rest pose.
+  std::vector<int> front;
+  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
+    if (bar.V(v, 2) > 0.2 && std::abs(bar.V(v, 1)) < 0.1) front.push_back(static_cast<int>(v));
+  for (int v : farthest_point_samples(bar.V, front, 8))
+    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(bar.V.row(v).transpose())});
+  SolverParams params;
+  params.iterations = 30;
+  params.silhouette = 1.0;
+  const Snapshot result = solve(problem, params);
+  EXPECT_GT(result.silhouette_pairs, 10) << "the lower rim still has its pairs";
+  double top = -1e9, bottom = 1e9; // of the result seen by its camera, in the bar's units
+  for (Eigen::Index v = 0; v < result.V.rows(); ++v) {
+    const double y = (camera.c.y() - result.global_camera.project(result.V.row(v).transpose()).y()) / 120.0;
+    top = std::max(top, y), bottom = std::min(bottom, y);
+  }
+  EXPECT_LT(top, 0.27) << "the upper rim was pulled up into the gap";
+  EXPECT_GT(bottom, -0.22) << "the lower rim follows the bar's own outline up";
+  std::printf("rims at %.3f and %.3f (rest: +-0.25; the thin bar's outline +-0.15, the band's 0.33)\n", top, bottom);
+}
