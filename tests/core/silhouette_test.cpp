@@ -199,3 +199,48 @@ TEST(Silhouette, ARimIsNeverPulledOntoAnOutlineFacingTheOtherWay) {
   EXPECT_GT(bottom, -0.22) << "the lower rim follows the bar's own outline up";
   std::printf("rims at %.3f and %.3f (rest: +-0.25; the thin bar's outline +-0.15, the band's 0.33)\n", top, bottom);
 }
+
+// A bar the photo shows 30 % shorter, features only on its middle (where the
+// shortening moves little): the features leave its ends where they were, the
+// outline pulls them in (the scale freedom of asap lets the bar shorten).
+TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
+  const Mesh bar = capsule(1.0, 0.25, 32, 24);
+  Eigen::MatrixXd posed = bar.V;
+  posed.col(0) *= 0.7;
+  const AffineCamera camera = photo_camera();
+  const std::vector<std::uint8_t> subject = covered_pixels(bar.F, project(camera, posed), {}, kWidth, kHeight);
+  Problem problem;
+  problem.mesh = bar;
+  problem.image_width = kWidth;
+  problem.image_height = kHeight;
+  problem.alpha.resize(subject.size());
+  for (std::size_t k = 0; k < subject.size(); ++k) problem.alpha[k] = subject[k] ? 255 : 0;
+  std::vector<int> middle;
+  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
+    if (std::abs(bar.V(v, 0)) < 0.3 && bar.V(v, 2) > 0.1) middle.push_back(static_cast<int>(v));
+  for (int v : farthest_point_samples(bar.V, middle, 8))
+    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(posed.row(v).transpose())});
+  const auto seen_length = [&](const Snapshot& s) { // in the photo, in the bar's units
+    double lo = 1e9, hi = -1e9;
+    for (Eigen::Index v = 0; v < s.V.rows(); ++v) {
+      const double x = s.global_camera.project(s.V.row(v).transpose()).x();
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    return (hi - lo) / 120.0;
+  };
+  const double truth = 0.7 * 2.5; // the capsule's length, caps included, shortened
+  SolverParams params;
+  params.iterations = 40;
+  const Snapshot without = solve(problem, params);
+  params.silhouette = 1.0;
+  const Snapshot with = solve(problem, params);
+  BentEnd scene{problem, subject};
+  const double length_without = seen_length(without), length_with = seen_length(with);
+  EXPECT_GT(std::abs(length_without - truth), 0.15 * truth) << "the features alone should not shorten it";
+  EXPECT_LT(std::abs(length_with - truth), 0.05 * truth) << length_with << " against " << truth;
+  // Not all of the subject: asap's one scale per vertex also thins the bar a little (0.94 measured).
+  EXPECT_GT(iou(scene, with), 0.92);
+  EXPECT_GT(iou(scene, with), iou(scene, without) + 0.1);
+  std::printf("length %.3f -> %.3f (truth %.3f); IoU %.3f -> %.3f\n", length_without, length_with, truth,
+              iou(scene, without), iou(scene, with));
+}
