@@ -382,6 +382,7 @@ void Viewer::build_feature_list() {
   ImGui::BeginDisabled(features.empty());
   if (ImGui::Button("Clear all")) clear_features();
   ImGui::EndDisabled();
+  hint("Remove every feature pair (one undoable step: Ctrl+Z)");
   ImGui::SameLine();
   ImGui::BeginDisabled(!snapshot_ || !scene_.image.has_alpha);
   if (ImGui::Button("Suggest")) suggest_features();
@@ -395,8 +396,6 @@ void Viewer::build_feature_list() {
     ImGui::SameLine();
     if (ImGui::Button("Drop all")) drop_suggestions(-1);
   }
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Remove every feature pair (one undoable step: Ctrl+Z)");
   ImGui::BeginChild("feature list", ImVec2(0, 0), true);
   for (std::size_t j = 0; j < features.size(); ++j) {
     char label[128];
