@@ -187,6 +187,13 @@ void SceneModel::clear_all_features() {
   say("cleared " + std::to_string(before.size()) + " feature pairs (Ctrl+Z brings them back)");
 }
 
+void SceneModel::rename_feature(int index, const std::string& name) {
+  if (index < 0 || index >= static_cast<int>(editor_.features().size())) return;
+  editor_.rename(index, name);
+  scene_.features = editor_.features();
+  write_autosave();
+}
+
 bool SceneModel::add_subject_outline(io::MaskPolygon polygon) {
   if (polygon.size() < 3) {
     say("an outline needs 3 points or more");

@@ -45,6 +45,9 @@ public:
   bool sync_mask();
   /// Clears every feature pair, one undoable step.
   void clear_all_features();
+  /// Names feature `index` ("left eye"), one undoable step; the solver is not
+  /// told (it reads no names), the autosave is written.
+  void rename_feature(int index, const std::string& name);
   /// Adds an outline of the photo's subject (photo pixels), one undoable
   /// step; the photo is composed again and the solver told. False (and
   /// said) for fewer than 3 points.

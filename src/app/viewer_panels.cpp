@@ -372,11 +372,7 @@ void Viewer::build_feature_list() {
     ImGui::BeginDisabled(!any);
     // Committed on Enter or when the field loses focus: a typed name is never lost.
     ImGui::InputTextWithHint("name", any ? "name this feature" : "select a row to name it", name, sizeof name);
-    if (any && ImGui::IsItemDeactivatedAfterEdit()) {
-      editor_.rename(selected_, name);
-      scene_.features = editor_.features(); // no restart: the solver does not read names
-      write_autosave();
-    }
+    if (any && ImGui::IsItemDeactivatedAfterEdit()) rename_feature(selected_, name);
     ImGui::EndDisabled();
   }
   ImGui::BeginDisabled(features.empty());

@@ -4,6 +4,7 @@
 #include "app/scene_model.h"
 #include "app/wait_for.h"
 #include "core/synthetic_scene.h"
+#include "io/read_file.h"
 
 #include <gtest/gtest.h>
 
@@ -235,6 +236,29 @@ TEST(SceneModel, SuggestedPairsAlongADrawnSubjectAreTakenAsOneUndoableEdit) {
   EXPECT_EQ(model.editor().features().size(), features);
   ASSERT_TRUE(model.undo_edit(false));
   EXPECT_TRUE(model.editor().mask().empty()) << "then the outline";
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
+
+// A name is an edit like any other: undoable, autosaved at once, and no new
+// solve (the solver reads no names).
+TEST(SceneModel, ARenamedFeatureIsAutosavedWithoutANewSolve) {
+  const fs::path dir = fresh("rename");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  ASSERT_TRUE(model.write_scene());
+  const std::uint64_t asked = model.requested();
+  model.rename_feature(1, "left ear");
+  model.rename_feature(99, "nothing"); // out of range: ignored
+  EXPECT_EQ(model.editor().features()[1].name, "left ear");
+  EXPECT_EQ(model.requested(), asked) << "a name starts no solve";
+  model.flush_autosave();
+  ASSERT_TRUE(fs::exists(model.autosave_path()));
+  const io::Scene saved = io::parse_scene(model.autosave_path(), io::read_file(model.autosave_path(), "autosave"));
+  ASSERT_GT(saved.features.size(), 1u);
+  EXPECT_EQ(saved.features[1].name, "left ear");
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.editor().features()[1].name, "");
   model.flush_autosave();
   fs::remove_all(dir);
 }
