@@ -19,8 +19,10 @@ target_compile_definitions(morphotex_app_model PRIVATE MORPHOTEX_EXAMPLES_DIR="$
 
 # The window over the model: GLFW, the renderer and the ImGui panels.
 add_library(morphotex_app
+  features_panel.cpp
   file_dialog.cpp
   photo_panel.cpp
+  solver_panel.cpp
   viewer.cpp
   viewer_dialogs.cpp
   viewer_panels.cpp

@@ -265,6 +265,31 @@ void SceneModel::reset_solve() {
   history_.clear();
   requested_generation_ = worker_.reset();
   snapshot_.reset();
+  on_shape_reset();
+}
+
+void SceneModel::reset_params(bool as_saved) {
+  const bool deform = params_.deform;
+  params_ = core::SolverParams{};
+  params_.deform = deform; // a view option (--no-deform), not a scene's
+  if (as_saved) io::apply_scene_params(scene_.params, params_);
+  apply_params(restart_from_original);
+  say(as_saved ? "parameters as saved with the scene" : "default parameters");
+}
+
+void SceneModel::run() {
+  auto_run_ = true;
+  worker_.run();
+}
+
+void SceneModel::pause() {
+  auto_run_ = false;
+  worker_.pause();
+}
+
+void SceneModel::step_once() {
+  auto_run_ = false;
+  worker_.step();
 }
 
 void SceneModel::apply_params(bool from_original) {

@@ -65,10 +65,23 @@ public:
   void drop_suggestions(int k);
   /// The pairs suggested and neither taken nor dropped; gone with an edit they were not made for.
   [[nodiscard]] const std::vector<core::OutlineSuggestion>& suggestions() const { return suggestions_; }
-  /// Back to the original shape, paused; no snapshot of the earlier solve is shown after it.
+  /// Back to the original shape, paused; no snapshot of the earlier solve is
+  /// shown after it, and the window shows the original shape (on_shape_reset).
   void reset_solve();
   /// Sends params_ to the worker, from the original shape or the current one.
   void apply_params(bool from_original);
+  /// The defaults, or the scene's saved params over them, applied as a slider move is.
+  void reset_params(bool as_saved);
+  /// Where a parameter change solves from: the original shape (the same
+  /// settings always give the same result) or the current one (quicker).
+  bool restart_from_original = true;
+
+  // The solve's transport: run to convergence, pause after the step in flight, one step.
+  void run();
+  void pause();
+  void step_once();
+  /// Whether edits start the solver by themselves (off after Pause, Step or Reset).
+  [[nodiscard]] bool auto_run() const { return auto_run_; }
 
   /// Writes the scene in place (features, outlines, the sliders' params); the autosave goes.
   bool write_scene();
@@ -90,6 +103,8 @@ public:
   [[nodiscard]] const FeatureEditor& editor() const { return editor_; }
   FeatureEditor& editor() { return editor_; }
   [[nodiscard]] const std::shared_ptr<const core::Snapshot>& snapshot() const { return snapshot_; }
+  /// Eq. 1's energy at each step of this solve that was shown.
+  [[nodiscard]] const std::vector<float>& energy_history() const { return history_; }
   [[nodiscard]] const std::string& message() const { return message_; }
   SolverWorker& worker() { return worker_; }
   [[nodiscard]] const core::SolverParams& params() const { return params_; }
@@ -100,6 +115,8 @@ protected:
   virtual void on_scene_adopted() {}
   /// The photo's pixels or its subject changed.
   virtual void on_photo_changed() {}
+  /// Reset: no snapshot any more, the original shape is what is shown.
+  virtual void on_shape_reset() {}
 
   /// The scene as its file holds it: entries, features, params, mask; no mesh or pixels.
   [[nodiscard]] io::Scene scene_file() const;

@@ -88,9 +88,15 @@ void Viewer::build_ui() {
   ImGui::Begin("Controls", nullptr, fixed);
   // The labels' column fits the longest label; the controls take the rest.
   ImGui::PushItemWidth(-(ImGui::CalcTextSize("screenshot scale").x + ImGui::GetStyle().ItemInnerSpacing.x * 2));
-  build_solver_panel();
+  SolverPanel::build(*this, upload_ms_);
   build_display_panel();
-  build_feature_list();
+  {
+    FeaturesPanel::Frame frame;
+    frame.pair_pending = pending_.has_value();
+    frame.feature_uv = [this](const io::FeatureSpec& f) { return feature_uv(f); };
+    frame.clear_all = [this] { clear_features(); };
+    mean_feature_error_ = FeaturesPanel::build(*this, frame, selected_);
+  }
   ImGui::PopItemWidth();
   ImGui::End();
 
@@ -216,102 +222,6 @@ void Viewer::update_title() {
   }
 }
 
-void Viewer::build_solver_panel() {
-  if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  bool changed = false;
-  float alpha = float(params_.alpha), beta = float(params_.beta), epsilon = float(params_.epsilon);
-  float outline = float(params_.silhouette);
-  changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
-  hint("How far the shape follows the photo: E = (1 - alpha) E_detail + alpha E_photo (the paper's Eq. 1).\n"
-       "0 keeps the mesh's shape (texture only); towards 1 the features pull harder than the detail resists.");
-  changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
-  hint("How local each vertex's camera is: weights 1 / (epsilon + D^beta), D the geodesic distance\n"
-       "to a feature. Larger beta: the nearest features dominate; smaller: all features blend.");
-  changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
-  hint("Regulariser of the camera weights (in bounding-box diagonals^beta): the weight a feature's\n"
-       "own vertex gets is 1 / epsilon. Smaller: cameras pass closer through their features.");
-  changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
-  hint("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
-       "1 weighs the outline as much as all features together, 0 turns it off");
-  changed |= ImGui::SliderInt("iterations", &params_.iterations, 1, 200);
-  hint("The iteration limit: the alternation stops here if it has not converged");
-  int mode = static_cast<int>(params_.deform_mode);
-  const char* modes[] = {"laplacian", "arap", "sr-arap", "asap"}; // in DeformMode's order
-  changed |= ImGui::Combo("deform", &mode, modes, 4);
-  hint("laplacian: Laplacian coordinates (the paper's Eq. 3), fast, no rotations;\n"
-       "arap: as-rigid-as-possible with bending; sr-arap: smoothed rotations;\n"
-       "asap (the default): as-similar-as-possible, arap whose parts may also grow or shrink (a taper, a squat cup)");
-  changed |= ImGui::Checkbox("deform the shape", &params_.deform);
-  hint("Off: texture only, the mesh keeps its shape (as solve --no-deform)");
-  int from = restart_from_original_ ? 0 : 1;
-  const char* froms[] = {"the original shape", "the current shape"};
-  if (ImGui::Combo("restart", &from, froms, 2)) restart_from_original_ = from == 0;
-  hint("Where a parameter change starts solving again. The original shape: the same settings always\n"
-       "give the same result. The current shape: quicker to settle, but the result remembers the path.\n"
-       "Feature edits always go on from the current shape; Reset goes back to the original.");
-  if (changed) {
-    params_.alpha = alpha;
-    params_.beta = beta;
-    params_.epsilon = epsilon;
-    params_.silhouette = outline;
-    params_.deform_mode = static_cast<core::DeformMode>(mode);
-    apply_params(restart_from_original_);
-  }
-  if (ImGui::Button("Run")) {
-    auto_run_ = true;
-    worker_.run();
-  }
-  hint("Solve until converged or the iteration limit");
-  ImGui::SameLine();
-  if (ImGui::Button("Pause")) {
-    auto_run_ = false;
-    worker_.pause();
-  }
-  hint("Stop after the step in flight (cancelled: the shape stays as shown)");
-  ImGui::SameLine();
-  if (ImGui::Button("Step")) {
-    auto_run_ = false;
-    worker_.step();
-  }
-  hint("One alternation step, then pause");
-  ImGui::SameLine();
-  if (ImGui::Button("Reset")) {
-    reset_solve();
-    upload_original();
-    say("back to the original shape, paused: Run or Step to solve");
-  }
-  hint("Back to the original shape, paused");
-  ImGui::SameLine();
-  if (ImGui::Button("Defaults")) reset_params(false);
-  hint("alpha, beta, epsilon, outline, iterations and mode back to their defaults\n"
-       "(Edit > Parameters as saved goes back to the scene's own)");
-  if (!history_.empty()) {
-    // How the solve stands, over the curve itself: the first word of the status bar's line.
-    const std::string progress = describe_progress(worker_.status(), params_.iterations, history_);
-    const char* overlay = progress.rfind("converged", 0) == 0 ? "converged"
-                          : progress.rfind("stopped", 0) == 0 ? "not converged: the iteration limit"
-                          : progress.find("rising") != std::string::npos ? "rising"
-                                                                          : nullptr;
-    ImGui::PlotLines("energy", history_.data(), static_cast<int>(history_.size()), 0, overlay, FLT_MAX, FLT_MAX,
-                     ImVec2(0, 60));
-    hint("Eq. 1's energy per iteration of this solve: it should fall and level off");
-  }
-  if (snapshot_) {
-    ImGui::Text("last step %.1f ms: geodesic %.1f,\ncameras %.1f, deform %.1f, visibility %.1f;\nupload %.1f ms",
-                       snapshot_->ms.total, snapshot_->ms.geodesic, snapshot_->ms.cameras, snapshot_->ms.deform,
-                       snapshot_->ms.visibility, upload_ms_);
-  }
-}
-
-void Viewer::reset_params(bool as_saved) {
-  const bool deform = params_.deform;
-  params_ = core::SolverParams{};
-  params_.deform = deform; // a view option (--no-deform), not a scene's
-  if (as_saved) io::apply_scene_params(scene_.params, params_);
-  apply_params(restart_from_original_);
-  say(as_saved ? "parameters as saved with the scene" : "default parameters");
-}
-
 void Viewer::build_display_panel() {
   if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Checkbox("wireframe", &draw_options_.wireframe);
@@ -339,76 +249,6 @@ void Viewer::build_display_panel() {
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &screenshot_transparent_);
   hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
-}
-
-void Viewer::build_feature_list() {
-  const auto& features = editor_.features();
-  int worst = -1;
-  double worst_error = -1;
-  std::vector<double> errors(features.size(), -1);
-  double error_sum = 0;
-  int measured = 0;
-  for (std::size_t j = 0; j < features.size(); ++j)
-    if (auto uv = feature_uv(features[j])) {
-      errors[j] = (*uv - features[j].pixel).norm();
-      error_sum += errors[j];
-      ++measured;
-      if (errors[j] > worst_error) {
-        worst_error = errors[j];
-        worst = static_cast<int>(j);
-      }
-    }
-  mean_feature_error_ = measured > 0 ? error_sum / measured : -1; // for the status bar, the panel open or not
-  if (!ImGui::CollapsingHeader("Features", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped(pending_.has_value() ? "Now click the matching point on the photo (Esc cancels)."
-                                          : "Click the mesh, then the photo, to add a pair. Drag a marker "
-                                            "to move it; Delete removes the selected one.");
-  {
-    // Landmark names ("left eye") make a scene readable; renaming is an edit like any other.
-    // Always there (disabled with no selection), so that selecting does not move the list.
-    const bool any = selected_ >= 0 && selected_ < static_cast<int>(features.size());
-    char name[64];
-    std::snprintf(name, sizeof name, "%s", any ? features[selected_].name.c_str() : "");
-    ImGui::BeginDisabled(!any);
-    // Committed on Enter or when the field loses focus: a typed name is never lost.
-    ImGui::InputTextWithHint("name", any ? "name this feature" : "select a row to name it", name, sizeof name);
-    if (any && ImGui::IsItemDeactivatedAfterEdit()) rename_feature(selected_, name);
-    ImGui::EndDisabled();
-  }
-  ImGui::BeginDisabled(features.empty());
-  if (ImGui::Button("Clear all")) clear_features();
-  ImGui::EndDisabled();
-  hint("Remove every feature pair (one undoable step: Ctrl+Z)");
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!snapshot_ || !scene_.image.has_alpha);
-  if (ImGui::Button("Suggest")) suggest_features();
-  ImGui::EndDisabled();
-  hint("Proposes pairs along the photo subject's outline where the model's contour, seen from the\n"
-       "global camera, misses it: ghost markers on the photo. Click a ghost to take it as a feature,\n"
-       "right-click to drop it. Needs a subject (the photo's alpha or a drawn outline).");
-  if (!suggestions().empty()) {
-    ImGui::SameLine();
-    if (ImGui::Button("Accept all")) take_suggestions(-1);
-    ImGui::SameLine();
-    if (ImGui::Button("Drop all")) drop_suggestions(-1);
-  }
-  ImGui::BeginChild("feature list", ImVec2(0, 0), true);
-  for (std::size_t j = 0; j < features.size(); ++j) {
-    char label[128];
-    const char* name = features[j].name.empty() ? "" : features[j].name.c_str();
-    if (errors[j] >= 0)
-      std::snprintf(label, sizeof label, "%2zu  %-16.16s %6.2f px  (%.0f, %.0f)", j, name, errors[j],
-                    features[j].pixel.x(), features[j].pixel.y());
-    else
-      std::snprintf(label, sizeof label, "%2zu  %-16.16s (%.0f, %.0f)", j, name, features[j].pixel.x(),
-                    features[j].pixel.y());
-    if (static_cast<int>(j) == worst) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
-    if (ImGui::Selectable(label, selected_ == static_cast<int>(j))) selected_ = static_cast<int>(j);
-    if (static_cast<int>(j) == worst) ImGui::PopStyleColor();
-    hint("Number, name, the distance in photo pixels from the pair's pixel to where its mesh point\n"
-         "lands on the photo under the current cameras (the worst in red), and the pixel. Delete removes it.");
-  }
-  ImGui::EndChild();
 }
 
 void Viewer::build_quit_dialog() {

@@ -4,8 +4,9 @@
 //   viewer_scene.cpp   the scene (loaded in the background), its features and autosave, the solver
 //                      worker, saving and exporting
 //   viewer_view.cpp    the 3D view: cameras, framing, picking, drawing, overlays, input, screenshots
-//   viewer_panels.cpp  the ImGui panels: menus, solver, display, features, help, the quit dialog
-//   photo_panel.cpp    the photo panel (its own class: zoom, pan, the outline being drawn)
+//   viewer_panels.cpp  the layout, menus, the display panel, help, the quit dialog
+// and panels of their own over the model: SolverPanel, FeaturesPanel,
+// PhotoPanel (zoom, pan, the outline being drawn), FileDialog.
 //   viewer_dialogs.cpp what the file dialogs (FileDialog, file_dialog.cpp) start from and do
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
 // The scene, its edits, the worker hand-off and the autosave are the GL-free
@@ -16,10 +17,12 @@
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
+#include "app/features_panel.h"
 #include "app/file_dialog.h"
 #include "app/photo_panel.h"
 #include "app/picking.h"
 #include "app/scene_model.h"
+#include "app/solver_panel.h"
 #include "app/solver_worker.h"
 #include "core/contour.h"
 #include "core/solver.h"
@@ -111,6 +114,7 @@ private:
   // The model's hooks: GPU copies of the scene and of its photo.
   void on_scene_adopted() override;
   void on_photo_changed() override { upload_photo(); }
+  void on_shape_reset() override { upload_original(); }
   /// Ctrl+S: in place, or through Save As for a demo (never overwritten).
   void save_scene();
   /// The scene at `path`, its mesh and photo entries made relative to it; it becomes the open scene.
@@ -164,15 +168,11 @@ private:
   void file_chosen(const FileDialog::Chosen& chosen);
 
   // The panels (viewer_panels.cpp).
-  void build_solver_panel();
   void build_display_panel();
-  void build_feature_list();
   void build_quit_dialog();
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
   void draw_stretch_legend(ImDrawList* draw);
-  /// The defaults, or the scene's saved params over them.
-  void reset_params(bool as_saved);
   /// "morphotex - cow.json *": the scene, and a star while edits are unsaved.
   void update_title();
 
@@ -190,7 +190,7 @@ private:
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
   bool resume_after_pair_ = false;
-  bool restart_from_original_ = true, show_help_ = false;
+  bool show_help_ = false;
   std::string title_, reported_progress_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
