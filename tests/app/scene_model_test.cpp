@@ -23,13 +23,14 @@ namespace {
 /// The model, its protected state readable, the window's hooks counted.
 class TestModel : public app::SceneModel {
 public:
-  int scenes_adopted = 0, photos_changed = 0;
+  int scenes_adopted = 0, photos_changed = 0, shape_resets = 0;
   [[nodiscard]] std::uint64_t requested() const { return requested_generation_; }
   void flush_autosave() { autosave_writer_.flush(); }
 
 protected:
   void on_scene_adopted() override { ++scenes_adopted; }
   void on_photo_changed() override { ++photos_changed; }
+  void on_shape_reset() override { ++shape_resets; }
 };
 
 io::Scene scene_of(int segments, const fs::path& path) {
@@ -91,6 +92,7 @@ TEST(SceneModel, ResetShowsNoShapeOfTheEarlierSolve) {
   ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
   model.reset_solve();
   EXPECT_EQ(model.snapshot(), nullptr);
+  EXPECT_EQ(model.shape_resets, 1) << "the window is told to show the original shape";
   // Paused at the original shape: for a while, nothing is offered (a step in flight is stale).
   const auto until = std::chrono::steady_clock::now() + 300ms;
   while (std::chrono::steady_clock::now() < until) EXPECT_FALSE(model.take_snapshot());
@@ -259,6 +261,29 @@ TEST(SceneModel, ARenamedFeatureIsAutosavedWithoutANewSolve) {
   EXPECT_EQ(saved.features[1].name, "left ear");
   ASSERT_TRUE(model.undo_edit(false));
   EXPECT_EQ(model.editor().features()[1].name, "");
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
+
+// Step and Pause leave the solver paused through later edits; Run lets them start it again.
+TEST(SceneModel, AfterStepOrPauseAnEditWaitsForRun) {
+  const fs::path dir = fresh("transport");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  model.restart(true);
+  model.step_once();
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  ASSERT_TRUE(wait_for([&] { return !model.worker().status().busy; }));
+  EXPECT_FALSE(model.auto_run());
+  model.editor().remove(0);
+  model.restart(false);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_FALSE(model.worker().status().running) << "an edit after Step must not start the solver";
+  model.run();
+  EXPECT_TRUE(model.auto_run());
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot() && model.snapshot()->iteration >= 2; }));
+  model.pause();
+  EXPECT_FALSE(model.auto_run());
   model.flush_autosave();
   fs::remove_all(dir);
 }
