@@ -19,6 +19,7 @@ target_compile_definitions(morphotex_app_model PRIVATE MORPHOTEX_EXAMPLES_DIR="$
 
 # The window over the model: GLFW, the renderer and the ImGui panels.
 add_library(morphotex_app
+  display_panel.cpp
   features_panel.cpp
   file_dialog.cpp
   photo_panel.cpp

@@ -69,7 +69,7 @@ void Viewer::build_ui() {
     }
     if (ImGui::BeginMenu("View")) {
       if (ImGui::MenuItem("Reset view", "R")) reset_view();
-      ImGui::MenuItem("View from the global camera", "G", &global_view_);
+      ImGui::MenuItem("View from the global camera", "G", &display_.global_view);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Help")) {
@@ -89,7 +89,7 @@ void Viewer::build_ui() {
   // The labels' column fits the longest label; the controls take the rest.
   ImGui::PushItemWidth(-(ImGui::CalcTextSize("screenshot scale").x + ImGui::GetStyle().ItemInnerSpacing.x * 2));
   SolverPanel::build(*this, upload_ms_);
-  build_display_panel();
+  if (DisplayPanel::build(display_)) upload();
   {
     FeaturesPanel::Frame frame;
     frame.pair_pending = pending_.has_value();
@@ -115,7 +115,7 @@ void Viewer::build_ui() {
     PhotoPanel::Frame frame;
     frame.photo_texture = view_->photo_texture();
     frame.dimmed_texture = view_->photo_as_loaded_texture();
-    frame.show_outline = show_outline_;
+    frame.show_outline = display_.show_outline;
     frame.pair_pending = pending_.has_value();
     frame.feature_uv = [this](const io::FeatureSpec& f) { return feature_uv(f); };
     frame.finish_pair = [this](const Eigen::Vector2d& pixel) {
@@ -222,34 +222,6 @@ void Viewer::update_title() {
   }
 }
 
-void Viewer::build_display_panel() {
-  if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::Checkbox("wireframe", &draw_options_.wireframe);
-  hint("The triangle edges over the surface");
-  if (ImGui::Checkbox("original shape", &show_original_)) upload();
-  hint("Show the mesh as loaded, textured by the current cameras");
-  ImGui::Checkbox("feature markers", &show_markers_);
-  hint("Numbered markers on the mesh (faint when behind the surface); drag one to move it");
-  ImGui::Checkbox("texture ends at the outline", &draw_options_.fragment_outline);
-  hint("The photo stops where its subject does (its alpha), per pixel, and the mesh beyond it is grey.\n"
-       "Off: whole faces take the photo, the background past the outline filled with the subject's colours\n"
-       "(as the exported OBJ and glTF are textured).");
-  ImGui::Checkbox("texture stretch heat map", &draw_options_.stretch);
-  hint("How large each face is on the photo against the global camera's scale:\n"
-       "blue squeezed (1/2), white even, red stretched (x2); the legend is in the view's corner");
-  ImGui::Checkbox("outline on the photo", &show_outline_);
-  hint("On the photo panel: the outline of the pixels the textured faces use");
-  ImGui::Checkbox("view from the global camera", &global_view_);
-  hint("See the model as the photo does (G)");
-  ImGui::SliderFloat("onion skin", &onion_opacity_, 0.0f, 1.0f, "%.2f");
-  hint("The photo over the view from the global camera, this opaque");
-  ImGui::Checkbox("global camera frustum", &show_frustum_);
-  hint("The global camera's viewing box, in the orbit view");
-  ImGui::SliderInt("screenshot scale", &screenshot_scale_, 1, 4);
-  hint("F12 saves the 3D view at this multiple of its size on screen");
-  ImGui::Checkbox("transparent screenshots", &screenshot_transparent_);
-  hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
-}
 
 void Viewer::build_quit_dialog() {
   if (glfwWindowShouldClose(window_) && editor_.dirty() && !quit_confirmed_) {

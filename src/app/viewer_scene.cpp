@@ -105,7 +105,7 @@ bool Viewer::poll_solver() {
   const bool first = !snapshot_;
   const bool adopted = take_snapshot();
   if (adopted) {
-    if (first && !user_moved_view_) global_view_ = true; // first result: show it as the photo sees it
+    if (first && !user_moved_view_) display_.global_view = true; // first result: show it as the photo sees it
     upload();
   }
   report_worker_error();
@@ -132,7 +132,7 @@ void Viewer::upload() {
       snapshot_->draw.empty() ? core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->cameras,
                                                        snapshot_->textured, snapshot_->stretch, nullptr)
                               : snapshot_->draw;
-  const bool original = show_original_ && !original_draw_.empty();
+  const bool original = display_.show_original && !original_draw_.empty();
   view_->set_shape(original ? original_draw_.positions : draw.positions,
                    original ? original_draw_.normals : draw.normals, draw.cameras, draw.textured, draw.stretch);
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -28,7 +28,7 @@ std::string timestamp() {
 } // namespace
 
 const Eigen::MatrixXd& Viewer::shape() const {
-  return (snapshot_ && !show_original_) ? snapshot_->V : scene_.mesh.V;
+  return (snapshot_ && !display_.show_original) ? snapshot_->V : scene_.mesh.V;
 }
 
 Viewer::PhotoFrame Viewer::photo_frame(double width, double height) const {
@@ -66,11 +66,11 @@ void Viewer::update_global_bounds() {
 void Viewer::reset_view() {
   camera_.reset(shape());
   camera_.frame(shape(), view_rect_.z / std::max(1.0f, view_rect_.w));
-  global_view_ = false;
+  display_.global_view = false;
 }
 
 void Viewer::matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
-  if (global_view_ && snapshot_) {
+  if (display_.global_view && snapshot_) {
     const PhotoFrame f = photo_frame(width, height);
     core::AffineCamera cam = snapshot_->global_camera;
     cam.c -= Eigen::Vector2d(f.x0, f.y0);
@@ -124,7 +124,7 @@ void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) 
              int(view_rect_.z * scale_x), int(view_rect_.w * scale_y));
   glm::mat4 mv, proj;
   matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
-  view_->draw(mv, proj, draw_options_);
+  view_->draw(mv, proj, display_.draw);
   probe_marker_depths(fb_height, scale_x, scale_y);
 }
 
@@ -133,13 +133,13 @@ void Viewer::probe_marker_depths(int fb_height, float scale_x, float scale_y) {
   // the marker itself, moved toward the eye by a little of the model's size.
   const auto& features = editor_.features();
   marker_in_front_.assign(features.size(), 1);
-  if (!show_markers_ || features.empty()) return;
+  if (!display_.show_markers || features.empty()) return;
   const Eigen::MatrixXd& V = shape();
   const double nudge = 0.01 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   const glm::vec3 eye = camera_.eye();
   for (std::size_t j = 0; j < features.size(); ++j) {
     const Eigen::Vector3d p = feature_position(features[j]);
-    const Eigen::Vector3d toward = global_view_ && snapshot_
+    const Eigen::Vector3d toward = display_.global_view && snapshot_
                                        ? Eigen::Vector3d(-snapshot_->global_camera.view_direction())
                                        : (Eigen::Vector3d(eye.x, eye.y, eye.z) - p).normalized();
     const Eigen::Vector3d q = p + nudge * toward;
@@ -164,7 +164,7 @@ void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const 
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glm::mat4 mv, proj;
   matrices(target.width(), target.height(), mv, proj);
-  view_->draw(mv, proj, draw_options_);
+  view_->draw(mv, proj, display_.draw);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -182,8 +182,8 @@ void Viewer::screenshot() {
   const std::string path = (folder / ("morphotex-" + timestamp() + ".png")).string();
   try {
     fs::create_directories(folder); // throws in a read-only folder: said, not fatal
-    save_screenshot(path, int(view_rect_.z) * screenshot_scale_, int(view_rect_.w) * screenshot_scale_,
-                    screenshot_transparent_);
+    save_screenshot(path, int(view_rect_.z) * display_.screenshot_scale, int(view_rect_.w) * display_.screenshot_scale,
+                    display_.screenshot_transparent);
     say("saved " + path);
   } catch (const std::exception& e) {
     say(std::string("screenshot failed: ") + e.what());
@@ -199,7 +199,7 @@ void Viewer::handle_view_input() {
     press_ = io.MousePos;
     view_dragging_ = true;
     mesh_drag_ = -1;
-    if (show_markers_) {
+    if (display_.show_markers) {
       const auto& features = editor_.features();
       for (std::size_t j = 0; j < features.size(); ++j)
         if (auto s = to_screen(feature_position(features[j])); s && marker_in_front(j))
@@ -223,12 +223,12 @@ void Viewer::handle_view_input() {
       }
     } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
-        global_view_ = false;
+        display_.global_view = false;
         user_moved_view_ = true;
         camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
       }
     } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
-      global_view_ = false;
+      display_.global_view = false;
       camera_.pan(io.MouseDelta.x, io.MouseDelta.y, view_rect_.w);
     }
   }
@@ -253,7 +253,7 @@ void Viewer::handle_view_input() {
       !ImGui::IsMouseDown(ImGuiMouseButton_Middle))
     view_dragging_ = false;
   if (over_view && !io.WantCaptureMouse && io.MouseWheel != 0) {
-    global_view_ = false;
+    display_.global_view = false;
     camera_.zoom(io.MouseWheel);
   }
 }
@@ -286,7 +286,7 @@ void Viewer::handle_shortcuts() {
     } else if (!ctrl && key == GLFW_KEY_R) {
       reset_view();
     } else if (!ctrl && key == GLFW_KEY_G) {
-      global_view_ = !global_view_;
+      display_.global_view = !display_.global_view;
     } else if (photo_panel_.handle_key(*this, key)) {
       // the subject outline tool's Enter, Backspace or Esc
     } else if (key == GLFW_KEY_ESCAPE) {
@@ -306,7 +306,7 @@ void Viewer::draw_overlays() {
   // Behind every ImGui window (the help, the tooltips), over the 3D view drawn before them.
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   draw->PushClipRect(ImVec2(view_rect_.x, view_rect_.y), ImVec2(view_rect_.x + view_rect_.z, view_rect_.y + view_rect_.w));
-  if (global_view_ && snapshot_ && onion_opacity_ > 0) {
+  if (display_.global_view && snapshot_ && display_.onion_opacity > 0) {
     // The photo over the view, in the same frame as the 3D projection.
     const PhotoFrame f = photo_frame(view_rect_.z, view_rect_.w);
     const float sx = view_rect_.z / float(f.x1 - f.x0), sy = view_rect_.w / float(f.y1 - f.y0);
@@ -314,9 +314,9 @@ void Viewer::draw_overlays() {
     const float w = scene_.image.width * sx, h = scene_.image.height * sy;
     draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), a,
                    ImVec2(a.x + w, a.y + h), ImVec2(0, 0), ImVec2(1, 1),
-                   IM_COL32(255, 255, 255, int(onion_opacity_ * 255)));
+                   IM_COL32(255, 255, 255, int(display_.onion_opacity * 255)));
   }
-  if (show_markers_) {
+  if (display_.show_markers) {
     const auto& features = editor_.features();
     for (std::size_t j = 0; j < features.size(); ++j)
       if (auto s = to_screen(feature_position(features[j]))) {
@@ -338,8 +338,8 @@ void Viewer::draw_overlays() {
       if (auto s = to_screen(p)) draw->AddCircle(*s, 8.0f, IM_COL32(255, 255, 0, 255), 0, 2.5f);
     }
   }
-  if (show_frustum_ && snapshot_ && !global_view_) draw_frustum(draw);
-  if (draw_options_.stretch) draw_stretch_legend(draw);
+  if (display_.show_frustum && snapshot_ && !display_.global_view) draw_frustum(draw);
+  if (display_.draw.stretch) draw_stretch_legend(draw);
   if (loading()) {
     // Over the scene still shown: what is being read, with a turning arc.
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loading_since_).count();
@@ -401,23 +401,23 @@ void Viewer::draw_frustum(ImDrawList* draw) {
 void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees,
                                float aspect) {
   camera_.reset(shape());
-  global_view_ = view == "global" && snapshot_;
+  display_.global_view = view == "global" && snapshot_;
   if (view == "side") camera_.set_yaw_pitch(float(std::numbers::pi / 2), 0.0f);
   if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
   if (orbit_degrees != 0 || elevation_degrees) {
     // Leave the photo's view for the orbit camera looking the same way, then turn.
-    if (global_view_) camera_.look_along(snapshot_->global_camera.view_direction());
-    global_view_ = false;
+    if (display_.global_view) camera_.look_along(snapshot_->global_camera.view_direction());
+    display_.global_view = false;
     camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
     if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
   }
-  if (!global_view_) camera_.frame(shape(), aspect);
+  if (!display_.global_view) camera_.frame(shape(), aspect);
 }
 
 void Viewer::start_turntable(int frames, float aspect) {
   // The first frame is the view asked for; from the photo's view, the orbit camera looking the same way.
-  if (global_view_ && snapshot_) camera_.look_along(snapshot_->global_camera.view_direction());
-  global_view_ = false;
+  if (display_.global_view && snapshot_) camera_.look_along(snapshot_->global_camera.view_direction());
+  display_.global_view = false;
   camera_.frame_turntable(shape(), aspect, frames);
 }
 

@@ -4,11 +4,12 @@
 //   viewer_scene.cpp   the scene (loaded in the background), its features and autosave, the solver
 //                      worker, saving and exporting
 //   viewer_view.cpp    the 3D view: cameras, framing, picking, drawing, overlays, input, screenshots
-//   viewer_panels.cpp  the layout, menus, the display panel, help, the quit dialog
-// and panels of their own over the model: SolverPanel, FeaturesPanel,
-// PhotoPanel (zoom, pan, the outline being drawn), FileDialog.
-//   viewer_dialogs.cpp what the file dialogs (FileDialog, file_dialog.cpp) start from and do
+//   viewer_panels.cpp  the layout, menus, help, the status bar, the quit dialog
+//   viewer_dialogs.cpp what the file dialogs start from and what choosing a file does
 //   viewer.cpp         the `view` command: the GLFW loop and the scripted capture
+// with panels of their own: SolverPanel and FeaturesPanel (over the model),
+// DisplayPanel (DisplaySettings), PhotoPanel (its zoom, pan and the outline
+// being drawn), FileDialog (it says what was chosen).
 // The scene, its edits, the worker hand-off and the autosave are the GL-free
 // SceneModel it derives from (library morphotex_app_model, with the other
 // GL-free parts tested on their own: camera_controller, feature_editor,
@@ -17,6 +18,7 @@
 #include "app/camera_controller.h"
 #include "app/feature_editor.h"
 #include "app/file_browser.h"
+#include "app/display_panel.h"
 #include "app/features_panel.h"
 #include "app/file_dialog.h"
 #include "app/photo_panel.h"
@@ -88,7 +90,7 @@ public:
   [[nodiscard]] double upload_ms() const { return upload_ms_; }
   [[nodiscard]] bool loading() const { return loading_.valid(); }
   CameraController& camera() { return camera_; }
-  void set_global_view(bool on) { global_view_ = on; }
+  void set_global_view(bool on) { display_.global_view = on; }
 
 private:
   // The scene and the solver (viewer_scene.cpp).
@@ -168,7 +170,6 @@ private:
   void file_chosen(const FileDialog::Chosen& chosen);
 
   // The panels (viewer_panels.cpp).
-  void build_display_panel();
   void build_quit_dialog();
   void build_help_window();
   /// The colour scale of the stretch heat map, in the 3D view's corner.
@@ -179,14 +180,12 @@ private:
   GLFWwindow* window_;
   std::unique_ptr<render::MeshView> view_;
   CameraController camera_;
-  render::DrawOptions draw_options_;
+  DisplaySettings display_;
   ImVec4 view_rect_{0, 0, 1, 1};
   ImVec2 press_{0, 0};
-  float onion_opacity_ = 0.0f;
-  bool show_original_ = false, show_markers_ = true, show_outline_ = true, global_view_ = false;
   bool user_moved_view_ = false;
-  bool show_frustum_ = false, view_dragging_ = false, quit_confirmed_ = false, screenshot_transparent_ = false;
-  int screenshot_scale_ = 1, selected_ = -1, mesh_drag_ = -1;
+  bool view_dragging_ = false, quit_confirmed_ = false;
+  int selected_ = -1, mesh_drag_ = -1;
   FeatureEditor::Features drag_before_;
   std::optional<Pick> pending_;
   bool resume_after_pair_ = false;
