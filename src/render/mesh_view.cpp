@@ -107,18 +107,6 @@ void MeshView::set_shape(SharedArray<float> positions, SharedArray<float> normal
   glBindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
-void MeshView::set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
-                         const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch) {
-  auto as_floats = [](const Eigen::MatrixXd& M) {
-    auto out = std::make_shared<std::vector<float>>(static_cast<std::size_t>(M.size()));
-    for (Eigen::Index r = 0; r < M.rows(); ++r)
-      for (Eigen::Index c = 0; c < M.cols(); ++c) (*out)[static_cast<std::size_t>(r * M.cols() + c)] = static_cast<float>(M(r, c));
-    return SharedArray<float>(std::move(out));
-  };
-  set_shape(as_floats(V), as_floats(N), as_floats(cameras), std::make_shared<const std::vector<std::uint8_t>>(textured),
-            std::make_shared<const std::vector<float>>(stretch));
-}
-
 namespace {
 
 void upload_rgba(unsigned texture, int width, int height, const std::vector<std::uint8_t>& rgba) {

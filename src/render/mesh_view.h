@@ -34,15 +34,12 @@ public:
   template <typename T>
   using SharedArray = std::shared_ptr<const std::vector<T>>;
   /// #V x 3 positions, #V x 3 normals, #V x 8 packed cameras (row major), #F
-  /// flags and log2 stretch. Uploads only the arrays that are not the ones it
+  /// flags and log2 stretch (core::DrawArrays makes them from a snapshot). Uploads only the arrays that are not the ones it
   /// holds from the last call (it keeps them: an array it holds is never
   /// another's), each into fresh storage, so that no upload waits for a draw
   /// that still reads the old contents.
   void set_shape(SharedArray<float> positions, SharedArray<float> normals, SharedArray<float> cameras,
                  SharedArray<std::uint8_t> textured, SharedArray<float> stretch);
-  /// The same from double matrices: converted, every array uploaded.
-  void set_shape(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXd& cameras,
-                 const std::vector<std::uint8_t>& textured, const std::vector<float>& stretch);
   /// What the last set_shape sent to the GPU.
   struct Uploads {
     int arrays = 0;

@@ -113,7 +113,8 @@ void draw_square(render::MeshView& view, int width, int height, const render::Dr
   Eigen::MatrixXi F(2, 3);
   F << 0, 1, 2, 0, 2, 3;
   view.set_faces(F);
-  view.set_shape(V, N, cameras, {1, 1}, {0.0f, 0.0f});
+  const core::DrawArrays arrays = core::DrawArrays::make(V, N, cameras, {1, 1}, {0.0f, 0.0f}, nullptr);
+  view.set_shape(arrays.positions, arrays.normals, arrays.cameras, arrays.textured, arrays.stretch);
   target.bind();
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
