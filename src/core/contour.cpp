@@ -64,9 +64,13 @@ SubjectOutline SubjectOutline::build(const std::vector<std::uint8_t>& alpha, int
   return o;
 }
 
-std::vector<int> visible_contour_vertices(const Eigen::MatrixXi& F, const std::vector<Eigen::Vector4i>& edges,
-                                          const Eigen::MatrixXd& V, const AffineCamera& camera, int width,
-                                          int height) {
+namespace {
+
+/// visible_contour_vertices, and with `normals` only those on the outer
+/// silhouette (outline_contour_vertices).
+std::vector<int> contour_vertices(const Eigen::MatrixXi& F, const std::vector<Eigen::Vector4i>& edges,
+                                  const Eigen::MatrixXd& V, const Eigen::MatrixXd* normals, const AffineCamera& camera,
+                                  int width, int height) {
   const Eigen::Vector3d view = camera.view_direction();
   const Eigen::MatrixXd N = face_normals(V, F);
   std::vector<std::uint8_t> rim(static_cast<std::size_t>(V.rows()), 0);
@@ -103,9 +107,32 @@ std::vector<int> visible_contour_vertices(const Eigen::MatrixXi& F, const std::v
         if (x >= 0 && y >= 0 && x < cw && y < ch) nearest_depth = std::min(nearest_depth, buffer.at(x, y));
       }
     if (depth(i) > nearest_depth + slack) continue;
+    if (normals) {
+      // Just beyond the rim along its outward direction: another part of the mesh there makes it an inner contour.
+      const Eigen::Vector2d out = camera.M * normals->row(i).transpose();
+      if (out.norm() > 0) {
+        const Eigen::Vector2d q = coarse * p + 2.0 * out.normalized();
+        const int qx = static_cast<int>(std::floor(q.x())), qy = static_cast<int>(std::floor(q.y()));
+        if (qx >= 0 && qy >= 0 && qx < cw && qy < ch && std::isfinite(buffer.at(qx, qy))) continue;
+      }
+    }
     seen.push_back(static_cast<int>(i));
   }
   return seen;
+}
+
+} // namespace
+
+std::vector<int> visible_contour_vertices(const Eigen::MatrixXi& F, const std::vector<Eigen::Vector4i>& edges,
+                                          const Eigen::MatrixXd& V, const AffineCamera& camera, int width,
+                                          int height) {
+  return contour_vertices(F, edges, V, nullptr, camera, width, height);
+}
+
+std::vector<int> outline_contour_vertices(const Eigen::MatrixXi& F, const std::vector<Eigen::Vector4i>& edges,
+                                          const Eigen::MatrixXd& V, const Eigen::MatrixXd& normals,
+                                          const AffineCamera& camera, int width, int height) {
+  return contour_vertices(F, edges, V, &normals, camera, width, height);
 }
 
 std::optional<Eigen::Vector2d> outline_crossing(const std::vector<std::uint8_t>& alpha, int width, int height,
@@ -161,7 +188,7 @@ suggest_outline_pairs(const Eigen::MatrixXi& F, const Eigen::MatrixXd& V, const 
   const SubjectOutline outline = SubjectOutline::build(alpha, width, height);
   std::vector<OutlineSuggestion> candidates;
   const Eigen::MatrixXd normals = vertex_normals(V, F);
-  for (int i : visible_contour_vertices(F, edge_faces(F), V, camera, width, height)) {
+  for (int i : outline_contour_vertices(F, edge_faces(F), V, normals, camera, width, height)) {
     const Eigen::Vector2d p = camera.project(V.row(i).transpose());
     // Nearest outline pixels that face the rim's way only: a feature pins a
     // point, and the nearest is where the user would put it.

@@ -37,6 +37,16 @@ struct SubjectOutline {
                                                         const Eigen::MatrixXd& V, const AffineCamera& camera,
                                                         int width, int height);
 
+/// The visible contour vertices that make the mesh's outline under the
+/// camera: just beyond each along its normal's projection (two pixels of the
+/// coarse depth buffer) no other part of the mesh is seen. An inner contour
+/// (a leg in front of the body) has no counterpart in the photo's outline.
+/// \param normals per-vertex unit normals of V
+[[nodiscard]] std::vector<int> outline_contour_vertices(const Eigen::MatrixXi& F,
+                                                        const std::vector<Eigen::Vector4i>& edges,
+                                                        const Eigen::MatrixXd& V, const Eigen::MatrixXd& normals,
+                                                        const AffineCamera& camera, int width, int height);
+
 /// Where the photo subject's outline crosses the line p + t d (d a unit
 /// direction, e.g. a rim's outward normal in the photo) going out of the
 /// subject: the subject behind, along -d, the background ahead. The crossing
@@ -72,7 +82,7 @@ struct OutlineSuggestion {
 };
 
 /// Pairs that would pull the mesh's contour onto the photo subject's
-/// outline, for the user to accept or drop: visible contour vertices whose
+/// outline, for the user to accept or drop: outline contour vertices whose
 /// projection is more than `min_gap` and at most `reach` pixels from the
 /// outline, matched to the nearest outline pixel, spread along the outline
 /// (farthest points), none within `spacing` pixels of an existing

@@ -553,7 +553,9 @@ struct Solver::State {
   /// The silhouette term's pairs on the current shape: the contour under the
   /// global camera (edges between a face turned towards it and one turned
   /// away, and boundary edges), the vertices of it that the camera sees
-  /// (a depth buffer), each matched to the nearest outline pixel of the
+  /// (a depth buffer) and that make its outline (no other part just beyond
+  /// them: an inner contour has no counterpart in the photo's outline),
+  /// each matched to the nearest outline pixel of the
   /// subject and pulled across the outline's tangent there (point to line).
   /// Pairs farther apart than the reach are outliers and left out.
   OutlinePairs outline_pairs(const AffineCamera& global, const DistanceField& f) {
@@ -565,7 +567,7 @@ struct Solver::State {
     OutlinePairs pairs;
     const Eigen::MatrixXd normals = vertex_normals(V, problem.mesh.F);
     // Hidden contour vertices are never pulled.
-    for (int i : visible_contour_vertices(problem.mesh.F, edges, V, global, W, H)) {
+    for (int i : outline_contour_vertices(problem.mesh.F, edges, V, normals, global, W, H)) {
       if (!movable[i]) continue;
       const Eigen::Vector2d p = global.project(V.row(i).transpose());
       // The rim's outward direction in the photo is its normal's projection.

@@ -244,3 +244,42 @@ TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
   std::printf("length %.3f -> %.3f (truth %.3f); IoU %.3f -> %.3f\n", length_without, length_with, truth,
               iou(scene, without), iou(scene, with));
 }
+
+// Only the mesh's outline meets the photo's: a contour inside it (a leg in
+// front of the body) has no counterpart there. Here a thin bar lies in
+// front of a wider one, its upper rim 0.1 below the body's upper outline,
+// and the photo is the mesh's own projection: nothing should move. Pulled
+// to the nearest outline that faces its way, the thin bar's upper rim went
+// up to the body's edge.
+TEST(Silhouette, AContourInsideTheMeshsOwnOutlineIsNotPulled) {
+  const Mesh body = capsule(1.0, 0.4, 32, 24), leg = capsule(0.5, 0.1, 24, 12);
+  Mesh mesh;
+  mesh.V.resize(body.V.rows() + leg.V.rows(), 3);
+  mesh.F.resize(body.F.rows() + leg.F.rows(), 3);
+  mesh.V << body.V, leg.V.rowwise() + Eigen::RowVector3d(0, 0.2, 0.6);
+  mesh.F << body.F, leg.F.array() + static_cast<int>(body.V.rows());
+  const AffineCamera camera = photo_camera();
+  const std::vector<std::uint8_t> subject = covered_pixels(mesh.F, project(camera, mesh.V), {}, kWidth, kHeight);
+  Problem problem;
+  problem.mesh = mesh;
+  problem.image_width = kWidth;
+  problem.image_height = kHeight;
+  problem.alpha.resize(subject.size());
+  for (std::size_t k = 0; k < subject.size(); ++k) problem.alpha[k] = subject[k] ? 255 : 0;
+  std::vector<int> front_of_body, front_of_leg;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (mesh.V(v, 2) > 0.2) (v < body.V.rows() ? front_of_body : front_of_leg).push_back(static_cast<int>(v));
+  for (const auto* part : {&front_of_body, &front_of_leg})
+    for (int v : farthest_point_samples(mesh.V, *part, 6))
+      problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(mesh.V.row(v).transpose())});
+  SolverParams params;
+  params.iterations = 20;
+  params.silhouette = 1.0;
+  const Snapshot result = solve(problem, params);
+  EXPECT_GT(result.silhouette_pairs, 10) << "the body's outline has its pairs";
+  double leg_top = -1e9; // the thin bar's upper rim seen by the camera, in the bar's units (rest: 0.3)
+  for (Eigen::Index v = body.V.rows(); v < mesh.V.rows(); ++v)
+    leg_top = std::max(leg_top, (camera.c.y() - result.global_camera.project(result.V.row(v).transpose()).y()) / 120.0);
+  EXPECT_LT(std::abs(leg_top - 0.3), 0.02) << "the thin bar's rim was pulled towards the body's outline";
+  std::printf("the thin bar's upper rim at %.3f (rest 0.3, the body's outline 0.4)\n", leg_top);
+}
