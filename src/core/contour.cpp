@@ -38,8 +38,12 @@ SubjectOutline SubjectOutline::build(const std::vector<std::uint8_t>& alpha, int
   SubjectOutline o;
   o.width = width;
   o.height = height;
+  // The photo's frame is not the subject's outline (a subject cut off by it,
+  // a photo whose alpha is opaque everywhere): beyond the frame counts as
+  // more of the subject.
   const auto inside = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < width && y < height && alpha[static_cast<std::size_t>(y) * width + x] >= 128;
+    x = std::clamp(x, 0, width - 1), y = std::clamp(y, 0, height - 1);
+    return alpha[static_cast<std::size_t>(y) * width + x] >= 128;
   };
   std::vector<std::uint8_t> border(alpha.size(), 0);
   o.normal.assign(alpha.size(), Eigen::Vector2f::Zero());
@@ -138,9 +142,10 @@ std::vector<int> outline_contour_vertices(const Eigen::MatrixXi& F, const std::v
 std::optional<Eigen::Vector2d> outline_crossing(const std::vector<std::uint8_t>& alpha, int width, int height,
                                                 const Eigen::Vector2d& p, const Eigen::Vector2d& d, double reach) {
   const auto inside = [&](double t) {
+    // Beyond the frame is more of the subject, as in SubjectOutline::build.
     const Eigen::Vector2d q = p + t * d;
-    if (!(q.x() >= 0 && q.y() >= 0 && q.x() < width && q.y() < height)) return false;
-    return alpha[static_cast<std::size_t>(static_cast<int>(q.y())) * width + static_cast<int>(q.x())] >= 128;
+    const int x = static_cast<int>(std::clamp(q.x(), 0.0, width - 1.0)), y = static_cast<int>(std::clamp(q.y(), 0.0, height - 1.0));
+    return alpha[static_cast<std::size_t>(y) * width + x] >= 128;
   };
   // Half-pixel steps outwards from p, both ways at once: the first crossing found is the nearest.
   constexpr double kStep = 0.5;

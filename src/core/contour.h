@@ -16,8 +16,8 @@ namespace morphotex::core {
 [[nodiscard]] std::vector<Eigen::Vector4i> edge_faces(const Eigen::MatrixXi& F);
 
 /// The photo subject's outline: for every pixel the nearest outline pixel (a
-/// subject pixel beside a background one) and, per outline pixel, the
-/// outward normal (minus the alpha gradient).
+/// subject pixel beside a background one; the photo's frame is no outline)
+/// and, per outline pixel, the outward normal (minus the alpha gradient).
 struct SubjectOutline {
   NearestPixels nearest;
   std::vector<Eigen::Vector2f> normal; ///< per pixel; meaningful on outline pixels

@@ -283,3 +283,30 @@ TEST(Silhouette, AContourInsideTheMeshsOwnOutlineIsNotPulled) {
   EXPECT_LT(std::abs(leg_top - 0.3), 0.02) << "the thin bar's rim was pulled towards the body's outline";
   std::printf("the thin bar's upper rim at %.3f (rest 0.3, the body's outline 0.4)\n", leg_top);
 }
+
+// The photo's frame is not the subject's outline: a photo whose alpha is
+// opaque everywhere (many tools save one) has no outline to pull to, and a
+// bar that ends 10 px from the frame is not stretched onto it.
+TEST(Silhouette, AnOpaquePhotoHasNoOutlineAtItsFrame) {
+  const Mesh bar = capsule(1.0, 0.25, 32, 24);
+  AffineCamera camera = photo_camera();
+  camera.c.x() = kWidth - 10 - 1.25 * 120; // the bar's right end 10 px from the frame
+  Problem problem;
+  problem.mesh = bar;
+  problem.image_width = kWidth;
+  problem.image_height = kHeight;
+  problem.alpha.assign(static_cast<std::size_t>(kWidth) * kHeight, 255);
+  std::vector<int> front;
+  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
+    if (bar.V(v, 2) > 0.1) front.push_back(static_cast<int>(v));
+  for (int v : farthest_point_samples(bar.V, front, 8))
+    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(bar.V.row(v).transpose())});
+  SolverParams params;
+  params.iterations = 10;
+  params.silhouette = 0;
+  const Snapshot without = solve(problem, params);
+  params.silhouette = 1;
+  const Snapshot with = solve(problem, params);
+  EXPECT_EQ(with.silhouette_pairs, 0) << "contour vertices were paired with the photo's frame";
+  EXPECT_LT((with.V - without.V).cwiseAbs().maxCoeff(), 1e-9);
+}
