@@ -145,10 +145,10 @@ public:
 
   /// The solution of (A3 + B B^T) x = b0 + B w, from y = A3^-1 b0 as S y
   /// (#P by 3: the points after the solve without the term): x = y - Z c for
-  /// the correction Z c returned. By the push-through identity,
+  /// the coefficients c returned (#P by 3). By the push-through identity,
   /// (A3 + B B^T)^-1 B = A3^-1 B C^-1, so that c = L u with u = C^-1 (B^T y - w):
   /// no large right-hand side is solved and cancelled again, however stiff the term.
-  [[nodiscard]] Eigen::MatrixXd correction(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& SY) const {
+  [[nodiscard]] Eigen::MatrixXd coefficients(const Eigen::MatrixXd& SY) const {
     const Eigen::Index P = SY.rows();
     if (shared_) {
       // Block k of L_ref = basis sqrt(lambda): u_k = C_k^-1 (sqrt(alpha c_j lambda_k) basis_k^T y_j - w_jk)_j.
@@ -159,16 +159,16 @@ public:
         const Eigen::VectorXd b = root * (scale_.asDiagonal() * (SY * basis_.col(k))) - shared_w_.col(k);
         U.col(k) = root * (scale_.asDiagonal() * blocks_[block_of_[k]].solve(b));
       }
-      return tall_times_narrow(Z, U) * basis_.transpose();
+      return U * basis_.transpose();
     }
     Eigen::VectorXd By(offset_.back());
     for (Eigen::Index j = 0; j < P; ++j)
       if (L_[j].cols()) By.segment(offset_[j], L_[j].cols()) = L_[j].transpose() * SY.row(j).transpose();
     const Eigen::VectorXd u = general_.solve(By - w_);
-    Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(P, 3);
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(P, 3);
     for (Eigen::Index j = 0; j < P; ++j)
-      if (L_[j].cols()) coefficients.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
-    return tall_times_narrow(Z, coefficients);
+      if (L_[j].cols()) c.row(j) = (L_[j] * u.segment(offset_[j], L_[j].cols())).transpose();
+    return c;
   }
 
 private:
@@ -284,9 +284,11 @@ struct Deformer::Impl {
 
   // Caches that depend only on the rest shape, the settings and the constraint points.
   std::unique_ptr<LinearSolver> solver;         // A = (1 - alpha) detail + anchor M, the same for x, y, z
-  std::vector<SurfacePoint> z_points;           // the points of Z's columns, in order
-  Eigen::MatrixXd Z;                            // A^-1 S^T (#V by #points)
-  Eigen::MatrixXd G;                            // S A^-1 S^T (#points by #points)
+  Eigen::MatrixXd Z;                            // A^-1 s_j for the points of slot_point (#V by #slots)
+  std::vector<SurfacePoint> slot_point;         // the point of each of Z's columns
+  std::vector<std::uint64_t> slot_used;         // the columns_version that last used each slot
+  std::vector<Eigen::Index> term_slot;          // the slot of each term of the last deform()
+  Eigen::MatrixXd G;                            // S A^-1 S^T (#terms by #terms)
   SpMat S;                                      // #points by #V
   std::uint64_t columns_version = 0;            // changes with Z and G
   LowRankUpdate update;                         // the photo term's capacitance matrix
@@ -303,36 +305,71 @@ struct Deformer::Impl {
     solver = std::move(fresh);
   }
 
-  /// Z and G for the points of `terms`, reusing the columns of points seen last time.
+  /// Z and G for the points of `terms`. Z keeps its storage and its columns
+  /// from step to step: a point seen before, in the last step or in one of
+  /// the slots left over since, costs nothing; a new one takes the slot
+  /// unused the longest and one back-substitution.
   void require_columns(const std::vector<ConstraintSet::Term>& terms) {
-    const bool same = terms.size() == z_points.size() &&
-                      std::equal(terms.begin(), terms.end(), z_points.begin(),
-                                 [](const ConstraintSet::Term& t, const SurfacePoint& p) { return t.point == p; });
+    const bool same = terms.size() == term_slot.size() &&
+                      std::equal(terms.begin(), terms.end(), term_slot.begin(),
+                                 [&](const ConstraintSet::Term& t, Eigen::Index k) { return t.point == slot_point[k]; });
     if (same) return;
+    ++columns_version;
     std::map<SurfacePoint, Eigen::Index, SurfacePointLess> known;
-    for (std::size_t k = 0; k < z_points.size(); ++k) known.emplace(z_points[k], static_cast<Eigen::Index>(k));
+    for (std::size_t k = 0; k < slot_point.size(); ++k) known.emplace(slot_point[k], static_cast<Eigen::Index>(k));
     const Eigen::Index P = static_cast<Eigen::Index>(terms.size());
-    Eigen::MatrixXd fresh_Z(n(), P);
+    term_slot.assign(static_cast<std::size_t>(P), -1);
     std::vector<Eigen::Index> missing;
     for (Eigen::Index j = 0; j < P; ++j) {
-      if (auto it = known.find(terms[j].point); it != known.end()) fresh_Z.col(j) = Z.col(it->second);
-      else missing.push_back(j);
+      const auto it = known.find(terms[j].point);
+      if (it != known.end() && slot_used[it->second] != columns_version) {
+        term_slot[j] = it->second;
+        slot_used[it->second] = columns_version;
+      } else {
+        missing.push_back(j);
+      }
     }
     if (!missing.empty()) {
+      // Free slots, the longest unused first; then new ones.
+      std::vector<Eigen::Index> free;
+      for (std::size_t k = 0; k < slot_used.size(); ++k)
+        if (slot_used[k] != columns_version) free.push_back(static_cast<Eigen::Index>(k));
+      std::sort(free.begin(), free.end(), [&](Eigen::Index a, Eigen::Index b) { return slot_used[a] < slot_used[b]; });
+      const Eigen::Index grow = std::max<Eigen::Index>(0, static_cast<Eigen::Index>(missing.size() - free.size()));
+      if (grow > 0) {
+        const Eigen::Index old_cols = Z.cols();
+        Z.conservativeResize(n(), old_cols + grow);
+        for (Eigen::Index k = old_cols; k < Z.cols(); ++k) {
+          free.push_back(k);
+          slot_point.emplace_back();
+          slot_used.push_back(0);
+        }
+      }
       Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n(), static_cast<Eigen::Index>(missing.size()));
       for (std::size_t m = 0; m < missing.size(); ++m) {
         const SurfacePoint& p = terms[missing[m]].point;
         for (int k = 0; k < 3; ++k) columns(p.vertices(k), static_cast<Eigen::Index>(m)) += p.bary(k);
       }
       const Eigen::MatrixXd solved = solver->solve(columns);
-      for (std::size_t m = 0; m < missing.size(); ++m) fresh_Z.col(missing[m]) = solved.col(static_cast<Eigen::Index>(m));
+      for (std::size_t m = 0; m < missing.size(); ++m) {
+        const Eigen::Index slot = free[m];
+        Z.col(slot) = solved.col(static_cast<Eigen::Index>(m));
+        slot_point[slot] = terms[missing[m]].point;
+        slot_used[slot] = columns_version;
+        term_slot[missing[m]] = slot;
+      }
     }
-    Z = std::move(fresh_Z);
     S = selection_matrix(terms, n());
-    G = S * Z;
-    ++columns_version;
-    z_points.clear();
-    for (const auto& t : terms) z_points.push_back(t.point);
+    const Eigen::MatrixXd SZ = S * Z; // P by slots
+    G.resize(P, P);
+    for (Eigen::Index l = 0; l < P; ++l) G.col(l) = SZ.col(term_slot[l]);
+  }
+
+  /// Z times per-term coefficients (#terms rows): Z's columns are in slot order.
+  [[nodiscard]] Eigen::MatrixXd z_times(const Eigen::MatrixXd& per_term) const {
+    Eigen::MatrixXd per_slot = Eigen::MatrixXd::Zero(Z.cols(), per_term.cols());
+    for (std::size_t j = 0; j < term_slot.size(); ++j) per_slot.row(term_slot[j]) = per_term.row(static_cast<Eigen::Index>(j));
+    return tall_times_narrow(Z, per_slot);
   }
 
   Eigen::MatrixXd arap_rhs(const std::vector<Eigen::Matrix3d>& rotations) const {
@@ -553,12 +590,17 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
       if (!d.movable[i]) rhs.row(i) = current.row(i);
     Eigen::MatrixXd solved = d.solver->solve(rhs);
     throw_if_cancelled(stop);
-    if (has_photo) solved -= d.update.correction(d.Z, d.S * solved);
+    if (has_photo) solved -= d.z_times(d.update.coefficients(d.S * solved));
     current = std::move(solved);
   }
   result.V = std::move(current);
   result.detail = detail_energy(result.V, result.rotations);
   return result;
+}
+
+bool Deformer::has_column(const SurfacePoint& point) const {
+  const auto& points = impl_->slot_point;
+  return std::any_of(points.begin(), points.end(), [&](const SurfacePoint& p) { return p == point; });
 }
 
 double Deformer::detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations) const {

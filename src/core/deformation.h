@@ -144,6 +144,10 @@ public:
   [[nodiscard]] std::vector<Eigen::Matrix3d> fit_rotations(const Eigen::MatrixXd& V,
                                                            std::vector<Eigen::Matrix3d> rotations) const;
 
+  /// Whether a constraint at this point costs no back-substitution (the
+  /// deformation solved for it lately; a new point costs one).
+  [[nodiscard]] bool has_column(const SurfacePoint& point) const;
+
   [[nodiscard]] const DeformSettings& settings() const { return settings_; }
 
 private:

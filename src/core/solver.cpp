@@ -222,6 +222,7 @@ struct Solver::State {
   std::unique_ptr<Deformer> deformer;                          // features' components, mode, alpha, bending
   std::shared_ptr<const SubjectOutline> outline;               // photo
   std::vector<Eigen::Vector4i> edges;                          // v0, v1, face, other face (-1: boundary); the mesh
+  std::vector<int> neighbours_start, neighbours;               // each vertex's neighbours (CSR); the mesh
   CacheCounters counters;
   mutable std::vector<std::string> all_warnings;
 
@@ -593,6 +594,7 @@ struct Solver::State {
       }
       pairs = std::move(kept);
     }
+    carry_on_known_columns(pairs, global);
     // Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
     const double scale = std::max(global.scale(), 1e-300);
     const double each = pairs.vertex.empty() ? 0.0
@@ -600,6 +602,44 @@ struct Solver::State {
                                                    (static_cast<double>(pairs.vertex.size()) * scale * scale);
     pairs.weight.assign(pairs.vertex.size(), each);
     return pairs;
+  }
+
+  /// A pair whose contour vertex is new to the deformation (no column yet:
+  /// one back-substitution) is carried instead by a neighbour that has one
+  /// (a pair lately), pulled across the same line by the same amount: as
+  /// the contour moves a ring at a time, most pairs then cost nothing new.
+  void carry_on_known_columns(OutlinePairs& pairs, const AffineCamera& global) {
+    if (!deformer) return;
+    if (neighbours_start.empty()) {
+      std::vector<std::vector<int>> ring(static_cast<std::size_t>(V.rows()));
+      for (const auto& e : edges) ring[e(0)].push_back(e(1)), ring[e(1)].push_back(e(0));
+      neighbours_start.assign(1, 0);
+      for (const auto& r : ring) {
+        neighbours.insert(neighbours.end(), r.begin(), r.end());
+        neighbours_start.push_back(static_cast<int>(neighbours.size()));
+      }
+    }
+    std::vector<int> taken = pairs.vertex;
+    std::sort(taken.begin(), taken.end());
+    for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
+      const int i = pairs.vertex[k];
+      if (deformer->has_column(SurfacePoint::at_vertex(i))) continue;
+      const Eigen::Vector2d at = global.project(V.row(i).transpose());
+      int carrier = -1;
+      double nearest = std::numeric_limits<double>::infinity();
+      const auto consider = [&](int j) {
+        if (!movable[j] || std::binary_search(taken.begin(), taken.end(), j)) return;
+        if (!deformer->has_column(SurfacePoint::at_vertex(j))) return;
+        const double d = (global.project(V.row(j).transpose()) - at).squaredNorm();
+        if (d < nearest) nearest = d, carrier = j;
+      };
+      for (int n = neighbours_start[i]; n < neighbours_start[i + 1]; ++n) consider(neighbours[n]);
+      if (carrier < 0) continue;
+      const double across = pairs.normal[k].dot(pairs.target[k] - at);
+      pairs.vertex[k] = carrier;
+      pairs.target[k] = global.project(V.row(carrier).transpose()) + across * pairs.normal[k];
+      taken.insert(std::upper_bound(taken.begin(), taken.end(), carrier), carrier);
+    }
   }
 
   /// The silhouette term of `pairs` at the shape V (normalised units).
