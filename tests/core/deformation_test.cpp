@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <random>
 
 using namespace morphotex::core;
@@ -170,6 +171,41 @@ TEST_P(DeformationSolvers, EditedConstraintSetsReuseColumnsAndStayExact) {
     const Eigen::MatrixXd want = dense_laplacian_deformation(s.V, photo, settings);
     EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff()) << "edit " << edit;
   }
+}
+
+// The outline term's points come and go every step: a point dropped keeps its
+// column for a while (no new back-substitution when it comes back), the
+// columns are reused in any order, and the solve stays exact throughout.
+TEST_P(DeformationSolvers, APointDroppedAndTakenAgainKeepsItsColumnAndStaysExact) {
+  const Shape& s = shape();
+  std::mt19937 rng(5);
+  DeformSettings settings;
+  settings.mode = DeformMode::Laplacian;
+  settings.linear_solver = GetParam();
+  const Deformer deformer(s.V0, s.operators, all_movable(), settings);
+  std::vector<ProjectionConstraint> all;
+  (void)random_constraints(rng, 14, &all);
+  const auto solve_exactly = [&](const std::vector<ProjectionConstraint>& constraints, const char* what) {
+    ConstraintSet photo;
+    for (const auto& c : constraints) photo.add(c);
+    const Eigen::MatrixXd got = deformer.deform(s.V, {}, photo).V;
+    const Eigen::MatrixXd want = dense_laplacian_deformation(s.V, photo, settings);
+    EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff()) << what;
+  };
+  const std::vector<ProjectionConstraint> first(all.begin(), all.begin() + 10);
+  solve_exactly(first, "the first 10");
+  EXPECT_FALSE(deformer.has_column(all[12].point));
+  // Four dropped, the rest in reverse order.
+  std::vector<ProjectionConstraint> fewer(first.begin() + 4, first.end());
+  std::reverse(fewer.begin(), fewer.end());
+  solve_exactly(fewer, "six of them, reversed");
+  for (int k = 0; k < 10; ++k) EXPECT_TRUE(deformer.has_column(first[k].point)) << "constraint " << k;
+  // The dropped ones back, shuffled in among new ones: more points than before.
+  std::vector<ProjectionConstraint> more = fewer;
+  more.insert(more.begin() + 2, first.begin(), first.begin() + 4);
+  more.insert(more.begin() + 5, all.begin() + 10, all.end());
+  solve_exactly(more, "the ten and four new ones");
+  EXPECT_TRUE(deformer.has_column(all[12].point));
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, DeformationSolvers,
