@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
   auto* silhouette = solve_cmd->add_option(
       "--silhouette", solve.params.silhouette,
       "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
-      "relative to all features together; 0 (default) turns it off");
+      "relative to all features together (default 1; used when the photo has an alpha channel or a mask); 0 turns it "
+      "off");
   std::string linear_solver = "cholmod";
   solve_cmd->add_option("--linear-solver", linear_solver,
                         "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")

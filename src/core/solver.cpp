@@ -183,6 +183,12 @@ struct DistanceField {
 /// The most contour vertices the silhouette term pulls per step.
 constexpr std::size_t kMaxOutlinePairs = 64;
 
+/// Steps without a new lowest energy after which the outline pairs are kept
+/// as they are: re-found every step, the pairs of a shape that cannot meet
+/// the outline everywhere jitter (a few percent of the energy) and the
+/// alternation would not settle; fixed, it converges like the features alone.
+constexpr int kOutlineSettleSteps = 10;
+
 /// Contour vertices matched to the outline: the silhouette term's data.
 struct OutlinePairs {
   std::vector<int> vertex;
@@ -223,6 +229,7 @@ struct Solver::State {
   std::shared_ptr<const SubjectOutline> outline;               // photo
   std::vector<Eigen::Vector4i> edges;                          // v0, v1, face, other face (-1: boundary); the mesh
   std::vector<int> neighbours_start, neighbours;               // each vertex's neighbours (CSR); the mesh
+  std::vector<std::uint8_t> pulled;                            // vertices the outline term pulled in this solve's steps
   CacheCounters counters;
   mutable std::vector<std::string> all_warnings;
 
@@ -233,6 +240,11 @@ struct Solver::State {
   bool answering_edit = false; // the next step is the first after an edit
   bool converged = false;
   double last_energy = std::numeric_limits<double>::quiet_NaN();
+  // The outline pairs settle (kOutlineSettleSteps): the best energy so far,
+  // the steps since, and once settled the pairs kept.
+  double best_energy = std::numeric_limits<double>::infinity();
+  int steps_since_best = 0;
+  std::optional<OutlinePairs> settled_pairs;
 
   Eigen::MatrixXd feature_positions(const Eigen::MatrixXd& shape) const { return selection * shape; }
 
@@ -242,6 +254,10 @@ struct Solver::State {
     converged = false;
     last_energy = std::numeric_limits<double>::quiet_NaN();
     rotations.clear();
+    pulled.clear();
+    best_energy = std::numeric_limits<double>::infinity();
+    steps_since_best = 0;
+    settled_pairs.reset();
   }
 
   // ---- set-up, each for what it depends on
@@ -494,7 +510,7 @@ struct Solver::State {
     const bool local_mode = params.deform_camera == DeformCamera::Local;
     ConstraintSet photo = local_mode ? local_photo_term(f.W, cameras) : global_photo_term(global, f);
     if (!local_mode && params.silhouette > 0 && !problem.alpha.empty()) {
-      pairs = outline_pairs(global, f);
+      pairs = settled_pairs ? *settled_pairs : outline_pairs(global, f);
       for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
         ProjectionConstraint c;
         c.point = SurfacePoint::at_vertex(pairs.vertex[k]);
@@ -604,12 +620,14 @@ struct Solver::State {
     return pairs;
   }
 
-  /// A pair whose contour vertex is new to the deformation (no column yet:
-  /// one back-substitution) is carried instead by a neighbour that has one
-  /// (a pair lately), pulled across the same line by the same amount: as
-  /// the contour moves a ring at a time, most pairs then cost nothing new.
+  /// A pair whose contour vertex this solve has not pulled yet (the
+  /// deformation has no column for it: one back-substitution) is carried
+  /// instead by a neighbour that it has pulled, across the same line by the
+  /// same amount: as the contour moves a ring at a time, most pairs then
+  /// cost nothing new. Only this solve's own steps count, so that a solver
+  /// that lived through edits gives a fresh one's result.
   void carry_on_known_columns(OutlinePairs& pairs, const AffineCamera& global) {
-    if (!deformer) return;
+    const auto was_pulled = [&](int v) { return static_cast<std::size_t>(v) < pulled.size() && pulled[v]; };
     if (neighbours_start.empty()) {
       std::vector<std::vector<int>> ring(static_cast<std::size_t>(V.rows()));
       for (const auto& e : edges) ring[e(0)].push_back(e(1)), ring[e(1)].push_back(e(0));
@@ -623,13 +641,13 @@ struct Solver::State {
     std::sort(taken.begin(), taken.end());
     for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
       const int i = pairs.vertex[k];
-      if (deformer->has_column(SurfacePoint::at_vertex(i))) continue;
+      if (was_pulled(i)) continue;
       const Eigen::Vector2d at = global.project(V.row(i).transpose());
       int carrier = -1;
       double nearest = std::numeric_limits<double>::infinity();
       const auto consider = [&](int j) {
         if (!movable[j] || std::binary_search(taken.begin(), taken.end(), j)) return;
-        if (!deformer->has_column(SurfacePoint::at_vertex(j))) return;
+        if (!was_pulled(j)) return;
         const double d = (global.project(V.row(j).transpose()) - at).squaredNorm();
         if (d < nearest) nearest = d, carrier = j;
       };
@@ -810,6 +828,16 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     s.silhouette = std::move(silhouette);
     s.V = std::move(deformed.V);
     s.rotations = std::move(deformed.rotations);
+    s.pulled.resize(static_cast<std::size_t>(s.V.rows()), 0);
+    for (int v : outline.vertex) s.pulled[v] = 1;
+    if (!outline.vertex.empty() && !s.settled_pairs) {
+      if (snap.energy < s.best_energy * (1 - s.params.tolerance)) {
+        s.best_energy = snap.energy;
+        s.steps_since_best = 0;
+      } else if (++s.steps_since_best >= kOutlineSettleSteps) {
+        s.settled_pairs = std::move(outline);
+      }
+    }
     s.answering_edit = false;
   } catch (const Cancelled&) {
     return std::nullopt;

@@ -73,8 +73,10 @@ struct SolverParams {
   /// global camera is pulled onto the photo subject's outline (its alpha
   /// silhouette), relative to all features together (1: as much as they).
   /// Used by the global-camera deformation; ignored without an alpha channel
-  /// and by `deform_camera = Local`.
-  double silhouette = 0;
+  /// (or a mask) and by `deform_camera = Local`. On by default: with a photo
+  /// whose subject is cut out, the outline is the cheapest strong evidence of
+  /// the shape (docs/accuracy.md).
+  double silhouette = 1;
   /// Outline pairs farther apart than this fraction of the photo's diagonal are ignored (outliers).
   double silhouette_reach = 0.05;
   /// The sparse solver behind the heat method and the deformation.

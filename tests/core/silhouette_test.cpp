@@ -80,6 +80,7 @@ TEST(Silhouette, TheOutlinePullsAPartWithoutFeaturesIntoThePhotosSilhouette) {
   const BentEnd scene = bent_end_scene();
   SolverParams params;
   params.iterations = 40;
+  params.silhouette = 0;
   const Snapshot without = solve(scene.problem, params);
   params.silhouette = 1.0;
   const Snapshot with = solve(scene.problem, params);
@@ -101,10 +102,12 @@ TEST(Silhouette, TheOutlinePullsAPartWithoutFeaturesIntoThePhotosSilhouette) {
               error_with, with.silhouette_pairs);
 }
 
-TEST(Silhouette, IsOffByDefaultAndWithoutAnAlphaChannel) {
+TEST(Silhouette, IsOnByDefaultWithAnAlphaChannelAndOffWithout) {
   BentEnd scene = bent_end_scene();
   SolverParams params;
   params.iterations = 2;
+  EXPECT_GT(solve(scene.problem, params).silhouette_pairs, 20);
+  params.silhouette = 0;
   EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
   params.silhouette = 1.0;
   scene.problem.alpha.clear();
@@ -120,6 +123,7 @@ TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
   const Problem& p = scene.problem;
   SolverParams params;
   params.iterations = 40;
+  params.silhouette = 0; // the suggestions are for the user who leaves the term off
   const Snapshot features_only = solve(p, params);
   std::vector<Eigen::Vector2d> taken;
   for (const auto& f : p.features) taken.push_back(f.pixel);
@@ -231,6 +235,7 @@ TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
   const double truth = 0.7 * 2.5; // the capsule's length, caps included, shortened
   SolverParams params;
   params.iterations = 40;
+  params.silhouette = 0;
   const Snapshot without = solve(problem, params);
   params.silhouette = 1.0;
   const Snapshot with = solve(problem, params);

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 using namespace morphotex;
 using namespace morphotex::core;
 
@@ -24,6 +27,17 @@ double tube_size() {
 /// Rounding: a factor of another sparsity pattern (the heat method keeps the
 /// union of the patterns it has seen) or columns solved beside others.
 const double kRounding = 1e-8;
+
+/// The edit machinery is checked to rounding with the outline term off: its
+/// stiff point-to-line pairs on top of the features amplify rounding in the
+/// deformation's solve (terms equal to 1e-13 give shapes equal to about
+/// 1e-6 of the tube's size, measured). OutlinedEditsAgreeAsFarAsTheTermAllows
+/// checks the term's own agreement.
+SolverParams exact_params() {
+  SolverParams params;
+  params.silhouette = 0;
+  return params;
+}
 
 std::vector<Snapshot> steps(Solver& solver, int count) {
   std::vector<Snapshot> out;
@@ -53,7 +67,7 @@ std::vector<Feature> edited_features() {
 
 TEST(SolverEdits, EditedFeaturesGiveTheResultOfAFreshSolver) {
   const Problem& problem = bent_tube().problem;
-  Solver living(problem, SolverParams{});
+  Solver living(problem, exact_params());
   (void)steps(living, 1); // distances on the rest shape, the deformation factored
   living.set_features(edited_features());
   living.restart_from(problem.mesh.V);
@@ -67,7 +81,7 @@ TEST(SolverEdits, EditedFeaturesGiveTheResultOfAFreshSolver) {
 
   Problem fresh_problem = problem;
   fresh_problem.features = edited_features();
-  Solver fresh(fresh_problem, SolverParams{});
+  Solver fresh(fresh_problem, exact_params());
   const auto want = steps(fresh, 3);
   // The kept columns were solved beside other right-hand sides than the fresh
   // solver's (BLAS blocks round differently): equal to 1e-8 of the tube's
@@ -79,9 +93,9 @@ TEST(SolverEdits, EditedFeaturesGiveTheResultOfAFreshSolver) {
 
 TEST(SolverEdits, EditedParamsGiveTheResultOfAFreshSolver) {
   const Problem& problem = bent_tube().problem;
-  Solver living(problem, SolverParams{});
+  Solver living(problem, exact_params());
   (void)steps(living, 2);
-  SolverParams params;
+  SolverParams params = exact_params();
   params.beta = 1.5;
   params.epsilon = 0.003; // weights only: distances and factor stay
   living.set_params(params);
@@ -109,9 +123,9 @@ TEST(SolverEdits, EditedParamsGiveTheResultOfAFreshSolver) {
 // cancelled right after that, and an edit back, still give a fresh solver's results.
 TEST(SolverEdits, AWeightEditCancelledMidStepAndAnEditBackGiveFreshResults) {
   const Problem& problem = bent_tube().problem;
-  Solver living(problem, SolverParams{});
+  Solver living(problem, exact_params());
   (void)steps(living, 1);
-  SolverParams edited;
+  SolverParams edited = exact_params();
   edited.beta = 1.5;
   edited.epsilon = 0.003;
   living.set_params(edited);
@@ -126,10 +140,10 @@ TEST(SolverEdits, AWeightEditCancelledMidStepAndAnEditBackGiveFreshResults) {
   for (int k = 0; k < 2; ++k)
     expect_same(got[k], want[k], kRounding * tube_size(), "after the cancel, step " + std::to_string(k + 1));
 
-  living.set_params(SolverParams{});
+  living.set_params(exact_params());
   living.restart_from(problem.mesh.V);
   got = steps(living, 2);
-  Solver fresh_default(problem, SolverParams{});
+  Solver fresh_default(problem, exact_params());
   want = steps(fresh_default, 2);
   for (int k = 0; k < 2; ++k)
     expect_same(got[k], want[k], kRounding * tube_size(), "edited back, step " + std::to_string(k + 1));
@@ -137,14 +151,14 @@ TEST(SolverEdits, AWeightEditCancelledMidStepAndAnEditBackGiveFreshResults) {
 
 TEST(SolverEdits, BadEditsAreRefusedAndKeepTheSolverWhole) {
   const Problem& problem = bent_tube().problem;
-  Solver solver(problem, SolverParams{});
+  Solver solver(problem, exact_params());
   (void)solver.step();
   std::vector<Feature> three(problem.features.begin(), problem.features.begin() + 3);
   EXPECT_THROW(solver.set_features(three), InputError);
   SolverParams bad;
   bad.beta = -1;
   EXPECT_THROW(solver.set_params(bad), InputError);
-  EXPECT_EQ(solver.params().beta, SolverParams{}.beta);
+  EXPECT_EQ(solver.params().beta, exact_params().beta);
   EXPECT_THROW(solver.set_photo(10, 10, {}, problem.features), InputError); // the pixels are outside
   EXPECT_EQ(solver.problem().features.size(), problem.features.size());
   EXPECT_TRUE(solver.step().has_value());
@@ -153,7 +167,7 @@ TEST(SolverEdits, BadEditsAreRefusedAndKeepTheSolverWhole) {
 TEST(SolverEdits, ANewPhotoOfTheSameSizeKeepsEverythingButTheSilhouette) {
   const Problem& problem = bent_tube().problem;
   ASSERT_FALSE(problem.alpha.empty());
-  Solver solver(problem, SolverParams{});
+  Solver solver(problem, exact_params());
   const auto before = solver.step();
   std::vector<std::uint8_t> empty(problem.alpha.size(), 0); // no subject: nothing textured
   solver.set_photo(problem.image_width, problem.image_height, empty, problem.features);
@@ -167,7 +181,7 @@ TEST(SolverEdits, ANewPhotoOfTheSameSizeKeepsEverythingButTheSilhouette) {
 
 TEST(SolverEdits, ACancelAfterAnyPhaseChangesNothing) {
   const Problem& problem = bent_tube().problem;
-  SolverParams params;
+  SolverParams params; // the outline term on: a cancelled step leaves its pairs' history alone too
   params.geodesic_tolerance = 0; // every step computes its distances: the geodesic phase does real work
   for (const Phase cancel_after :
        {Phase::Geodesics, Phase::Cameras, Phase::GlobalCamera, Phase::Deformation, Phase::Visibility}) {
@@ -203,7 +217,7 @@ TEST(SolverEdits, AFeatureEditAfterACancelledRecomputationUsesTheKeptDistances) 
   // distances are of the old one. A feature added next must be measured on
   // the old shape too, as a solver that never cancelled does.
   const Problem& problem = bent_tube().problem;
-  SolverParams recompute;
+  SolverParams recompute = exact_params();
   recompute.geodesic_tolerance = 0;
   SolverParams keep = recompute;
   keep.geodesic_tolerance = 1e9;
@@ -229,11 +243,38 @@ TEST(SolverEdits, AFeatureEditAfterACancelledRecomputationUsesTheKeptDistances) 
 
 TEST(SolverEdits, LinearSolversAgree) {
   const Problem& problem = bent_tube().problem;
-  SolverParams params;
+  SolverParams params = exact_params();
   Solver cholmod(problem, params);
   params.linear_solver = LinearSolverKind::SimplicialLdlt;
   Solver ldlt(problem, params);
   const auto a = steps(cholmod, 3), b = steps(ldlt, 3);
   // Rounding differences, amplified by the robust camera fit and the rotations.
   for (int k = 0; k < 3; ++k) expect_same(a[k], b[k], 1e-5, "step " + std::to_string(k + 1));
+}
+
+// With the outline term (on by default with an alpha) an edited solver still
+// gives a fresh one's result, as far as the term's conditioning allows: its
+// pairs are found again from the shape each step, and only this solve's own
+// steps decide which vertices carry them (not what the deformation kept).
+TEST(SolverEdits, OutlinedEditsAgreeAsFarAsTheTermAllows) {
+  const Problem& problem = bent_tube().problem;
+  ASSERT_FALSE(problem.alpha.empty());
+  Solver living(problem, SolverParams{});
+  (void)steps(living, 3);
+  living.set_features(edited_features());
+  living.restart_from(problem.mesh.V);
+  const auto edited = steps(living, 3);
+  Problem fresh_problem = problem;
+  fresh_problem.features = edited_features();
+  Solver fresh(fresh_problem, SolverParams{});
+  const auto want = steps(fresh, 3);
+  ASSERT_GT(want[0].silhouette_pairs, 20);
+  double worst = 0;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(edited[k].silhouette_pairs, want[k].silhouette_pairs) << "step " << k + 1;
+    worst = std::max(worst, (edited[k].V - want[k].V).cwiseAbs().maxCoeff() / tube_size());
+    EXPECT_LT((edited[k].uv - want[k].uv).cwiseAbs().maxCoeff(), 0.05) << "pixels, step " << k + 1;
+  }
+  EXPECT_LT(worst, 1e-4) << "of the tube's size";
+  std::printf("edited against fresh with the outline: shapes within %.1e of the tube's size\n", worst);
 }
