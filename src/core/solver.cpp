@@ -245,6 +245,11 @@ struct Solver::State {
   double best_energy = std::numeric_limits<double>::infinity();
   int steps_since_best = 0;
   std::optional<OutlinePairs> settled_pairs;
+  // With the outline term the global camera keeps the scale of this solve's
+  // first fit: a shape shrunk by s seen by a camera grown by 1 / s meets the
+  // same pixels, and asap's detail energy, which shrinks with the shape,
+  // would slide the two along that way step after step.
+  std::optional<double> pinned_camera_scale;
 
   Eigen::MatrixXd feature_positions(const Eigen::MatrixXd& shape) const { return selection * shape; }
 
@@ -258,6 +263,7 @@ struct Solver::State {
     best_energy = std::numeric_limits<double>::infinity();
     steps_since_best = 0;
     settled_pairs.reset();
+    pinned_camera_scale.reset();
   }
 
   // ---- set-up, each for what it depends on
@@ -495,7 +501,20 @@ struct Solver::State {
     } else if (params.global_camera == GlobalCameraChoice::Paper) {
       global = AffineCamera::unpack(cameras.row(f.nearest));
     } else {
-      global = fit_robust_camera(feature_positions(V), pixels, CameraModel::ScaledOrthographic).camera;
+      const Eigen::MatrixXd X = feature_positions(V);
+      const RobustCameraFit fit = fit_robust_camera(X, pixels, CameraModel::ScaledOrthographic);
+      global = fit.camera;
+      if (pinned_camera_scale && global.scale() > 0) {
+        // The outline term's gauge: its scale as first fitted, the offset refitted (robust weights).
+        global.M *= *pinned_camera_scale / global.scale();
+        const double total = fit.weights.sum();
+        if (total > 0) {
+          Eigen::Vector2d c = Eigen::Vector2d::Zero();
+          for (Eigen::Index j = 0; j < X.rows(); ++j)
+            c += fit.weights(j) * (pixels.row(j).transpose() - global.M * X.row(j).transpose());
+          global.c = c / total;
+        }
+      }
     }
     if (!global.M.allFinite() || !global.c.allFinite())
       throw SolverError("the global camera fit gave non-finite values at iteration " + std::to_string(iteration + 1));
@@ -597,6 +616,8 @@ struct Solver::State {
     // At most kMaxOutlinePairs, spread along the contour (farthest points in
     // the photo): each new contour vertex costs the deformation one
     // back-substitution and one row of its capacitance matrix.
+    std::vector<int> rim = pairs.vertex;
+    std::sort(rim.begin(), rim.end());
     if (pairs.vertex.size() > kMaxOutlinePairs) {
       Eigen::MatrixXd at(static_cast<Eigen::Index>(pairs.vertex.size()), 3);
       for (std::size_t k = 0; k < pairs.vertex.size(); ++k) at.row(k) << pairs.target[k].transpose(), 0.0;
@@ -610,7 +631,7 @@ struct Solver::State {
       }
       pairs = std::move(kept);
     }
-    carry_on_known_columns(pairs, global);
+    carry_on_known_columns(pairs, rim, global);
     // Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
     const double scale = std::max(global.scale(), 1e-300);
     const double each = pairs.vertex.empty() ? 0.0
@@ -626,7 +647,10 @@ struct Solver::State {
   /// same amount: as the contour moves a ring at a time, most pairs then
   /// cost nothing new. Only this solve's own steps count, so that a solver
   /// that lived through edits gives a fresh one's result.
-  void carry_on_known_columns(OutlinePairs& pairs, const AffineCamera& global) {
+  /// \param rim the contour vertices that had a target this step, sorted: a
+  /// carrier is one of them (one inside the rim, pulled past it, would fold
+  /// the faces between them in the photo).
+  void carry_on_known_columns(OutlinePairs& pairs, const std::vector<int>& rim, const AffineCamera& global) {
     const auto was_pulled = [&](int v) { return static_cast<std::size_t>(v) < pulled.size() && pulled[v]; };
     if (neighbours_start.empty()) {
       std::vector<std::vector<int>> ring(static_cast<std::size_t>(V.rows()));
@@ -647,7 +671,7 @@ struct Solver::State {
       double nearest = std::numeric_limits<double>::infinity();
       const auto consider = [&](int j) {
         if (!movable[j] || std::binary_search(taken.begin(), taken.end(), j)) return;
-        if (!was_pulled(j)) return;
+        if (!was_pulled(j) || !std::binary_search(rim.begin(), rim.end(), j)) return;
         const double d = (global.project(V.row(j).transpose()) - at).squaredNorm();
         if (d < nearest) nearest = d, carrier = j;
       };
@@ -830,6 +854,9 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     s.rotations = std::move(deformed.rotations);
     s.pulled.resize(static_cast<std::size_t>(s.V.rows()), 0);
     for (int v : outline.vertex) s.pulled[v] = 1;
+    if (!outline.vertex.empty() && !s.pinned_camera_scale && !s.params.known_camera &&
+        s.params.global_camera == GlobalCameraChoice::Robust)
+      s.pinned_camera_scale = global.scale();
     if (!outline.vertex.empty() && !s.settled_pairs) {
       if (snap.energy < s.best_energy * (1 - s.params.tolerance)) {
         s.best_energy = snap.energy;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 using namespace morphotex::core;
 
@@ -314,4 +315,39 @@ TEST(Silhouette, AnOpaquePhotoHasNoOutlineAtItsFrame) {
   const Snapshot with = solve(problem, params);
   EXPECT_EQ(with.silhouette_pairs, 0) << "contour vertices were paired with the photo's frame";
   EXPECT_LT((with.V - without.V).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// A subject the mesh cannot match everywhere (the bar's photo with a saw-tooth
+// outline and a bump). A shape shrunk by s under a camera grown by 1 / s
+// meets the same pixels, and asap's detail energy shrinks with the shape: with
+// outline pairs that are never all met, shape and camera slid that way step
+// after step (the camera's scale from 123 to 143 in 60 steps, the features'
+// misfit up 15 times) and the solve never converged. The global camera keeps
+// its first scale while the term is on.
+TEST(Silhouette, WithPairsThatCannotAllBeMetShapeAndCameraDoNotSlideApart) {
+  BentEnd scene = bent_end_scene();
+  Problem& p = scene.problem;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * kWidth + x;
+      const bool tooth = (x / 6) % 2 == 0 && std::abs(y - 150) < 40;
+      const bool bump = std::hypot(x - 170.0, y - 110.0) < 22;
+      const bool inside = scene.subject[k] && !(tooth && !scene.subject[k + 4 * kWidth]);
+      p.alpha[k] = inside || bump ? 255 : 0;
+    }
+  SolverParams params;
+  params.iterations = 60;
+  Solver solver(p, params);
+  std::optional<Snapshot> first, last;
+  while (!solver.converged() && solver.iteration() < params.iterations) {
+    last = solver.step();
+    if (!first) first = last;
+  }
+  EXPECT_TRUE(last->converged) << "after " << last->iteration << " iterations";
+  EXPECT_GT(last->silhouette_pairs, 20);
+  EXPECT_NEAR(last->global_camera.scale(), first->global_camera.scale(), 1e-6 * first->global_camera.scale());
+  const double bar_length = (last->V.colwise().maxCoeff() - last->V.colwise().minCoeff())(0);
+  EXPECT_GT(bar_length, 2.3) << "the bar (2.5 long) shrank";
+  std::printf("converged after %d iterations; camera scale %.1f; bar length %.3f\n", last->iteration,
+              last->global_camera.scale(), bar_length);
 }
