@@ -42,7 +42,7 @@ for entry in "${demos[@]}"; do
   scene="$root/examples/$name.json"
   "$bin" solve "$scene" --out "$tmp/$name" --no-preview >"$tmp/$name.log"
   "$bin" solve "$scene" --out "$tmp/$name-texture-only" --no-deform --no-preview >/dev/null
-  "$bin" solve "$scene" --out "$tmp/$name-outline" --silhouette 1 --no-preview >/dev/null
+  "$bin" solve "$scene" --out "$tmp/$name-features-only" --silhouette 0 --no-preview >/dev/null
   photo=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['image'])" "$scene")
   convert "$root/examples/$photo" -background '#292b30' -alpha remove -resize 420x360 -gravity center \
     -extent 420x360 "$tmp/$name-photo.png"
@@ -88,13 +88,13 @@ PY
   echo "global camera, from each feature's point on the result to its pixel (\`report.json\`)."
   echo
   echo "The photo's outline: the silhouette IoU of the result seen by the global camera with the"
-  echo "photo's subject (\`report.json\`'s \`silhouette_iou\`), texture only, deformed, and deformed"
-  echo "with the outline term (\`--silhouette 1\`, off by default: docs/accuracy.md says why), the"
-  echo "mean feature error with it, and the height over the width of the result seen by the"
-  echo "global camera against the subject's (its alpha's bounding box):"
+  echo "photo's subject (\`report.json\`'s \`silhouette_iou\`), texture only, deformed by the"
+  echo "features alone (\`--silhouette 0\`) and deformed with the outline term (the default), the"
+  echo "mean feature error and the iterations without and with it, and the height over the width"
+  echo "of the result seen by the global camera against the subject's (its alpha's bounding box):"
   echo
-  echo "| demo | IoU, texture only | IoU, deformed | IoU, with outline | error, with outline | iterations, with outline | height / width: subject | deformed | with outline |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "| demo | IoU, texture only | IoU, features only | IoU, with outline | error, features only | error, with outline | iterations, features only | with outline | height / width: subject | features only | with outline |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
   python3 - "$tmp" "${demos[@]%% *}" <<'PY'
 import json, os, subprocess, sys
 tmp = sys.argv[1]
@@ -114,12 +114,14 @@ def subject_aspect(folder):
     w, h = subprocess.run(["convert", os.path.join(tmp, folder, "photo.png"), "-alpha", "extract", "-threshold", "50%",
                            "-trim", "-format", "%w %h", "info:"], capture_output=True, text=True, check=True).stdout.split()
     return float(h) / float(w)
+def iterations(r):
+    return f"{len(r['iterations'])}" + ("" if r["converged"] else " (limit)")
 for name in sys.argv[2:]:
-    plain, texture_only, outline = report(name), report(name + "-texture-only"), report(name + "-outline")
-    iterations = f"{len(outline['iterations'])}" + ("" if outline["converged"] else " (limit)")
+    outline, texture_only, plain = report(name), report(name + "-texture-only"), report(name + "-features-only")
     print(f"| {name} | {texture_only['silhouette_iou']:.3f} | {plain['silhouette_iou']:.3f} | {outline['silhouette_iou']:.3f} "
-          f"| {outline['reprojection_error']['mean']:.1f} px | {iterations} | {subject_aspect(name):.2f} "
-          f"| {aspect(name):.2f} | {aspect(name + '-outline'):.2f} |")
+          f"| {plain['reprojection_error']['mean']:.1f} px | {outline['reprojection_error']['mean']:.1f} px "
+          f"| {iterations(plain)} | {iterations(outline)} | {subject_aspect(name):.2f} "
+          f"| {aspect(name + '-features-only'):.2f} | {aspect(name):.2f} |")
 PY
 } >"$table"
 python3 - "$root/README.md" "$table" <<'PY'
