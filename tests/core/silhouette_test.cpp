@@ -32,6 +32,17 @@ Eigen::MatrixXd project(const AffineCamera& camera, const Eigen::MatrixXd& V) {
   return P;
 }
 
+/// A problem on `mesh` whose photo's subject is `subject` (0 / 1 per pixel), no features yet.
+Problem problem_with_subject(const Mesh& mesh, const std::vector<std::uint8_t>& subject) {
+  Problem p;
+  p.mesh = mesh;
+  p.image_width = kWidth;
+  p.image_height = kHeight;
+  p.alpha.resize(subject.size());
+  for (std::size_t k = 0; k < subject.size(); ++k) p.alpha[k] = subject[k] ? 255 : 0;
+  return p;
+}
+
 struct BentEnd {
   Problem problem;
   std::vector<std::uint8_t> subject; // 0 / 1, the photo's silhouette
@@ -42,12 +53,8 @@ BentEnd bent_end_scene() {
   const Mesh bar = capsule(1.0, 0.25, 32, 24);
   const Eigen::MatrixXd posed = bend_about_z(bar.V, 0.7, 0.5, 0.1); // the right end turned by 40 degrees
   scene.subject = covered_pixels(bar.F, project(photo_camera(), posed), {}, kWidth, kHeight);
+  scene.problem = problem_with_subject(bar, scene.subject);
   Problem& p = scene.problem;
-  p.mesh = bar;
-  p.image_width = kWidth;
-  p.image_height = kHeight;
-  p.alpha.resize(scene.subject.size());
-  for (std::size_t k = 0; k < p.alpha.size(); ++k) p.alpha[k] = scene.subject[k] ? 255 : 0;
   // Features on the middle only, where the pose did not move the bar.
   std::vector<int> middle;
   for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
@@ -214,12 +221,7 @@ TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
   posed.col(0) *= 0.7;
   const AffineCamera camera = photo_camera();
   const std::vector<std::uint8_t> subject = covered_pixels(bar.F, project(camera, posed), {}, kWidth, kHeight);
-  Problem problem;
-  problem.mesh = bar;
-  problem.image_width = kWidth;
-  problem.image_height = kHeight;
-  problem.alpha.resize(subject.size());
-  for (std::size_t k = 0; k < subject.size(); ++k) problem.alpha[k] = subject[k] ? 255 : 0;
+  Problem problem = problem_with_subject(bar, subject);
   std::vector<int> middle;
   for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
     if (std::abs(bar.V(v, 0)) < 0.3 && bar.V(v, 2) > 0.1) middle.push_back(static_cast<int>(v));
@@ -265,13 +267,7 @@ TEST(Silhouette, AContourInsideTheMeshsOwnOutlineIsNotPulled) {
   mesh.V << body.V, leg.V.rowwise() + Eigen::RowVector3d(0, 0.2, 0.6);
   mesh.F << body.F, leg.F.array() + static_cast<int>(body.V.rows());
   const AffineCamera camera = photo_camera();
-  const std::vector<std::uint8_t> subject = covered_pixels(mesh.F, project(camera, mesh.V), {}, kWidth, kHeight);
-  Problem problem;
-  problem.mesh = mesh;
-  problem.image_width = kWidth;
-  problem.image_height = kHeight;
-  problem.alpha.resize(subject.size());
-  for (std::size_t k = 0; k < subject.size(); ++k) problem.alpha[k] = subject[k] ? 255 : 0;
+  Problem problem = problem_with_subject(mesh, covered_pixels(mesh.F, project(camera, mesh.V), {}, kWidth, kHeight));
   std::vector<int> front_of_body, front_of_leg;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     if (mesh.V(v, 2) > 0.2) (v < body.V.rows() ? front_of_body : front_of_leg).push_back(static_cast<int>(v));
