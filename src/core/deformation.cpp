@@ -288,6 +288,7 @@ struct Deformer::Impl {
   std::vector<SurfacePoint> slot_point;         // the point of each of Z's columns
   std::vector<std::uint64_t> slot_used;         // the columns_version that last used each slot
   std::vector<Eigen::Index> term_slot;          // the slot of each term of the last deform()
+  std::size_t columns_solved = 0;               // back-substitutions for points so far
   Eigen::MatrixXd G;                            // S A^-1 S^T (#terms by #terms)
   SpMat S;                                      // #points by #V
   std::uint64_t columns_version = 0;            // changes with Z and G
@@ -351,6 +352,7 @@ struct Deformer::Impl {
         for (int k = 0; k < 3; ++k) columns(p.vertices(k), static_cast<Eigen::Index>(m)) += p.bary(k);
       }
       const Eigen::MatrixXd solved = solver->solve(columns);
+      columns_solved += missing.size();
       for (std::size_t m = 0; m < missing.size(); ++m) {
         const Eigen::Index slot = free[m];
         Z.col(slot) = solved.col(static_cast<Eigen::Index>(m));
@@ -598,10 +600,7 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
   return result;
 }
 
-bool Deformer::has_column(const SurfacePoint& point) const {
-  const auto& points = impl_->slot_point;
-  return std::any_of(points.begin(), points.end(), [&](const SurfacePoint& p) { return p == point; });
-}
+std::size_t Deformer::columns_solved() const { return impl_->columns_solved; }
 
 double Deformer::detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations) const {
   const auto& d = *impl_;

@@ -144,9 +144,9 @@ public:
   [[nodiscard]] std::vector<Eigen::Matrix3d> fit_rotations(const Eigen::MatrixXd& V,
                                                            std::vector<Eigen::Matrix3d> rotations) const;
 
-  /// Whether a constraint at this point costs no back-substitution (the
-  /// deformation solved for it lately; a new point costs one).
-  [[nodiscard]] bool has_column(const SurfacePoint& point) const;
+  /// Back-substitutions for constraint points so far: one per point new to
+  /// the deformation (a point it solved for lately costs none).
+  [[nodiscard]] std::size_t columns_solved() const;
 
   [[nodiscard]] const DeformSettings& settings() const { return settings_; }
 

@@ -194,18 +194,18 @@ TEST_P(DeformationSolvers, APointDroppedAndTakenAgainKeepsItsColumnAndStaysExact
   };
   const std::vector<ProjectionConstraint> first(all.begin(), all.begin() + 10);
   solve_exactly(first, "the first 10");
-  EXPECT_FALSE(deformer.has_column(all[12].point));
+  EXPECT_EQ(deformer.columns_solved(), 10u);
   // Four dropped, the rest in reverse order.
   std::vector<ProjectionConstraint> fewer(first.begin() + 4, first.end());
   std::reverse(fewer.begin(), fewer.end());
   solve_exactly(fewer, "six of them, reversed");
-  for (int k = 0; k < 10; ++k) EXPECT_TRUE(deformer.has_column(first[k].point)) << "constraint " << k;
+  EXPECT_EQ(deformer.columns_solved(), 10u) << "six known points";
   // The dropped ones back, shuffled in among new ones: more points than before.
   std::vector<ProjectionConstraint> more = fewer;
   more.insert(more.begin() + 2, first.begin(), first.begin() + 4);
   more.insert(more.begin() + 5, all.begin() + 10, all.end());
   solve_exactly(more, "the ten and four new ones");
-  EXPECT_TRUE(deformer.has_column(all[12].point));
+  EXPECT_EQ(deformer.columns_solved(), 14u) << "the four dropped ones come back without a back-substitution";
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, DeformationSolvers,
