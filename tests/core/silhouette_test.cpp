@@ -43,6 +43,17 @@ Problem problem_with_subject(const Mesh& mesh, const std::vector<std::uint8_t>& 
   return p;
 }
 
+/// `count` features spread over the mesh's vertices v with keep(v), each at
+/// its true pixel: where the camera sees it on the posed shape.
+template <class Keep>
+void add_true_features(Problem& p, const Eigen::MatrixXd& posed, const AffineCamera& camera, int count, Keep keep) {
+  std::vector<int> candidates;
+  for (Eigen::Index v = 0; v < p.mesh.V.rows(); ++v)
+    if (keep(v)) candidates.push_back(static_cast<int>(v));
+  for (int v : farthest_point_samples(p.mesh.V, candidates, count))
+    p.features.push_back({SurfacePoint::at_vertex(v), camera.project(posed.row(v).transpose())});
+}
+
 struct BentEnd {
   Problem problem;
   std::vector<std::uint8_t> subject; // 0 / 1, the photo's silhouette
@@ -56,11 +67,8 @@ BentEnd bent_end_scene() {
   scene.problem = problem_with_subject(bar, scene.subject);
   Problem& p = scene.problem;
   // Features on the middle only, where the pose did not move the bar.
-  std::vector<int> middle;
-  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
-    if (std::abs(bar.V(v, 0)) < 0.35 && bar.V(v, 2) > 0.1) middle.push_back(static_cast<int>(v));
-  for (int v : farthest_point_samples(bar.V, middle, 8))
-    p.features.push_back({SurfacePoint::at_vertex(v), photo_camera().project(posed.row(v).transpose())});
+  add_true_features(p, posed, photo_camera(), 8,
+                    [&](Eigen::Index v) { return std::abs(bar.V(v, 0)) < 0.35 && bar.V(v, 2) > 0.1; });
   return scene;
 }
 
@@ -192,11 +200,8 @@ TEST(Silhouette, ARimIsNeverPulledOntoAnOutlineFacingTheOtherWay) {
       if (thin_bar || band_above) problem.alpha[static_cast<std::size_t>(y) * kWidth + x] = 255;
     }
   // Features on the front, near the middle line, where the pose is the rest pose.
-  std::vector<int> front;
-  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
-    if (bar.V(v, 2) > 0.2 && std::abs(bar.V(v, 1)) < 0.1) front.push_back(static_cast<int>(v));
-  for (int v : farthest_point_samples(bar.V, front, 8))
-    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(bar.V.row(v).transpose())});
+  add_true_features(problem, bar.V, camera, 8,
+                    [&](Eigen::Index v) { return bar.V(v, 2) > 0.2 && std::abs(bar.V(v, 1)) < 0.1; });
   SolverParams params;
   params.iterations = 30;
   params.silhouette = 1.0;
@@ -222,11 +227,8 @@ TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
   const AffineCamera camera = photo_camera();
   const std::vector<std::uint8_t> subject = covered_pixels(bar.F, project(camera, posed), {}, kWidth, kHeight);
   Problem problem = problem_with_subject(bar, subject);
-  std::vector<int> middle;
-  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
-    if (std::abs(bar.V(v, 0)) < 0.3 && bar.V(v, 2) > 0.1) middle.push_back(static_cast<int>(v));
-  for (int v : farthest_point_samples(bar.V, middle, 8))
-    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(posed.row(v).transpose())});
+  add_true_features(problem, posed, camera, 8,
+                    [&](Eigen::Index v) { return std::abs(bar.V(v, 0)) < 0.3 && bar.V(v, 2) > 0.1; });
   const auto seen_length = [&](const Snapshot& s) { // in the photo, in the bar's units
     double lo = 1e9, hi = -1e9;
     for (Eigen::Index v = 0; v < s.V.rows(); ++v) {
@@ -268,12 +270,9 @@ TEST(Silhouette, AContourInsideTheMeshsOwnOutlineIsNotPulled) {
   mesh.F << body.F, leg.F.array() + static_cast<int>(body.V.rows());
   const AffineCamera camera = photo_camera();
   Problem problem = problem_with_subject(mesh, covered_pixels(mesh.F, project(camera, mesh.V), {}, kWidth, kHeight));
-  std::vector<int> front_of_body, front_of_leg;
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-    if (mesh.V(v, 2) > 0.2) (v < body.V.rows() ? front_of_body : front_of_leg).push_back(static_cast<int>(v));
-  for (const auto* part : {&front_of_body, &front_of_leg})
-    for (int v : farthest_point_samples(mesh.V, *part, 6))
-      problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(mesh.V.row(v).transpose())});
+  const Eigen::Index body_end = body.V.rows();
+  add_true_features(problem, mesh.V, camera, 6, [&](Eigen::Index v) { return v < body_end && mesh.V(v, 2) > 0.2; });
+  add_true_features(problem, mesh.V, camera, 6, [&](Eigen::Index v) { return v >= body_end && mesh.V(v, 2) > 0.2; });
   SolverParams params;
   params.iterations = 20;
   params.silhouette = 1.0;
@@ -298,11 +297,7 @@ TEST(Silhouette, AnOpaquePhotoHasNoOutlineAtItsFrame) {
   problem.image_width = kWidth;
   problem.image_height = kHeight;
   problem.alpha.assign(static_cast<std::size_t>(kWidth) * kHeight, 255);
-  std::vector<int> front;
-  for (Eigen::Index v = 0; v < bar.V.rows(); ++v)
-    if (bar.V(v, 2) > 0.1) front.push_back(static_cast<int>(v));
-  for (int v : farthest_point_samples(bar.V, front, 8))
-    problem.features.push_back({SurfacePoint::at_vertex(v), camera.project(bar.V.row(v).transpose())});
+  add_true_features(problem, bar.V, camera, 8, [&](Eigen::Index v) { return bar.V(v, 2) > 0.1; });
   SolverParams params;
   params.iterations = 10;
   params.silhouette = 0;
