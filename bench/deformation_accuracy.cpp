@@ -5,8 +5,13 @@
 // convergence (at most 40 iterations) with the cases' params (alpha 0.5,
 // beta 2, epsilon 0.001): the median distance, in photo pixels, from each
 // visible vertex's photo coordinate to its true one, and the result's
-// silhouette IoU under the global camera. Prints the table of docs/accuracy.md.
-//   morphotex_deformation_accuracy [P] [MESH.off...]   (default: 24; the fetched cow, camel, homer)
+// silhouette IoU under the global camera. The last column is the outline
+// term's bound: its pairs known (the posed mesh's own outline vertices, each
+// held across the line through its true pixel), the most a photo's outline
+// can tell the solve. Prints the table of docs/accuracy.md.
+//   morphotex_deformation_accuracy [P] [--outline W] [--max-pairs N] [MESH.off...]
+//   (default: 24 features, outline weight 1, 64 pairs; the fetched cow, camel, homer)
+#include "core/contour.h"
 #include "core/operators.h"
 #include "core/raster.h"
 #include "core/shapes.h"
@@ -43,14 +48,33 @@ struct Outcome {
   int iterations = 0;
 };
 
-Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode, double silhouette = 0) {
+/// The posed mesh's outline vertices under the true camera, each across the line through its true pixel.
+std::vector<OutlinePair> true_outline(const SyntheticScene& scene) {
+  const auto& p = scene.problem;
+  const Eigen::MatrixXd normals = vertex_normals(scene.bent, p.mesh.F);
+  std::vector<OutlinePair> pairs;
+  for (int v : outline_contour_vertices(p.mesh.F, edge_faces(p.mesh.F), scene.bent, normals, scene.camera,
+                                        p.image_width, p.image_height)) {
+    const Eigen::Vector2d out = scene.camera.M * normals.row(v).transpose();
+    if (out.norm() > 0) pairs.push_back({v, scene.true_uv.row(v).transpose(), out.normalized()});
+  }
+  return pairs;
+}
+
+int max_pairs = SolverParams{}.silhouette_max_pairs; // --max-pairs N
+
+Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode, double silhouette = 0,
+              std::vector<OutlinePair> known_outline = {}) {
   SolverParams params;
+  params.silhouette_max_pairs = max_pairs;
   params.deform = deform;
   params.deform_mode = mode;
   params.silhouette = silhouette;
   params.epsilon = 1e-3;
   params.iterations = 40;
-  Solver solver(scene.problem, params);
+  Problem problem = scene.problem;
+  problem.known_outline = std::move(known_outline);
+  Solver solver(std::move(problem), params);
   std::optional<Snapshot> last;
   while (!solver.converged() && solver.iteration() < params.iterations) last = solver.step();
   Outcome o;
@@ -84,15 +108,17 @@ int main(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     if (k == 1 && std::atoi(argv[k]) > 0) P = std::atoi(argv[k]);
     else if (std::string(argv[k]) == "--outline" && k + 1 < argc) outline_weight = std::atof(argv[++k]);
+    else if (std::string(argv[k]) == "--max-pairs" && k + 1 < argc) max_pairs = std::atoi(argv[++k]);
     else paths.emplace_back(argv[k]);
   }
   if (paths.empty())
     for (const char* name : {"cow", "camel", "homer"})
       paths.push_back(std::string(MORPHOTEX_SOURCE_DIR) + "/assets/fetched/cgal/" + name + ".off");
   const std::vector<std::pair<const char*, DeformMode>> modes = {{"arap", DeformMode::Arap}, {"asap", DeformMode::Asap}};
-  std::printf("P = %d. Each cell: median texture error (px) / silhouette IoU / iterations.\n\n", P);
-  std::printf("| mesh | pose | texture only | arap | asap | asap, outline %g |\n|---|---|---|---|---|---|\n", outline_weight);
-  std::vector<double> arap_px, asap_px, outline_px, asap_iou, outline_iou;
+  std::printf("P = %d, at most %d outline pairs per step. Each cell: median texture error (px) / silhouette IoU / iterations.\n\n", P, max_pairs);
+  std::printf("| mesh | pose | texture only | arap | asap | asap, outline %g | asap, true outline %g |\n"
+              "|---|---|---|---|---|---|---|\n", outline_weight, outline_weight);
+  std::vector<double> texture_px, arap_px, asap_px, outline_px, bound_px, asap_iou, outline_iou;
   for (const auto& path : paths) {
     const Mesh mesh = normalised(io::load_mesh(path));
     const std::string name = std::filesystem::path(path).stem().string();
@@ -107,6 +133,7 @@ int main(int argc, char** argv) {
       o.features = P;
       const SyntheticScene scene = make_posed_scene(mesh, posed, o);
       const Outcome texture = solve(scene, false, DeformMode::Arap);
+      texture_px.push_back(texture.median_px);
       std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), pose.c_str(), texture.median_px, texture.iou);
       for (const auto& [mode_name, mode] : modes) {
         const Outcome d = solve(scene, true, mode);
@@ -119,6 +146,9 @@ int main(int argc, char** argv) {
       outline_px.push_back(outlined.median_px);
       outline_iou.push_back(outlined.iou);
       std::printf(" %.2f / %.3f / %d |", outlined.median_px, outlined.iou, outlined.iterations);
+      const Outcome bound = solve(scene, true, DeformMode::Asap, outline_weight, true_outline(scene));
+      bound_px.push_back(bound.median_px);
+      std::printf(" %.2f / %.3f / %d |", bound.median_px, bound.iou, bound.iterations);
       std::printf("\n");
       std::fflush(stdout);
     }
@@ -136,5 +166,9 @@ int main(int argc, char** argv) {
   }
   std::printf("asap with the outline term: median %.2f px (without %.2f), better on %d of %zu; mean IoU %.3f (without %.3f)\n",
               median(outline_px), median(asap_px), outline_better, asap_px.size(), iou_with, iou_without);
+  int bound_beats_texture = 0;
+  for (std::size_t k = 0; k < bound_px.size(); ++k) bound_beats_texture += bound_px[k] < texture_px[k];
+  std::printf("asap with the true outline (the term's bound): median %.2f px; better than texture only on %d of %zu\n",
+              median(bound_px), bound_beats_texture, bound_px.size());
   return 0;
 }

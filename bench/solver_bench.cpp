@@ -140,12 +140,14 @@ void BM_Step(benchmark::State& state) {
 }
 
 /// A later step on the lion with a photo subject, the outline term off
-/// (range 1 = 0) or on (`--silhouette 1`): what the term adds to a step.
+/// (range 1 = 0) or on (`--silhouette 1`): what the term adds to a step;
+/// range 2, where given, is `--silhouette-max-pairs`.
 void BM_StepWithOutline(benchmark::State& state) {
   core::set_thread_count(1);
   const core::Problem& problem = lion_problem_with_subject(static_cast<int>(state.range(0)));
   core::SolverParams params;
   params.silhouette = static_cast<double>(state.range(1));
+  if (state.range(2) > 0) params.silhouette_max_pairs = static_cast<int>(state.range(2));
   core::Solver solver(problem, params);
   (void)solver.step();
   std::vector<core::Snapshot> steps;
@@ -308,7 +310,8 @@ void BM_CancelLatency(benchmark::State& state) {
 BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(8);
+BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {0, 1}, {0}})->Unit(benchmark::kMillisecond)->Iterations(8);
+BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {1}, {256}})->Unit(benchmark::kMillisecond)->Iterations(8);
 // {mesh size, threads}: one thread as every row here, and two as the viewer's worker on this machine.
 BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);

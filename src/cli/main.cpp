@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
       "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
       "relative to all features together (default 1; used when the photo has an alpha channel or a mask); 0 turns it "
       "off");
+  solve_cmd->add_option("--silhouette-max-pairs", solve.params.silhouette_max_pairs,
+                        "The most contour vertices the outline term pulls per step (default 64; more fit the outline "
+                        "closer, each costs the deformation a column)");
   std::string linear_solver = "cholmod";
   solve_cmd->add_option("--linear-solver", linear_solver,
                         "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")

@@ -109,6 +109,9 @@ void check_params(const SolverParams& params) {
     throw InputError("silhouette must be a number >= 0 (0 turns the outline term off)");
   if (!(params.silhouette_reach > 0 && params.silhouette_reach <= 1))
     throw InputError("the silhouette reach must be in (0, 1] (a fraction of the photo's diagonal)");
+  if (params.silhouette_max_pairs < 1 || params.silhouette_max_pairs > kMaxOutlinePairs)
+    throw InputError("the outline term's most pairs per step must be in [1, " + std::to_string(kMaxOutlinePairs) +
+                     "], not " + std::to_string(params.silhouette_max_pairs));
 }
 
 void check_features(const Problem& problem) {
@@ -164,6 +167,23 @@ void check_features(const Problem& problem) {
   if (line_spread(P) < 1e-6) throw InputError("all feature pixels lie on one line in the photo: the camera is undetermined");
 }
 
+void check_known_outline(const Problem& problem) {
+  const int nv = problem.mesh.vertex_count();
+  for (std::size_t k = 0; k < problem.known_outline.size(); ++k) {
+    const OutlinePair& pair = problem.known_outline[k];
+    const std::string name = "outline pair " + std::to_string(k);
+    if (pair.vertex < 0 || pair.vertex >= nv)
+      throw InputError(name + ": vertex " + std::to_string(pair.vertex) + " is out of range (the mesh has " +
+                       std::to_string(nv) + " vertices)");
+    if (!pair.pixel.allFinite() || !pair.normal.allFinite()) throw InputError(name + ": NaN or infinite value");
+    if (pair.pixel.x() < 0 || pair.pixel.y() < 0 || pair.pixel.x() > problem.image_width ||
+        pair.pixel.y() > problem.image_height)
+      throw InputError(name + ": pixel (" + std::to_string(pair.pixel.x()) + ", " + std::to_string(pair.pixel.y()) +
+                       ") is outside the " + std::to_string(problem.image_width) + "x" +
+                       std::to_string(problem.image_height) + " photo");
+    if (!(pair.normal.norm() > 1e-12)) throw InputError(name + ": the outline's normal is zero");
+  }
+}
 
 /// Distances from every feature point and everything derived from them.
 /// Immutable once made: a step builds a new one and commits it, so that a
@@ -179,9 +199,6 @@ struct DistanceField {
   Eigen::Index nearest = 0;          // least total distance to the features (the paper's camera)
   Eigen::VectorXd omega;             // per-feature photo weight of the global-camera deformation
 };
-
-/// The most contour vertices the silhouette term pulls per step.
-constexpr std::size_t kMaxOutlinePairs = 64;
 
 /// Steps without a new lowest energy after which the outline pairs are kept
 /// as they are: re-found every step, the pairs of a shape that cannot meet
@@ -528,7 +545,7 @@ struct Solver::State {
     if (!deformer) return {V, rotations, 0.0};
     const bool local_mode = params.deform_camera == DeformCamera::Local;
     ConstraintSet photo = local_mode ? local_photo_term(f.W, cameras) : global_photo_term(global, f);
-    if (!local_mode && params.silhouette > 0 && !problem.alpha.empty()) {
+    if (!local_mode && params.silhouette > 0 && (!problem.alpha.empty() || !problem.known_outline.empty())) {
       pairs = settled_pairs ? *settled_pairs : outline_pairs(global, f);
       for (std::size_t k = 0; k < pairs.vertex.size(); ++k) {
         ProjectionConstraint c;
@@ -595,6 +612,7 @@ struct Solver::State {
   /// subject and pulled across the outline's tangent there (point to line).
   /// Pairs farther apart than the reach are outliers and left out.
   OutlinePairs outline_pairs(const AffineCamera& global, const DistanceField& f) {
+    if (!problem.known_outline.empty()) return weighted(known_outline_pairs(), global, f);
     if (!outline)
       outline = std::make_shared<const SubjectOutline>(
           SubjectOutline::build(problem.alpha, problem.image_width, problem.image_height));
@@ -613,18 +631,19 @@ struct Solver::State {
       pairs.target.push_back(target->pixel);
       pairs.normal.push_back(target->normal);
     }
-    // At most kMaxOutlinePairs, spread along the contour (farthest points in
+    // At most silhouette_max_pairs, spread along the contour (farthest points in
     // the photo): each new contour vertex costs the deformation one
     // back-substitution and one row of its capacitance matrix.
     std::vector<int> rim = pairs.vertex;
     std::sort(rim.begin(), rim.end());
-    if (pairs.vertex.size() > kMaxOutlinePairs) {
+    const auto max_pairs = static_cast<std::size_t>(params.silhouette_max_pairs);
+    if (pairs.vertex.size() > max_pairs) {
       Eigen::MatrixXd at(static_cast<Eigen::Index>(pairs.vertex.size()), 3);
       for (std::size_t k = 0; k < pairs.vertex.size(); ++k) at.row(k) << pairs.target[k].transpose(), 0.0;
       std::vector<int> all(pairs.vertex.size());
       for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
       OutlinePairs kept;
-      for (int k : farthest_point_samples(at, all, static_cast<int>(kMaxOutlinePairs))) {
+      for (int k : farthest_point_samples(at, all, params.silhouette_max_pairs)) {
         kept.vertex.push_back(pairs.vertex[k]);
         kept.target.push_back(pairs.target[k]);
         kept.normal.push_back(pairs.normal[k]);
@@ -632,7 +651,23 @@ struct Solver::State {
       pairs = std::move(kept);
     }
     carry_on_known_columns(pairs, rim, global);
-    // Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
+    return weighted(std::move(pairs), global, f);
+  }
+
+  /// The problem's known outline pairs, the movable ones.
+  OutlinePairs known_outline_pairs() const {
+    OutlinePairs pairs;
+    for (const OutlinePair& known : problem.known_outline) {
+      if (!movable[known.vertex]) continue;
+      pairs.vertex.push_back(known.vertex);
+      pairs.target.push_back(known.pixel);
+      pairs.normal.push_back(known.normal.normalized());
+    }
+    return pairs;
+  }
+
+  /// Together as strong as all features at silhouette = 1, in the camera's frame (pixels over its scale).
+  OutlinePairs weighted(OutlinePairs pairs, const AffineCamera& global, const DistanceField& f) const {
     const double scale = std::max(global.scale(), 1e-300);
     const double each = pairs.vertex.empty() ? 0.0
                                              : params.silhouette * f.omega.sum() /
@@ -748,6 +783,7 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   auto& s = *state_;
   check_manifold(problem.mesh, "");
   check_features(problem);
+  check_known_outline(problem);
   check_params(params);
   std::vector<Feature> features = std::move(problem.features);
   s.problem = std::move(problem);
@@ -808,6 +844,7 @@ void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, s
   s.problem.image_height = height;
   s.problem.alpha = std::move(alpha);
   if (!same) {
+    s.problem.known_outline.clear(); // its pixels are the old photo's
     s.silhouette.reset();
     s.outline.reset();
     s.silhouette_margin = -1; // a default margin follows the photo's size

@@ -26,6 +26,14 @@ struct Feature {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
 };
 
+/// A contour vertex and the line of the photo's outline it belongs on: held
+/// across the line through `pixel` with unit normal `normal`, free along it.
+struct OutlinePair {
+  int vertex = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+};
+
 /// What the solver works on: no files, no pixels beyond the optional alpha silhouette.
 struct Problem {
   Mesh mesh;
@@ -33,6 +41,11 @@ struct Problem {
   int image_height = 0;
   std::vector<Feature> features;
   std::vector<std::uint8_t> alpha; ///< optional, row-major width x height: the subject's silhouette
+  /// Optional: the outline term's pairs known in advance (another tool's
+  /// contour matching, a benchmark's ground truth), used every step instead
+  /// of the term's own search on the alpha. Weighted by params.silhouette;
+  /// dropped by Solver::set_photo with another photo (its pixels are the old one's).
+  std::vector<OutlinePair> known_outline;
 };
 
 enum class DeformCamera {
@@ -79,6 +92,12 @@ struct SolverParams {
   double silhouette = 1;
   /// Outline pairs farther apart than this fraction of the photo's diagonal are ignored (outliers).
   double silhouette_reach = 0.05;
+  /// The most contour vertices the outline term pulls per step, spread along
+  /// the contour. Each new one costs the deformation one back-substitution
+  /// and a row of its capacitance matrix: on the ground-truth table 256 fit
+  /// closer than 64 with many features (docs/accuracy.md), at about +40 % per
+  /// step on a 7.5k-vertex mesh. A problem's known outline is never capped.
+  int silhouette_max_pairs = 64;
   /// The sparse solver behind the heat method and the deformation.
   LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
 };
@@ -88,6 +107,9 @@ struct SolverParams {
 inline constexpr double kMinEpsilon = 1e-12;
 /// The largest beta: beyond it every weight is 1 / epsilon or 0.
 inline constexpr double kMaxBeta = 16;
+
+/// The most outline pairs a step may pull (silhouette_max_pairs).
+inline constexpr int kMaxOutlinePairs = 4096;
 
 /// The most features a scene may have.
 inline constexpr std::size_t kMaxFeatures = 10000;

@@ -87,6 +87,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       {"grazing_angle", r.params.grazing_angle_degrees},
       {"silhouette_margin", r.params.silhouette_margin},
       {"silhouette", r.params.silhouette},
+      {"silhouette_max_pairs", r.params.silhouette_max_pairs},
   };
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;

@@ -141,6 +141,23 @@ TEST_F(SolveCommand, GlbFlagWritesABinaryGltfBesideTheObjAndTheOutlineTermIsRepo
   EXPECT_FALSE(fs::exists(out / "result.glb"));
 }
 
+TEST_F(SolveCommand, SilhouetteMaxPairsCapsTheOutlinePairsOfEveryStep) {
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "scene.json").string();
+  const Outcome r = run("solve " + scene + " --out " + out.string() +
+                            " --silhouette-max-pairs 5 --iterations 3 --no-preview", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(report["params"]["silhouette_max_pairs"].get<int>(), 5);
+  for (const auto& step : report["iterations"]) {
+    EXPECT_GT(step["silhouette_pairs"].get<int>(), 0);
+    EXPECT_LE(step["silhouette_pairs"].get<int>(), 5);
+  }
+  const Outcome bad = run("solve " + scene + " --out " + out.string() + " --silhouette-max-pairs 0", work_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("most pairs per step"), std::string::npos) << bad.err;
+}
+
 TEST_F(SolveCommand, PreviewSizeIsThePictureSize) {
   const fs::path out = work_ / "out";
   const std::string scene = (work_ / "scene" / "scene.json").string();

@@ -132,6 +132,20 @@ TEST(Silhouette, IsOnByDefaultWithAnAlphaChannelAndOffWithout) {
   EXPECT_THROW(Solver(scene.problem, params), std::exception);
 }
 
+TEST(Silhouette, SilhouetteMaxPairsCapsThePairsOfAStep) {
+  const BentEnd scene = bent_end_scene();
+  SolverParams params;
+  params.iterations = 2;
+  const int all = solve(scene.problem, params).silhouette_pairs;
+  ASSERT_GT(all, 12);
+  params.silhouette_max_pairs = 12;
+  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 12);
+  params.silhouette_max_pairs = 0;
+  EXPECT_THROW(check_params(params), std::exception);
+  params.silhouette_max_pairs = kMaxOutlinePairs + 1;
+  EXPECT_THROW(check_params(params), std::exception);
+}
+
 // Fewer clicks: pairs suggested along the outline where the contour misses
 // it (the bent end), taken as features, pull the end in without the term.
 TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
@@ -341,4 +355,58 @@ TEST(Silhouette, WithPairsThatCannotAllBeMetShapeAndCameraDoNotSlideApart) {
   EXPECT_GT(bar_length, 2.3) << "the bar (2.5 long) shrank";
   std::printf("converged after %d iterations; camera scale %.1f; bar length %.3f\n", last->iteration,
               last->global_camera.scale(), bar_length);
+}
+
+// Outline pairs known in advance (another tool's contour matching, a
+// benchmark's ground truth) replace the term's own search: here the photo has
+// no alpha at all, only the bent bar's outline vertices, each given the line
+// through its true pixel.
+TEST(Silhouette, KnownOutlinePairsPullWithoutAnAlphaChannel) {
+  BentEnd scene = bent_end_scene();
+  const Mesh& bar = scene.problem.mesh;
+  const Eigen::MatrixXd posed = bend_about_z(bar.V, 0.7, 0.5, 0.1);
+  const AffineCamera camera = photo_camera();
+  const Eigen::MatrixXd normals = vertex_normals(posed, bar.F);
+  Problem problem = scene.problem;
+  problem.alpha.clear();
+  for (int v : outline_contour_vertices(bar.F, edge_faces(bar.F), posed, normals, camera, kWidth, kHeight))
+    problem.known_outline.push_back({v, camera.project(posed.row(v).transpose()),
+                                     (camera.M * normals.row(v).transpose()).normalized()});
+  ASSERT_GT(problem.known_outline.size(), 40u);
+  SolverParams params;
+  params.iterations = 40;
+  const Snapshot with = solve(problem, params);
+  EXPECT_EQ(with.silhouette_pairs, static_cast<int>(problem.known_outline.size()));
+  params.silhouette = 0;
+  const Snapshot without = solve(problem, params);
+  EXPECT_EQ(without.silhouette_pairs, 0);
+  EXPECT_LT(iou(scene, without), 0.93);
+  EXPECT_GT(iou(scene, with), 0.96) << "IoU " << iou(scene, without) << " without the pairs";
+  std::printf("%zu known pairs, no alpha: IoU %.3f -> %.3f\n", problem.known_outline.size(), iou(scene, without),
+              iou(scene, with));
+
+  // A new photo drops them: their pixels are the old photo's.
+  params.silhouette = 1;
+  Solver solver(problem, params);
+  EXPECT_GT(solver.step()->silhouette_pairs, 40);
+  std::vector<Feature> halved = problem.features;
+  for (Feature& f : halved) f.pixel *= 0.5;
+  solver.set_photo(kWidth / 2, kHeight / 2, {}, halved);
+  EXPECT_TRUE(solver.problem().known_outline.empty());
+
+  // A bad pair is named.
+  Problem bad = problem;
+  bad.known_outline[3].vertex = bar.vertex_count();
+  try {
+    Solver s(bad, params);
+    ADD_FAILURE() << "a vertex out of range was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("outline pair 3: vertex"), std::string::npos) << e.what();
+  }
+  bad = problem;
+  bad.known_outline[5].normal.setZero();
+  EXPECT_THROW(Solver(bad, params), std::exception);
+  bad = problem;
+  bad.known_outline[0].pixel.x() = kWidth + 10;
+  EXPECT_THROW(Solver(bad, params), std::exception);
 }
