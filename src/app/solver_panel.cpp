@@ -28,6 +28,13 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
   changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
   hint("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
        "1 weighs the outline as much as all features together, 0 turns it off");
+  int max_pairs = params.silhouette_max_pairs;
+  if (ImGui::SliderInt("outline pairs", &max_pairs, 8, 1024, "%d", ImGuiSliderFlags_Logarithmic)) {
+    params.silhouette_max_pairs = max_pairs;
+    changed = true;
+  }
+  hint("The most contour vertices the outline pulls per step, spread along it (default 64).\n"
+       "More fit the outline closer where there are many features; each costs the deformation a column.");
   changed |= ImGui::SliderInt("iterations", &params.iterations, 1, 200);
   hint("The iteration limit: the alternation stops here if it has not converged");
   int mode = static_cast<int>(params.deform_mode);
@@ -68,7 +75,7 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
   hint("Back to the original shape, paused");
   ImGui::SameLine();
   if (ImGui::Button("Defaults")) model.reset_params(false);
-  hint("alpha, beta, epsilon, outline, iterations and mode back to their defaults\n"
+  hint("alpha, beta, epsilon, outline, outline pairs, iterations and mode back to their defaults\n"
        "(Edit > Parameters as saved goes back to the scene's own)");
   const std::vector<float>& history = model.energy_history();
   if (!history.empty()) {

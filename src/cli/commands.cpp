@@ -39,6 +39,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.iterations_set) params.iterations = from_scene.iterations;
   if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
   if (!options.silhouette_set) params.silhouette = from_scene.silhouette;
+  if (!options.silhouette_max_pairs_set) params.silhouette_max_pairs = from_scene.silhouette_max_pairs;
   if (!options.deform_set) params.deform_mode = from_scene.deform_mode;
   if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
 

@@ -13,7 +13,7 @@ struct SolveOptions {
   core::SolverParams params;
   // Which params the command line set (they override the scene's).
   bool alpha_set = false, beta_set = false, epsilon_set = false, iterations_set = false, tolerance_set = false;
-  bool silhouette_set = false, deform_set = false;
+  bool silhouette_set = false, silhouette_max_pairs_set = false, deform_set = false;
   bool global_camera_set = false; ///< --global-camera given: fit even where the scene has a camera
   int threads = 0;
   bool preview = true;

@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
       "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
       "relative to all features together (default 1; used when the photo has an alpha channel or a mask); 0 turns it "
       "off");
-  solve_cmd->add_option("--silhouette-max-pairs", solve.params.silhouette_max_pairs,
+  auto* max_pairs = solve_cmd->add_option("--silhouette-max-pairs", solve.params.silhouette_max_pairs,
                         "The most contour vertices the outline term pulls per step (default 64; more fit the outline "
-                        "closer, each costs the deformation a column)");
+                        "closer, each costs the deformation a column; also \"silhouette_max_pairs\" in the "
+                        "scene's params)");
   std::string linear_solver = "cholmod";
   solve_cmd->add_option("--linear-solver", linear_solver,
                         "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
       solve.iterations_set = iterations->count() > 0;
       solve.tolerance_set = tolerance->count() > 0;
       solve.silhouette_set = silhouette->count() > 0;
+      solve.silhouette_max_pairs_set = max_pairs->count() > 0;
       solve.deform_set = deform->count() > 0;
       solve.global_camera_set = global_camera_option->count() > 0;
       return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });

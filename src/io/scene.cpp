@@ -125,6 +125,8 @@ Scene parse_scene(const std::string& path, std::string_view text) {
     if (p.contains("tolerance")) scene.params.tolerance = finite_number(p["tolerance"], name + "params.tolerance");
     if (p.contains("silhouette")) scene.params.silhouette = finite_number(p["silhouette"], name + "params.silhouette");
     if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
+    if (p.contains("silhouette_max_pairs"))
+      scene.params.silhouette_max_pairs = integer(p["silhouette_max_pairs"], name + "params.silhouette_max_pairs");
     if (p.contains("deform")) {
       const json& mode = p["deform"];
       const std::string text = mode.is_string() ? mode.get<std::string>() : mode.dump();
@@ -268,6 +270,7 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
   if (scene.params.silhouette) params["silhouette"] = *scene.params.silhouette;
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
+  if (scene.params.silhouette_max_pairs) params["silhouette_max_pairs"] = *scene.params.silhouette_max_pairs;
   if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);
   if (!params.empty()) doc["params"] = params;
   if (!scene.mask.empty()) doc["mask"] = mask_to_json(scene.mask);
@@ -294,6 +297,9 @@ SceneParams scene_params_of(const core::SolverParams& params, const SceneParams&
   out.tolerance = params.tolerance;
   out.iterations = params.iterations;
   out.silhouette = params.silhouette;
+  // Only when changed from the default: scenes saved before the setting existed and after stay alike.
+  if (params.silhouette_max_pairs != core::SolverParams{}.silhouette_max_pairs)
+    out.silhouette_max_pairs = params.silhouette_max_pairs;
   out.deform = params.deform_mode;
   out.camera = scene.camera;
   return out;
@@ -306,6 +312,7 @@ void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
   if (params.tolerance) solver.tolerance = *params.tolerance;
   if (params.silhouette) solver.silhouette = *params.silhouette;
   if (params.iterations) solver.iterations = *params.iterations;
+  if (params.silhouette_max_pairs) solver.silhouette_max_pairs = *params.silhouette_max_pairs;
   if (params.deform) solver.deform_mode = *params.deform;
   if (params.camera) solver.known_camera = *params.camera;
 }

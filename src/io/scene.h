@@ -36,6 +36,7 @@ struct SceneParams {
   std::optional<double> alpha, beta, epsilon, tolerance;
   std::optional<double> silhouette; ///< weight of the outline term (core::SolverParams::silhouette)
   std::optional<int> iterations;
+  std::optional<int> silhouette_max_pairs; ///< core::SolverParams::silhouette_max_pairs
   std::optional<core::DeformMode> deform; ///< "deform": "arap", "laplacian" or "sr-arap"
   /// The scene's "camera": the photo's viewpoint where it is known (for
   /// instance measured from a circle in the photo); replaces the fitted global camera.
@@ -99,11 +100,12 @@ void update_subject(Scene& scene);
 /// Writes the scene file atomically.
 void save_scene(const std::string& path, const Scene& scene);
 
-/// Applies the scene's params over the defaults.
 /// The scene params that keep what a user tuned (alpha, beta, epsilon,
-/// tolerance, iterations, silhouette), for saving; `camera` is the scene's own.
+/// tolerance, iterations, silhouette, the deformation mode; the outline's
+/// pairs per step where not the default), for saving; `camera` is the scene's own.
 [[nodiscard]] SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene);
 
+/// Applies the scene's params over the defaults.
 void apply_scene_params(const SceneParams& params, core::SolverParams& solver);
 
 /// The deformation mode as scenes, flags and reports spell it: "arap", "laplacian", "sr-arap".

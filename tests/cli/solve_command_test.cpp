@@ -156,6 +156,15 @@ TEST_F(SolveCommand, SilhouetteMaxPairsCapsTheOutlinePairsOfEveryStep) {
   const Outcome bad = run("solve " + scene + " --out " + out.string() + " --silhouette-max-pairs 0", work_);
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("most pairs per step"), std::string::npos) << bad.err;
+  // The scene's own, unless the flag says otherwise.
+  json tuned = scene_;
+  tuned["params"]["silhouette_max_pairs"] = 3;
+  const std::string saved = write_scene(tuned).string();
+  ASSERT_EQ(run("solve " + saved + " --out " + out.string() + " --iterations 2 --no-preview", work_).code, 0);
+  EXPECT_EQ(json::parse(slurp(out / "report.json"))["params"]["silhouette_max_pairs"].get<int>(), 3);
+  ASSERT_EQ(run("solve " + saved + " --out " + out.string() + " --iterations 2 --no-preview --silhouette-max-pairs 7",
+                work_).code, 0);
+  EXPECT_EQ(json::parse(slurp(out / "report.json"))["params"]["silhouette_max_pairs"].get<int>(), 7);
 }
 
 TEST_F(SolveCommand, PreviewSizeIsThePictureSize) {

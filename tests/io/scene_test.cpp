@@ -69,6 +69,7 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   tuned.epsilon = 0.003;
   tuned.iterations = 33;
   tuned.silhouette = 0.8;
+  tuned.silhouette_max_pairs = 200;
   tuned.deform_mode = core::DeformMode::SrArap;
   scene.params = io::scene_params_of(tuned, scene.params); // what the viewer's save keeps
   io::save_scene((dir / "s.json").string(), scene);
@@ -87,6 +88,7 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_DOUBLE_EQ(restored.epsilon, 0.003);
   EXPECT_EQ(restored.iterations, 33);
   EXPECT_DOUBLE_EQ(restored.silhouette, 0.8);
+  EXPECT_EQ(restored.silhouette_max_pairs, 200);
   EXPECT_EQ(restored.deform_mode, core::DeformMode::SrArap) << "the mode is kept with the scene";
   EXPECT_TRUE(back.image.has_alpha);
   // Spelled as the command line's --deform; anything else is refused by name.
