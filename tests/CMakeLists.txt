@@ -26,7 +26,9 @@ target_link_libraries(geodesic_tests PRIVATE morphotex::cgal_oracle)
 morphotex_test(io_tests
   io/scene_test.cpp
   io/result_writer_test.cpp
+  io/atomic_output_test.cpp
 )
+target_link_libraries(io_tests PRIVATE morphotex::stb) # RGB test photos
 morphotex_test(cli_tests
   cli/solve_command_test.cpp
   cli/hardening_test.cpp

@@ -1,11 +1,13 @@
 #include "app/file_browser.h"
 
 #include "io/atomic_output.h"
+#include "io/read_file.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -153,7 +155,14 @@ FileBrowser::Choice FileBrowser::choose(const std::string& typed) const {
 }
 
 RecentFiles::RecentFiles(fs::path store) : store_(std::move(store)) {
-  std::ifstream in(store_);
+  // Read only as a regular file of sane size: a FIFO or /dev/zero here must not hang the start.
+  std::string text;
+  try {
+    text = io::read_file(store_.string(), "recent-files list", kMaxStoreBytes);
+  } catch (const std::exception&) {
+    return; // none yet, or not a list: start with none
+  }
+  std::istringstream in(text);
   for (std::string line; std::getline(in, line) && paths_.size() < kLimit;)
     if (!line.empty()) paths_.emplace_back(line);
 }

@@ -74,6 +74,8 @@ private:
 class RecentFiles {
 public:
   static constexpr std::size_t kLimit = 10;
+  /// Ten paths never need more; a larger file is not a list of ours.
+  static constexpr std::uint64_t kMaxStoreBytes = 1 << 20;
   /// \param store the list's file; read now, written on every add
   explicit RecentFiles(std::filesystem::path store);
   /// $XDG_CONFIG_HOME/morphotex/recent.txt, else ~/.config/morphotex/recent.txt.

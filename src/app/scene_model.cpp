@@ -3,6 +3,7 @@
 #include "app/demo_scenes.h"
 #include "app/file_browser.h"
 #include "io/read_file.h"
+#include "io/result_writer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +52,12 @@ bool SceneModel::sync_mask() {
   return true;
 }
 
+std::vector<std::string> SceneModel::input_files(bool with_scene) const {
+  std::vector<std::string> inputs{scene_.mesh_path, scene_.image_path, scene_.mask.file_path};
+  if (with_scene) inputs.push_back(scene_.path);
+  return inputs;
+}
+
 bool SceneModel::is_demo() const { return !scene_.path.empty() && path_inside(scene_.path, examples_dir()); }
 
 namespace {
@@ -97,7 +104,7 @@ bool SceneModel::restore_autosave() {
   if (!fs::exists(path) || fs::last_write_time(path, ec) < fs::last_write_time(scene_.path, ec)) return false;
   try {
     // Only its features and outlines are taken, checked against the open scene's mesh and photo.
-    io::Scene saved = io::parse_scene(path, io::read_file(path, "autosave"));
+    io::Scene saved = io::parse_scene(path, io::read_file(path, "autosave", io::kMaxJsonBytes));
     saved.mesh = scene_.mesh;
     saved.image = scene_.image;
     io::check_scene_features(saved, false);
@@ -329,6 +336,12 @@ bool SceneModel::write_scene_as(const std::string& path) {
   copy.features = editor_.features();
   copy.mask.polygons = editor_.mask();
   copy.params = io::scene_params_of(params_, scene_.params);
+  try {
+    io::check_output_file(target.string(), input_files(false)); // over the scene itself is Save
+  } catch (const std::exception& e) {
+    say(e.what());
+    return false;
+  }
   copy.mesh_entry = entry(scene_.mesh_path);
   copy.image_entry = entry(scene_.image_path);
   if (!scene_.mask.file_entry.empty()) copy.mask.file_entry = entry(scene_.mask.file_path);

@@ -93,6 +93,9 @@ public:
   void write_autosave();
   /// Brings back the autosave's features and outlines when it is newer than the scene.
   bool restore_autosave();
+  /// The files the open scene reads (its mesh, photo and mask file, and with
+  /// `with_scene` the scene file itself): no output of the viewer may be one of them.
+  [[nodiscard]] std::vector<std::string> input_files(bool with_scene) const;
   /// The open scene is one of the demos (inside examples_dir()): never written.
   [[nodiscard]] bool is_demo() const;
 

@@ -77,6 +77,11 @@ void SolverWorker::pause() {
 void SolverWorker::step() {
   std::lock_guard lock(mutex_);
   running_ = false;
+  if (steps_generation_ != generation_) steps_requested_ = 0;
+  steps_generation_ = generation_;
+  // A converged solve takes no step: one asked for now must not run after the next edit.
+  if ((status_.converged || status_.iteration >= params_.iterations) && !rebuild_ && status_.generation == generation_)
+    return;
   ++steps_requested_;
   wake_.notify_all();
 }
@@ -115,32 +120,39 @@ bool same_mesh(const core::Mesh& a, const core::Mesh& b) {
 } // namespace
 
 std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem,
-                                bool& usable) {
+                                bool& usable, bool& photo_pending) {
   try {
+    // `problem` is always the latest asked for; what the solver has not taken
+    // of it yet (a photo it refused) stays pending and goes with the next edit.
     if (edit.problem) {
       const bool keep = solver && same_mesh(solver->problem().mesh, edit.problem->mesh);
       problem = std::move(*edit.problem);
       if (!keep) {
         usable = false;
+        photo_pending = false;
         solver.reset(); // free its memory before the next one takes as much
         solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
         usable = true;
         return {};
       }
-      // The same mesh: a photo or feature edit of the scene, kept in the living solver.
-      usable = false; // until every part of the edit is taken
-      solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features);
+      photo_pending = true; // the same mesh: a photo or feature edit of the scene, kept in the living solver
     } else if (edit.features) {
       problem.features = *edit.features;
     }
     if (!solver) {
       // The last problem was refused: try again with the edit applied.
       solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
+      photo_pending = false;
       usable = true;
       return {};
     }
     usable = false; // until every part of the edit is taken
-    if (edit.features) solver->set_features(*edit.features);
+    if (photo_pending) {
+      solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features);
+      photo_pending = false;
+    } else if (edit.features) {
+      solver->set_features(*edit.features);
+    }
     solver->set_params(edit.params);
     if (edit.from_original) solver->restart_from(problem.mesh.V);
     solver->set_generation(edit.generation);
@@ -157,6 +169,7 @@ void SolverWorker::loop(std::stop_token stop) {
   std::unique_ptr<core::Solver> solver;
   core::Problem problem; // the last problem asked for, with its latest features
   bool usable = false;   // the solver holds the latest edit and may step
+  bool photo_pending = false; // `problem`'s photo is not yet the solver's (it refused it)
   core::DrawArrays previous_draw; // what the last step's snapshot drew: unchanged arrays are shared
   while (!stop.stop_requested()) {
     std::stop_token step_token;
@@ -179,9 +192,11 @@ void SolverWorker::loop(std::stop_token stop) {
         edit.generation = generation_; // bumped by the command that asked for this rebuild
         rebuild_ = false;
         from_original_ = false;
+        // Steps asked for before this edit were for the solve it replaces.
+        if (steps_generation_ != edit.generation) steps_requested_ = 0;
         lock.unlock();
         // Outside the lock: a new mesh builds its solver here (the factorisations wait for the first step).
-        const std::string error = apply(std::move(edit), solver, problem, usable);
+        const std::string error = apply(std::move(edit), solver, problem, usable, photo_pending);
         lock.lock();
         status_.error = error;
         status_.generation = generation_;

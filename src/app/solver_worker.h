@@ -76,7 +76,8 @@ private:
     std::uint64_t generation = 0;
   };
   /// Applies an edit to the solver (or builds one); returns the error, empty if none.
-  std::string apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem, bool& usable);
+  std::string apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem, bool& usable,
+                    bool& photo_pending);
 
   mutable std::mutex mutex_;
   std::condition_variable_any wake_;
@@ -87,6 +88,7 @@ private:
   bool rebuild_ = false, from_original_ = false;
   bool running_ = false;
   int steps_requested_ = 0;
+  std::uint64_t steps_generation_ = 0; ///< the generation the requested steps are for
   std::stop_source step_stop_;
   // Published, under mutex_.
   std::shared_ptr<const core::Snapshot> latest_;

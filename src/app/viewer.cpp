@@ -5,6 +5,7 @@
 #include "app/viewer_window.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "io/result_writer.h"
 #include "io/scene.h"
 
 #include <imgui_impl_glfw.h>
@@ -76,34 +77,42 @@ constexpr double kSolvingFps = 20;
 /// While a long step runs, the status bar's "geodesics, 3 s" is redrawn this often.
 constexpr double kProgressSeconds = 1.0;
 
-bool parse_size(const std::string& text, int& w, int& h) {
-  return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 && w <= 16384 && h <= 16384;
-}
-
 } // namespace
 
 int run_view(const ViewerOptions& options) {
   const bool scripted = !options.screenshot.empty();
-  int shot_w = 1280, shot_h = 800;
-  if (!parse_size(options.size, shot_w, shot_h)) throw InputError("--size must be WIDTHxHEIGHT, got " + options.size);
+  const auto [shot_w, shot_h] = options.screenshot_size;
   // A scene, or a mesh and a photo; checked before any window appears, for a clear error.
   std::vector<std::string> files{options.scene.empty() ? default_scene_path() : options.scene};
   if (!options.photo.empty()) files.push_back(options.photo);
   const OpenPlan plan = plan_open(files, "", "");
   if (!plan.error.empty()) throw InputError("view: " + plan.error);
+  std::vector<std::string> inputs;
   if (!plan.scene.empty()) {
-    (void)io::load_scene(plan.scene, false);
+    const io::Scene scene = io::load_scene(plan.scene, false);
     files = {plan.scene};
+    inputs = {plan.scene, scene.mesh_path, scene.image_path, scene.mask.file_path};
   } else {
     (void)new_scene(plan.mesh, plan.photo);
     files = {plan.mesh, plan.photo};
+    inputs = files;
   }
   const std::string scene_path = files.front();
+  // Every picture the capture will write, refused now if it would replace an input.
+  const auto frame_path = [&](int k) {
+    if (options.turntable <= 0) return options.screenshot;
+    const fs::path p(options.screenshot);
+    char suffix[16];
+    std::snprintf(suffix, sizeof suffix, "_%03d", k);
+    return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+  };
+  if (scripted)
+    for (int k = 0; k < std::max(1, options.turntable); ++k) io::check_output_file(frame_path(k), inputs);
 
   glfwSetErrorCallback([](int, const char* text) { std::fprintf(stderr, "morphotex: GLFW: %s\n", text); });
   if (!glfwInit())
-    throw IoError("cannot open a window (no display?); run under Xvfb, e.g. xvfb-run -a morphotex view ... "
-                  "--screenshot out.png");
+    throw EnvironmentError("cannot open a window (no display?); run under Xvfb, e.g. xvfb-run -a morphotex view ... "
+                           "--screenshot out.png");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -112,7 +121,7 @@ int run_view(const ViewerOptions& options) {
   GLFWwindow* window = glfwCreateWindow(1600, 900, "morphotex", nullptr, nullptr);
   if (!window) {
     glfwTerminate();
-    throw IoError("cannot create an OpenGL 3.3 window");
+    throw EnvironmentError("cannot create an OpenGL 3.3 window");
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
@@ -138,24 +147,18 @@ int run_view(const ViewerOptions& options) {
   core::set_thread_count(std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1));
   if (!scripted) show_loading_frame(window, scene_path); // the first scene is read before the first frame
   {
-    Viewer viewer(window, files, available_demos());
+    // The scripted capture solves by itself (solve_now): the worker stays paused, off the cores.
+    Viewer viewer(window, files, available_demos(), {.deform = !options.no_deform, .auto_run = !scripted});
     if (scripted) {
       std::printf("scene: %s\n", scene_path.c_str());
-      if (options.no_deform) viewer.mutable_params().deform = false;
       if (options.solve) viewer.solve_now(viewer.params().iterations);
       const float aspect = float(shot_w) / float(shot_h);
       viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees, aspect);
       const int frames = std::max(1, options.turntable);
       if (options.turntable > 0) viewer.start_turntable(frames, aspect);
       for (int k = 0; k < frames; ++k) {
-        std::string path = options.screenshot;
-        if (options.turntable > 0) {
-          const fs::path p(options.screenshot);
-          char suffix[16];
-          std::snprintf(suffix, sizeof suffix, "_%03d", k);
-          path = (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
-          if (k > 0) viewer.camera().turn(float(2 * std::numbers::pi / frames));
-        }
+        const std::string path = frame_path(k);
+        if (options.turntable > 0 && k > 0) viewer.camera().turn(float(2 * std::numbers::pi / frames));
         viewer.save_screenshot(path, shot_w, shot_h, options.transparent);
         std::printf("wrote %s\n", path.c_str());
       }

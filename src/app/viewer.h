@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace morphotex::app {
 
@@ -11,7 +12,7 @@ struct ViewerOptions {
   std::string photo;           ///< with a mesh in `scene`: a new scene from the two
   bool solve = false;          ///< scripted capture: solve to convergence first
   std::string screenshot;      ///< scripted capture: save this PNG and exit
-  std::string size = "1280x800";
+  std::pair<int, int> screenshot_size{1280, 800}; ///< width and height (the command line's --size)
   std::string view = "global"; ///< global | front | side | back
   int turntable = 0;           ///< scripted capture: this many frames around the model
   bool transparent = false;

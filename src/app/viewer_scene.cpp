@@ -157,6 +157,7 @@ void Viewer::export_obj(const std::string& dir) {
     return;
   }
   try {
+    io::check_result_folder(dir, input_files(true));
     io::Scene edited = scene_;
     edited.features = editor_.features();
     io::SolveRecord record = io::start_record(edited, params_);
@@ -176,6 +177,7 @@ void Viewer::export_glb(const std::string& path) {
     return;
   }
   try {
+    io::check_output_file(path, input_files(true));
     io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
     say("exported " + path);
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/image.h"
+#include "io/result_writer.h"
 
 #include <Eigen/Dense>
 #include <glm/gtc/matrix_transform.hpp>
@@ -169,6 +170,7 @@ void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const 
 }
 
 void Viewer::save_screenshot(const std::string& path, int width, int height, bool transparent) {
+  io::check_output_file(path, input_files(true));
   render::OffscreenTarget target(width, height);
   render_to(target, transparent);
   io::Image image{width, height, target.read_rgba(), transparent};

@@ -57,9 +57,17 @@ class Viewer : public SceneModel {
 public:
   /// \param demos the demo scenes for the Demos menu, by name
   /// \param files a scene file, or a mesh and a photo for a new scene (see plan_open)
+  /// How the viewer starts: `deform` false is texture only (--no-deform);
+  /// `auto_run` false leaves the worker paused (the scripted capture solves by itself).
+  struct Start {
+    bool deform = true;
+    bool auto_run = true;
+  };
   Viewer(GLFWwindow* window, const std::vector<std::string>& files,
-         std::vector<std::pair<std::string, std::filesystem::path>> demos)
+         std::vector<std::pair<std::string, std::filesystem::path>> demos, Start start)
       : window_(window), demos_(std::move(demos)) {
+    params_.deform = start.deform;
+    auto_run_ = start.auto_run;
     if (files.size() == 1) load(files.front());
     else start_new_scene(files.at(0), files.at(1));
   }

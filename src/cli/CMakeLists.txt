@@ -1,6 +1,6 @@
-add_library(morphotex_commands commands.cpp)
+add_library(morphotex_commands commands.cpp flag_values.cpp)
 target_include_directories(morphotex_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(morphotex_commands PUBLIC morphotex::io morphotex::core)
+target_link_libraries(morphotex_commands PUBLIC morphotex::io morphotex::core morphotex::cli11)
 
 add_executable(morphotex main.cpp)
 target_link_libraries(morphotex PRIVATE morphotex_commands morphotex::cli11)

@@ -1,6 +1,7 @@
 // morphotex: texture and deform a triangle mesh from one casual photo.
 #include "io/scene.h"
 #include "cli/commands.h"
+#include "cli/flag_values.h"
 #include "core/error.h"
 #include "core/parallel.h"
 
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <iostream>
 #include <new>
+#include <tuple>
 
 #ifdef MORPHOTEX_HAS_VIEWER
 #include "cli/view_command.h"
@@ -27,15 +29,20 @@ int main(int argc, char** argv) {
     return "morphotex: " + std::string(e.what()) + " (see --help)\n";
   });
 
+  constexpr double kHuge = 1e300; // finite: the solver checks each parameter's own range
   cli::SolveOptions solve;
   auto* solve_cmd = app.add_subcommand("solve", "Solve a scene and write DIR/result.obj and DIR/report.json");
   solve_cmd->add_option("scene", solve.scene, "SCENE.json")->required();
   solve_cmd->add_option("--out", solve.out, "Output folder (written atomically)")->required();
-  auto* alpha = solve_cmd->add_option("--alpha", solve.params.alpha, "Photo term weight in [0, 1]; 0 keeps the shape");
-  auto* beta = solve_cmd->add_option("--beta", solve.params.beta, "Exponent of the geodesic distance in the camera weights");
-  auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights");
+  auto* alpha = solve_cmd->add_option("--alpha", solve.params.alpha, "Photo term weight in [0, 1]; 0 keeps the shape")
+      ->check(cli::finite_in(0, 1));
+  auto* beta = solve_cmd->add_option("--beta", solve.params.beta, "Exponent of the geodesic distance in the camera weights")
+      ->check(cli::finite_in(-kHuge, kHuge));
+  auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights")
+      ->check(cli::finite_in(-kHuge, kHuge));
   auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
-  auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at");
+  auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at")
+      ->check(cli::finite_in(0, kHuge));
   std::string deform_mode = "asap", deform_camera = "global", global_camera = "robust";
   auto* deform = solve_cmd->add_option("--deform", deform_mode, "asap (default: as-similar-as-possible, parts may grow and shrink), arap (as-rigid-as-possible), laplacian, or sr-arap (both arap and asap with bending stiffness)")
       ->check(CLI::IsMember({"arap", "asap", "laplacian", "sr-arap"}));
@@ -51,17 +58,21 @@ int main(int argc, char** argv) {
   global_camera_option->check(CLI::IsMember({"robust", "paper"}));
   solve_cmd->add_option("--bending", solve.params.bending,
                         "Bending stiffness, times the surface area (arap: turned curvature normals; sr-arap: rotation "
-                        "smoothness)");
+                        "smoothness)")
+      ->check(cli::finite_in(0, kHuge));
   solve_cmd->add_option("--grazing-angle", solve.params.grazing_angle_degrees,
-                        "Faces seen more obliquely than this many degrees stay untextured");
+                        "Faces seen more obliquely than this many degrees stay untextured")
+      ->check(cli::finite_in(0, 90));
   solve_cmd->add_option("--silhouette-margin", solve.params.silhouette_margin,
                         "Pixels around the photo's alpha silhouette that still give texture (default: 5% of the "
-                        "photo's diagonal)");
+                        "photo's diagonal)")
+      ->check(cli::finite_in(0, core::kMaxSilhouette));
   auto* silhouette = solve_cmd->add_option(
       "--silhouette", solve.params.silhouette,
       "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
       "relative to all features together (default 1; used when the photo has an alpha channel or a mask); 0 turns it "
-      "off");
+      "off")
+      ->check(cli::finite_in(0, core::kMaxSilhouette));
   auto* max_pairs = solve_cmd->add_option("--silhouette-max-pairs", solve.params.silhouette_max_pairs,
                         "The most contour vertices the outline term pulls per step (default 64; more fit the outline "
                         "closer, each costs the deformation a column; also \"silhouette_max_pairs\" in the "
@@ -101,15 +112,9 @@ int main(int argc, char** argv) {
           global_camera == "paper" ? core::GlobalCameraChoice::Paper : core::GlobalCameraChoice::Robust;
       solve.params.linear_solver = core::parse_linear_solver(linear_solver);
       solve.preview = !no_preview;
-      if (!preview_size.empty()) {
-        int w = 0, h = 0;
-        char x = 0, rest = 0;
-        if (std::sscanf(preview_size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
-            w < 64 || h < 32 || w > 16384 || h > 16384)
-          throw InputError("--preview-size: expected WxH between 64x32 and 16384x16384, got '" + preview_size + "'");
-        solve.preview_width = w;
-        solve.preview_height = h;
-      }
+      if (!preview_size.empty())
+        std::tie(solve.preview_width, solve.preview_height) =
+            cli::parse_size("--preview-size", preview_size, 64, 32, 16384, 16384);
       solve.alpha_set = alpha->count() > 0;
       solve.beta_set = beta->count() > 0;
       solve.epsilon_set = epsilon->count() > 0;

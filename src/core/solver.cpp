@@ -105,8 +105,10 @@ void check_params(const SolverParams& params) {
   if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
     throw InputError("the grazing angle must be in (0, 90] degrees");
   if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
-  if (!(params.silhouette >= 0) || !std::isfinite(params.silhouette))
-    throw InputError("silhouette must be a number >= 0 (0 turns the outline term off)");
+  if (!(params.silhouette >= 0 && params.silhouette <= kMaxSilhouette))
+    throw InputError("silhouette must be a number in [0, 1e6] (0 turns the outline term off)");
+  if (!(params.silhouette_margin == -1 || (params.silhouette_margin >= 0 && params.silhouette_margin <= kMaxSilhouette)))
+    throw InputError("the silhouette margin must be a number of pixels in [0, 1e6]");
   if (!(params.silhouette_reach > 0 && params.silhouette_reach <= 1))
     throw InputError("the silhouette reach must be in (0, 1] (a fraction of the photo's diagonal)");
   if (params.silhouette_max_pairs < 1 || params.silhouette_max_pairs > kMaxOutlinePairs)
@@ -285,29 +287,31 @@ struct Solver::State {
 
   // ---- set-up, each for what it depends on
 
+  /// Takes new features: everything is computed first and committed only when
+  /// all of it holds, so that a refused set leaves the solver as it was.
   void adopt_features(std::vector<Feature> features) {
     const Mesh& mesh = problem.mesh;
-    problem.features = std::move(features);
-    const auto P = problem.features.size();
-    points.clear();
-    pixels.resize(static_cast<Eigen::Index>(P), 2);
+    const auto P = features.size();
+    std::vector<SurfacePoint> new_points;
+    Eigen::MatrixXd new_pixels(static_cast<Eigen::Index>(P), 2);
     for (std::size_t j = 0; j < P; ++j) {
-      points.push_back(problem.features[j].point);
-      pixels.row(static_cast<Eigen::Index>(j)) = problem.features[j].pixel.transpose();
+      new_points.push_back(features[j].point);
+      new_pixels.row(static_cast<Eigen::Index>(j)) = features[j].pixel.transpose();
     }
     std::vector<Eigen::Triplet<double>> sel;
     for (std::size_t j = 0; j < P; ++j)
       for (int k = 0; k < 3; ++k)
-        if (points[j].bary(k) != 0) sel.emplace_back(j, points[j].vertices(k), points[j].bary(k));
-    selection.resize(static_cast<Eigen::Index>(P), mesh.vertex_count());
-    selection.setFromTriplets(sel.begin(), sel.end());
+        if (new_points[j].bary(k) != 0) sel.emplace_back(j, new_points[j].vertices(k), new_points[j].bary(k));
+    Eigen::SparseMatrix<double> new_selection(static_cast<Eigen::Index>(P), mesh.vertex_count());
+    new_selection.setFromTriplets(sel.begin(), sel.end());
+    AffineCamera new_prior =
+        fit_affine_camera(new_selection * V0, new_pixels, Eigen::VectorXd::Ones(static_cast<Eigen::Index>(P)));
+    if (!(new_prior.scale() > 0)) throw InputError("the features do not determine a camera (degenerate configuration)");
 
     std::vector<std::uint8_t> has_feature(components.count, 0);
-    for (const auto& p : points) has_feature[components.vertex_component[p.vertices(0)]] = 1;
+    for (const auto& p : new_points) has_feature[components.vertex_component[p.vertices(0)]] = 1;
     std::vector<std::uint8_t> now(mesh.vertex_count());
     for (int v = 0; v < mesh.vertex_count(); ++v) now[v] = has_feature[components.vertex_component[v]];
-    if (now != movable) deformer.reset(); // its system fixes the vertices of other components
-    movable = std::move(now);
     // Count only components with faces (isolated vertices are not worth a warning).
     std::vector<std::uint8_t> has_face(components.count, 0);
     for (int f = 0; f < mesh.face_count(); ++f) has_face[components.vertex_component[mesh.F(f, 0)]] = 1;
@@ -316,14 +320,21 @@ struct Solver::State {
       with_faces += has_face[c];
       without += has_face[c] && !has_feature[c];
     }
-    component_warnings.clear();
+    std::vector<std::string> warnings;
     if (without > 0)
-      component_warnings.push_back(std::to_string(without) + " of " + std::to_string(with_faces) +
-                                   " mesh components have no feature: they keep their shape and stay untextured");
+      warnings.push_back(std::to_string(without) + " of " + std::to_string(with_faces) +
+                         " mesh components have no feature: they keep their shape and stay untextured");
 
-    prior = fit_affine_camera(feature_positions(V0), pixels, Eigen::VectorXd::Ones(static_cast<Eigen::Index>(P)));
-    prior_scale = prior.scale();
-    if (!(prior_scale > 0)) throw InputError("the features do not determine a camera (degenerate configuration)");
+    // Commit: nothing below throws.
+    problem.features = std::move(features);
+    points = std::move(new_points);
+    pixels = std::move(new_pixels);
+    selection = std::move(new_selection);
+    if (now != movable) deformer.reset(); // its system fixes the vertices of other components
+    movable = std::move(now);
+    component_warnings = std::move(warnings);
+    prior_scale = new_prior.scale();
+    prior = std::move(new_prior);
   }
 
   void adopt_params(const SolverParams& next) {
@@ -840,6 +851,7 @@ void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, s
     throw InputError("the photo's alpha has " + std::to_string(alpha.size()) + " values, not " +
                      std::to_string(width) + " x " + std::to_string(height));
   const bool same = width == s.problem.image_width && height == s.problem.image_height && alpha == s.problem.alpha;
+  s.adopt_features(std::move(features)); // first: it may refuse them, and then nothing changed
   s.problem.image_width = width;
   s.problem.image_height = height;
   s.problem.alpha = std::move(alpha);
@@ -850,7 +862,6 @@ void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, s
     s.silhouette_margin = -1; // a default margin follows the photo's size
     s.adopt_params(s.params);
   }
-  s.adopt_features(std::move(features));
   s.restart();
 }
 

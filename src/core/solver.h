@@ -110,6 +110,9 @@ inline constexpr double kMaxBeta = 16;
 
 /// The most outline pairs a step may pull (silhouette_max_pairs).
 inline constexpr int kMaxOutlinePairs = 4096;
+/// The largest outline weight (and margin in pixels) taken: far past any that
+/// changes a result, short of the overflow that bigger ones cause.
+inline constexpr double kMaxSilhouette = 1e6;
 
 /// The most features a scene may have.
 inline constexpr std::size_t kMaxFeatures = 10000;

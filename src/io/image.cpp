@@ -160,10 +160,18 @@ void check_photo_header(const std::string& path, const std::string& bytes) {
   if (format == PhotoFormat::Tga) check_tga(path, bytes);
 }
 
+std::pair<int, int> photo_size(const std::string& path, const std::string& bytes) {
+  check_photo_header(path, bytes);
+  int w = 0, h = 0, channels = 0;
+  stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), static_cast<int>(bytes.size()), &w, &h,
+                        &channels);
+  return {w, h};
+}
+
 Image load_image(const std::string& path, bool bleed) {
   std::error_code ec;
   if (path.empty()) throw IoError("the scene names no photo file (\"image\" is empty)");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": photo not found");
+  if (!std::filesystem::exists(path, ec)) throw IoError(path + ": photo not found");
   return decode_image(path, read_file(path, "photo"), bleed);
 }
 
@@ -179,6 +187,7 @@ Image decode_image(const std::string& path, const std::string& bytes, bool bleed
   image.width = w;
   image.height = h;
   image.has_alpha = channels == 2 || channels == 4;
+  image.file_bytes = bytes;
   image.rgba.assign(data, data + static_cast<std::size_t>(w) * h * 4);
   stbi_image_free(data);
   if (w <= 0 || h <= 0) throw IoError(path + ": the photo is empty");

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace morphotex::io {
@@ -11,6 +12,9 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba; ///< width * height * 4
   bool has_alpha = false;          ///< the file had an alpha channel (the subject's silhouette)
+  /// The file's bytes as read (empty for a picture made in memory): a result
+  /// copies the photo that was solved, not whatever the file holds by then.
+  std::string file_bytes;
 
   [[nodiscard]] std::vector<std::uint8_t> alpha() const;
 };
@@ -23,6 +27,10 @@ inline constexpr std::uint64_t kMaxPhotoPixels = 100'000'000;
 /// kMaxPhotoPixels, and for BMP and TGA every pixel present in the file.
 /// \throw IoError naming the file
 void check_photo_header(const std::string& path, const std::string& bytes);
+
+/// check_photo_header, then the width and height the header gives: what a
+/// picture's size can be compared with before it is decoded.
+[[nodiscard]] std::pair<int, int> photo_size(const std::string& path, const std::string& bytes);
 
 /// Reads PNG, JPEG, BMP or TGA through stb_image. In a photo with an alpha
 /// channel the colours under the transparent background are replaced by the

@@ -100,7 +100,7 @@ core::Mesh load_mesh(const std::string& path) {
   static QuietOpenMesh quiet;
   std::error_code ec;
   if (path.empty()) throw IoError("the scene names no mesh file (\"mesh\" is empty)");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": mesh not found");
+  if (!std::filesystem::exists(path, ec)) throw IoError(path + ": mesh not found");
   const std::string ext = lower_extension(path);
   PolygonSoup soup;
   if (ext == ".off") {

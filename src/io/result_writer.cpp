@@ -220,6 +220,23 @@ void check_result_folder(const std::string& dir, const std::vector<std::string>&
   check_output_folder(dir);
 }
 
+void check_output_file(const std::string& path, const std::vector<std::string>& inputs) {
+  if (path.empty()) throw InputError("the output file's name is empty");
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  const fs::path folder = absolute.parent_path();
+  if (!fs::is_directory(folder, ec)) throw InputError(path + ": no folder " + folder.string() + " to write it in");
+  if (fs::is_directory(absolute, ec)) throw InputError(path + ": is a folder; give a file name");
+  const fs::path target = fs::weakly_canonical(absolute, ec);
+  for (const auto& input : inputs) {
+    if (input.empty()) continue;
+    std::error_code same_error;
+    const bool same = fs::equivalent(absolute, input, same_error) ||
+                      (!ec && fs::weakly_canonical(fs::absolute(input), same_error) == target);
+    if (same) throw InputError(path + ": is the input " + input + "; choose another name");
+  }
+}
+
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const json& report, const Image* preview,
                   bool glb) {
@@ -228,7 +245,7 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
   // a photo with alpha is written as loaded (its background takes the
   // subject's colours, see load_image), so that other tools show what the
   // viewer shows. Its name is fixed, so that it never meets an output's.
-  const std::string photo_bytes = photo.has_alpha ? std::string() : read_file(photo_path, "photo again to copy it");
+  const std::string& photo_bytes = photo.has_alpha ? std::string() : photo.file_bytes;
   const std::string photo_ext = photo_extension(photo_bytes);
   const std::string photo_name = "photo" + (photo_ext.empty() ? std::string(".png") : photo_ext);
   std::ostringstream obj;

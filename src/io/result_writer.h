@@ -68,6 +68,11 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
 /// \throw InputError or EnvironmentError naming the folder
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs);
 
+/// Refuses, before any work, an output file (a screenshot, a glTF, a saved
+/// scene) that is one of the inputs, or whose folder does not exist.
+/// 	hrow InputError "PATH: is the input INPUT; choose another name" or "PATH: no folder F"
+void check_output_file(const std::string& path, const std::vector<std::string>& inputs);
+
 /// Writes the OBJ text of a result: v, vt (u = x / W, v = 1 - y / H) and vn
 /// (area-weighted vertex normals) one per vertex in input order, faces
 /// `f a/a/a b/b/b c/c/c` under "photo" or "untextured".

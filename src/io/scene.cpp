@@ -72,13 +72,7 @@ std::string resolve(const std::string& scene_path, const std::string& entry) {
 } // namespace
 
 Scene parse_scene(const std::string& path, std::string_view text) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    // parse_error, and out_of_range for a number beyond a double (1e400).
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  const json doc = parse_json(path, text);
   const std::string name = path + ": ";
   if (!doc.is_object()) throw InputError(name + "the scene must be a JSON object");
   Scene scene;
@@ -129,9 +123,11 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       scene.params.silhouette_max_pairs = integer(p["silhouette_max_pairs"], name + "params.silhouette_max_pairs");
     if (p.contains("deform")) {
       const json& mode = p["deform"];
-      const std::string text = mode.is_string() ? mode.get<std::string>() : mode.dump();
-      if (const auto parsed = parse_deform_mode(text)) scene.params.deform = *parsed;
-      else throw InputError(name + "params.deform must be \"arap\", \"asap\", \"laplacian\" or \"sr-arap\", not " + mode.dump());
+      const auto parsed = mode.is_string() ? parse_deform_mode(mode.get<std::string>()) : std::nullopt;
+      if (!parsed)
+        throw InputError(name + "params.deform must be \"arap\", \"asap\", \"laplacian\" or \"sr-arap\", not " +
+                         (mode.is_string() ? mode.dump() : std::string("a") + (mode.is_array() ? "n " : " ") + mode.type_name()));
+      scene.params.deform = *parsed;
     }
   }
 
@@ -204,8 +200,8 @@ void check_scene_features(Scene& scene, bool solvable) {
 
 Scene load_scene(const std::string& path, bool solvable) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw IoError(path + ": scene file not found");
-  Scene scene = parse_scene(path, read_file(path, "scene file"));
+  if (!fs::exists(path, ec)) throw IoError(path + ": scene file not found");
+  Scene scene = parse_scene(path, read_file(path, "scene file", kMaxJsonBytes));
   scene.mesh = load_mesh(scene.mesh_path);
   Image photo = load_image(scene.image_path, false);
   load_mask_file(scene.mask, photo.width, photo.height);

@@ -1,6 +1,7 @@
 #include "io/subject_mask.h"
 
 #include "core/error.h"
+#include "io/read_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,32 +13,51 @@ namespace morphotex::io {
 
 std::vector<std::uint8_t> rasterize_polygons(const std::vector<MaskPolygon>& polygons, int width, int height) {
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  // A scanline fill over an edge table: each edge enters the active list at
+  // its first row and leaves after its last, so that a row costs only the
+  // edges that cross it (points log points + pixels, not rows x points).
+  struct Edge {
+    int first_row, last_row;
+    Eigen::Vector2d a, b;
+  };
+  std::vector<Edge> edges, active;
   std::vector<double> crossings;
   for (const MaskPolygon& polygon : polygons) {
     if (polygon.size() < 3) continue;
-    double top = polygon[0].y(), bottom = top;
-    for (const auto& p : polygon) top = std::min(top, p.y()), bottom = std::max(bottom, p.y());
-    // Rows whose centre line y + 0.5 the polygon spans.
-    const int y0 = std::max(0, static_cast<int>(std::ceil(std::max(top, -1.0) - 0.5)));
-    const int y1 = std::min(height - 1, static_cast<int>(std::floor(std::min(bottom, double(height)) - 0.5)));
-    for (int y = y0; y <= y1; ++y) {
+    edges.clear();
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const Eigen::Vector2d& a = polygon[k];
+      const Eigen::Vector2d& b = polygon[(k + 1) % polygon.size()];
+      if (a.y() == b.y()) continue;
+      // Rows whose centre line y + 0.5 lies in [low, high): half-open, so a vertex on the line counts once.
+      const double low = std::max(std::min(a.y(), b.y()), -1.0), high = std::min(std::max(a.y(), b.y()), height + 1.0);
+      const int first = std::max(0, static_cast<int>(std::ceil(low - 0.5)));
+      const int last = std::min(height - 1, static_cast<int>(std::ceil(high - 0.5)) - 1);
+      if (first <= last) edges.push_back({first, last, a, b});
+    }
+    std::sort(edges.begin(), edges.end(), [](const Edge& l, const Edge& r) { return l.first_row < r.first_row; });
+    active.clear();
+    std::size_t next = 0;
+    for (int y = edges.empty() ? height : edges.front().first_row; y < height; ++y) {
+      std::erase_if(active, [y](const Edge& e) { return e.last_row < y; });
+      while (next < edges.size() && edges[next].first_row == y) active.push_back(edges[next++]);
+      if (active.empty()) {
+        if (next == edges.size()) break;
+        y = edges[next].first_row - 1;
+        continue;
+      }
       const double yc = y + 0.5;
       crossings.clear();
-      for (std::size_t k = 0; k < polygon.size(); ++k) {
-        const Eigen::Vector2d& a = polygon[k];
-        const Eigen::Vector2d& b = polygon[(k + 1) % polygon.size()];
-        if ((a.y() <= yc) == (b.y() <= yc)) continue; // half-open: a vertex on the line counts once
-        crossings.push_back(a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
-      }
+      for (const Edge& e : active) crossings.push_back(e.a.x() + (yc - e.a.y()) * (e.b.x() - e.a.x()) / (e.b.y() - e.a.y()));
       std::sort(crossings.begin(), crossings.end());
+      std::uint8_t* row = mask.data() + static_cast<std::size_t>(y) * width;
       for (std::size_t k = 0; k + 1 < crossings.size(); k += 2) {
         // Pixels whose centre x + 0.5 lies in [left, right).
         const double left = std::clamp(crossings[k], -1.0, double(width) + 1);
         const double right = std::clamp(crossings[k + 1], -1.0, double(width) + 1);
         const int x0 = std::max(0, static_cast<int>(std::ceil(left - 0.5)));
         const int x1 = std::min(width, static_cast<int>(std::ceil(right - 0.5)));
-        std::uint8_t* row = mask.data() + static_cast<std::size_t>(y) * width;
-        for (int x = x0; x < x1; ++x) row[x] = 255;
+        if (x0 < x1) std::fill(row + x0, row + x1, std::uint8_t{255});
       }
     }
   }
@@ -101,10 +121,15 @@ SubjectMask parse_mask(const json& value, const std::string& where) {
   if (value.contains("polygons")) {
     const json& polygons = value["polygons"];
     if (!polygons.is_array()) throw InputError(name + ".polygons must be an array of polygons");
+    std::size_t total = 0;
     for (std::size_t k = 0; k < polygons.size(); ++k) {
       const std::string at = name + " polygon " + std::to_string(k);
       const json& points = polygons[k];
       if (!points.is_array() || points.size() < 3) throw InputError(at + " must be an array of at least 3 points");
+      total += points.size();
+      if (total > kMaxMaskPoints)
+        throw InputError(at + ": the mask's polygons have more than " + std::to_string(kMaxMaskPoints) +
+                         " points in all; simplify the outline");
       MaskPolygon polygon;
       for (std::size_t j = 0; j < points.size(); ++j) {
         const std::string point = at + " point " + std::to_string(j);
@@ -137,13 +162,15 @@ void load_mask_file(SubjectMask& mask, int photo_width, int photo_height) {
   mask.file_alpha.clear();
   if (mask.file_entry.empty()) return;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(mask.file_path, ec)) throw IoError(mask.file_path + ": mask not found");
-  const Image picture = load_image(mask.file_path);
-  if (picture.width != photo_width || picture.height != photo_height)
-    throw InputError(mask.file_path + ": the mask is " + std::to_string(picture.width) + " x " +
-                     std::to_string(picture.height) + " pixels, but the photo is " + std::to_string(photo_width) +
-                     " x " + std::to_string(photo_height));
-  mask.file_alpha = subject_of_mask_image(picture);
+  if (!std::filesystem::exists(mask.file_path, ec)) throw IoError(mask.file_path + ": mask not found");
+  const std::string bytes = read_file(mask.file_path, "mask");
+  // The header's size first: a mask of the wrong size is refused before it is decoded.
+  const auto [width, height] = photo_size(mask.file_path, bytes);
+  if (width != photo_width || height != photo_height)
+    throw InputError(mask.file_path + ": the mask is " + std::to_string(width) + " x " + std::to_string(height) +
+                     " pixels, but the photo is " + std::to_string(photo_width) + " x " +
+                     std::to_string(photo_height));
+  mask.file_alpha = subject_of_mask_image(decode_image(mask.file_path, bytes));
 }
 
 } // namespace morphotex::io

@@ -28,6 +28,10 @@ struct SubjectMask {
   [[nodiscard]] bool empty() const { return file_entry.empty() && polygons.empty(); }
 };
 
+/// The most points a scene's mask polygons may have together: far more than
+/// any outline drawn or traced needs.
+inline constexpr std::size_t kMaxMaskPoints = 250'000;
+
 /// The pixels whose centres lie inside any of the polygons (each by the
 /// even-odd rule), as 0 / 255, row-major width x height.
 [[nodiscard]] std::vector<std::uint8_t> rasterize_polygons(const std::vector<MaskPolygon>& polygons, int width,

@@ -34,9 +34,10 @@ inline std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-inline Outcome run(const std::string& args, const fs::path& work) {
+/// Runs `morphotex ARGS`, after `prefix` (a command that runs it: unshare, timeout) when given.
+inline Outcome run(const std::string& args, const fs::path& work, const std::string& prefix = "") {
   const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
-  const std::string command = binary() + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string command = prefix + binary() + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   return {WEXITSTATUS(status), slurp(out), slurp(err)};
 }

@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -64,6 +65,73 @@ std::string tga_header(int w, int h, int type = 2) {
          std::string{24, 0};
 }
 
+// A scene nested past any real one (params.deform 100,000 arrays deep) once
+// overflowed the stack of the JSON library's recursive parser and printer.
+TEST_F(Hardening, DeeplyNestedJsonIsRefused) {
+  const std::string scene_text = slurp(scene_path());
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::string doc = scene_text;
+  doc.replace(doc.rfind('}'), 1, ", \"params\": {\"deform\": " + deep + "}}");
+  write(work_ / "scene" / "deep.json", doc);
+  const Outcome r = solve(work_ / "scene" / "deep.json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("deep.json: not valid JSON (nested deeper than 64 levels"), std::string::npos) << r.err;
+  // A deform mode that is not a string says what it is, not its whole text.
+  doc = scene_text;
+  doc.replace(doc.rfind('}'), 1, ", \"params\": {\"deform\": [[1]]}}");
+  write(work_ / "scene" / "array.json", doc);
+  const Outcome a = solve(work_ / "scene" / "array.json");
+  EXPECT_EQ(a.code, 1);
+  EXPECT_NE(a.err.find("params.deform must be \"arap\", \"asap\", \"laplacian\" or \"sr-arap\", not an array"),
+            std::string::npos)
+      << a.err;
+}
+
+// Inputs that are not regular files are refused at once, never read until they end.
+TEST_F(Hardening, APipeOrADeviceAsAnInputIsRefusedAtOnce) {
+  const fs::path fifo = work_ / "scene" / "fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  Outcome r = run(solve_args(fifo), work_, "timeout 20 ");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("fifo.json: is not a regular file"), std::string::npos) << r.err;
+  json doc = scene_;
+  doc["image"] = "/dev/zero";
+  write(work_ / "scene" / "zero.json", doc.dump());
+  r = run(solve_args(work_ / "scene" / "zero.json"), work_, "timeout 20 ");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("/dev/zero: is not a regular file"), std::string::npos) << r.err;
+  // A folder given as the mask is a folder, not "not found".
+  fs::create_directories(work_ / "scene" / "masks");
+  doc = scene_;
+  doc["mask"] = "masks";
+  write(work_ / "scene" / "folder-mask.json", doc.dump());
+  r = solve(work_ / "scene" / "folder-mask.json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("masks: is a folder, not a mask"), std::string::npos) << r.err;
+}
+
+// A mask of a million points once ran for minutes (rows x points).
+TEST_F(Hardening, AMaskWithTooManyPointsIsRefused) {
+  json doc = scene_;
+  json polygon = json::array();
+  for (int k = 0; k < 300000; ++k) polygon.push_back({10.0 + k % 7, 10.0 + (k % 1000) * 0.1});
+  doc["mask"] = {{"polygons", {polygon}}};
+  write(work_ / "scene" / "huge-mask.json", doc.dump());
+  const Outcome r = solve(work_ / "scene" / "huge-mask.json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("the mask's polygons have more than 250000 points in all"), std::string::npos) << r.err;
+}
+
+// A symbolic link as --out is named as one.
+TEST_F(Hardening, ASymlinkAsTheOutputFolderIsNamedAsOne) {
+  fs::create_directories(work_ / "empty");
+  fs::create_symlink(work_ / "empty", out());
+  const Outcome r = solve(scene_path());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is a symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(out())));
+}
+
 } // namespace
 
 // 1. Data loss: a folder that merely holds a report.json is not an earlier result.
@@ -94,15 +162,42 @@ TEST_F(Hardening, AFileAddedToAnEarlierResultIsNeverDeleted) {
   EXPECT_EQ(solve(scene_path()).code, 0); // without it, the earlier result is replaced
 }
 
-TEST_F(Hardening, AResultOfTheEarlierReleaseIsStillReplaced) {
+// Folders of the releases that did not record what they wrote (a bare
+// report.json, or a marker of names only) cannot be told from ones a user
+// edited since: they are refused and kept.
+TEST_F(Hardening, AResultOfAnEarlierReleaseIsRefusedAndKept) {
   fs::create_directories(out());
   write(out() / "report.json", R"({"N": 1, "P": 4, "iterations": []})");
   write(out() / "result.obj", "v 0 0 0\n");
   write(out() / "result.mtl", "newmtl photo\nmap_Kd cow.png\n");
   write(out() / "cow.png", "x");
-  ASSERT_EQ(solve(scene_path()).code, 0);
-  EXPECT_FALSE(fs::exists(out() / "cow.png"));
-  EXPECT_TRUE(fs::exists(out() / "photo.png"));
+  Outcome r = solve(scene_path());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("exists and is not an earlier morphotex output"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out() / "cow.png"), "x");
+  write(out() / ".morphotex-result", "morphotex output 1\nreport.json\nresult.obj\nresult.mtl\ncow.png\n");
+  r = solve(scene_path());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("earlier release of morphotex that did not record what it wrote"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out() / "cow.png"), "x");
+}
+
+// The demo command's folder, edited by the user, is theirs now.
+TEST_F(Hardening, AnEditedDemoFolderIsNotReplaced) {
+  const fs::path demo = work_ / "demo";
+  ASSERT_EQ(run("demo " + demo.string(), work_).code, 0);
+  write(demo / "scene.json", slurp(demo / "scene.json") + " ");
+  const std::string edited = slurp(demo / "scene.json");
+  Outcome r = run("solve '" + scene_path().string() + "' --out '" + demo.string() + "' --iterations 3 --threads 1", work_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("holds scene.json, changed since morphotex wrote it"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(demo / "scene.json"), edited);
+  // Unedited, it is an earlier output and may be replaced.
+  const fs::path fresh = work_ / "fresh";
+  ASSERT_EQ(run("demo " + fresh.string(), work_).code, 0);
+  r = run("solve '" + scene_path().string() + "' --out '" + fresh.string() + "' --iterations 3 --threads 1", work_);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fresh / "result.obj"));
 }
 
 // 2. A photo named like an output is copied under its own name.
@@ -286,28 +381,53 @@ TEST_F(Hardening, AnUnwritableOutIsRefusedBeforeTheSolve) {
   EXPECT_EQ(r.out.find("iteration"), std::string::npos) << r.out;
 }
 
-// 11. What interrupted runs leave is cleaned up by the next run.
+// 11. What interrupted runs leave is cleaned up by the next run; only that.
 TEST_F(Hardening, LeftoversOfInterruptedRunsAreRemoved) {
   ASSERT_EQ(solve(scene_path()).code, 0);
-  // A run killed while writing: its temporary folder, marked as ours.
-  pid_t dead = fork();
-  if (dead == 0) _exit(0);
-  waitpid(dead, nullptr, 0);
-  const fs::path stale = out().string() + ".tmp-" + std::to_string(dead) + "-0";
+  // A run killed while writing: its temporary folder, whose marker records its name's token.
+  const fs::path stale = out().string() + ".tmp-0123456789abcdef";
   fs::create_directories(stale);
-  write(stale / ".morphotex-result", "morphotex output 1\n");
+  write(stale / ".morphotex-result", "morphotex output 2\ntoken 0123456789abcdef\n");
   write(stale / "result.obj", "half");
-  const fs::path foreign = out().string() + ".tmp-" + std::to_string(dead) + "-1"; // not ours: no marker
+  const fs::path foreign = out().string() + ".tmp-1234-1"; // not ours: no marker
   fs::create_directories(foreign);
+  // A user's dated copy of the result, with notes: its marker is the copied
+  // result's, whose token is not this name's.
+  const fs::path dated = out().string() + ".tmp-2026-12-18";
+  fs::copy(out(), dated);
+  write(dated / "notes.txt", "the good run");
   ASSERT_EQ(solve(scene_path()).code, 0);
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(foreign));
-  // A run killed between the two renames of a replace: the earlier result is put back.
-  const fs::path aside = out().string() + ".tmp-" + std::to_string(dead) + "-2.old";
+  EXPECT_EQ(slurp(dated / "notes.txt"), "the good run");
+  EXPECT_TRUE(fs::exists(dated / "result.obj"));
+  // A run killed between the two renames of a replace (no atomic exchange):
+  // the earlier result, moved aside under its own token, is put back.
+  const std::string marker = slurp(out() / ".morphotex-result");
+  const std::string token = marker.substr(marker.find("token ") + 6, 16);
+  const fs::path aside = out().string() + ".tmp-" + token + ".old";
   fs::rename(out(), aside);
   ASSERT_EQ(run("solve " + scene_path().string() + " --out " + out().string() + " --alpha 2", work_).code, 1);
   ASSERT_EQ(solve(scene_path()).code, 0);
   EXPECT_FALSE(fs::exists(aside));
+  EXPECT_TRUE(fs::exists(out() / "result.obj"));
+}
+
+// A container's first process always has the same id: what a killed run left
+// must not stop every later run with that id.
+TEST_F(Hardening, ARunWithTheSameProcessIdAsAKilledOneSucceeds) {
+  if (::system("unshare -pf --mount-proc true 2>/dev/null") != 0)
+    GTEST_SKIP() << "needs unshare(1) with PID namespaces (root): cannot make a run whose process id is 1";
+
+  // What the earlier scheme of names would have left for process 1, and what a killed run leaves now.
+  for (int k = 0; k < 4; ++k) {
+    fs::create_directories(out().string() + ".tmp-1-" + std::to_string(k));
+    write(fs::path(out().string() + ".tmp-1-" + std::to_string(k)) / ".morphotex-result", "morphotex output 1\n");
+  }
+  for (int run_number = 0; run_number < 2; ++run_number) {
+    const Outcome r = run(solve_args(scene_path(), ""), work_, "unshare -pf --mount-proc ");
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
   EXPECT_TRUE(fs::exists(out() / "result.obj"));
 }
 

@@ -251,11 +251,22 @@ TEST_F(SolveCommand, RefusesBadFeatures) {
 
 TEST_F(SolveCommand, RefusesBadParameters) {
   const fs::path scene = work_ / "scene" / "scene.json";
-  expect_refused(scene, "alpha must be in [0, 1]", "--alpha nan");
-  expect_refused(scene, "alpha must be in [0, 1]", "--alpha 1.5");
+  expect_refused(scene, "--alpha: expected a finite number, got 'nan'", "--alpha nan");
+  expect_refused(scene, "--alpha: expected a number in [0, 1], got 1.5", "--alpha 1.5");
   expect_refused(scene, "epsilon must be a finite number of at least 1e-12", "--epsilon 0");
-  expect_refused(scene, "tolerance must be a number", "--tolerance nan");
+  expect_refused(scene, "--tolerance: expected a finite number, got 'nan'", "--tolerance nan");
   expect_refused(scene, "--deform: bogus not in", "--deform bogus");
+  // Every number and size through one strict reading: no default silently
+  // taken, no wrap-around, no trailing junk.
+  expect_refused(scene, "--silhouette-margin: expected a number in [0, 1e+06], got -5", "--silhouette-margin -5");
+  expect_refused(scene, "--silhouette-margin: expected a finite number, got 'nan'", "--silhouette-margin nan");
+  expect_refused(scene, "--silhouette: expected a number in [0, 1e+06], got 1e308", "--silhouette 1e308");
+  expect_refused(scene, "--bending: expected a finite number, got '0.1x'", "--bending 0.1x");
+  expect_refused(scene, "--preview-size: expected WxH between 64x32 and 16384x16384, got '4294967360x600'",
+                 "--preview-size 4294967360x600");
+  expect_refused(scene, "--preview-size: expected WxH between 64x32 and 16384x16384, got '160x120junk'",
+                 "--preview-size 160x120junk");
+  expect_refused(scene, "--preview-size: expected WxH", "--preview-size +160x120");
 }
 
 TEST_F(SolveCommand, RefusesFeaturesOnOneLineOfTheMesh) {
