@@ -64,7 +64,8 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   Eigen::SparseMatrix<double> poisson = fac.pattern + K;
   const double shift = 1e-10 * std::max(1e-300, K.diagonal().mean());
   for (Eigen::Index v = 0; v < nv; ++v) {
-    heat.coeffRef(v, v) += mass(v);
+    // A vertex of no face (no mass, no stiffness) is pinned: its row is the identity.
+    heat.coeffRef(v, v) += mass(v) <= 1e-200 ? 1.0 : mass(v);
     poisson.coeffRef(v, v) += shift + (mass(v) <= 1e-200 ? 1.0 : 0.0);
   }
   factored_ = false;

@@ -812,6 +812,20 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   if (s.operators.clamped_faces > 0)
     s.warnings.push_back(std::to_string(s.operators.clamped_faces) +
                          " degenerate or sliver faces: their cotangent weights were clamped");
+  {
+    // Vertices of no face: pinned where they are (every system gives them an
+    // identity row) and kept in the result's order, named so they can be found.
+    std::vector<std::uint8_t> used(static_cast<std::size_t>(mesh.vertex_count()), 0);
+    for (Eigen::Index k = 0; k < mesh.F.size(); ++k) used[static_cast<std::size_t>(mesh.F.data()[k])] = 1;
+    std::string names;
+    int isolated = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+      if (!used[static_cast<std::size_t>(v)] && ++isolated <= 5) names += (names.empty() ? "" : ", ") + std::to_string(v);
+    if (isolated > 0)
+      s.warnings.push_back(std::to_string(isolated) + (isolated == 1 ? " vertex belongs" : " vertices belong") +
+                           " to no face (vertex " + names + (isolated > 5 ? ", ..." : "") +
+                           "): kept where it is, untextured");
+  }
   s.params = params;
   s.adopt_params(params);
   s.adopt_features(std::move(features));

@@ -33,8 +33,8 @@ std::string read_file(const std::string& path, const std::string& what, std::uin
   }
   struct stat info {};
   if (::fstat(file.fd, &info) != 0) throw IoError(path + ": cannot read the " + what);
-  if (S_ISDIR(info.st_mode)) throw IoError(path + ": is a folder, not a " + what);
-  if (!S_ISREG(info.st_mode)) throw IoError(path + ": is not a regular file (a pipe or a device), not a " + what);
+  if (S_ISDIR(info.st_mode)) throw IoError(path + ": is a folder; the " + what + " must be a file");
+  if (!S_ISREG(info.st_mode)) throw IoError(path + ": is not a regular file (a pipe or a device); the " + what + " must be one");
   const auto size = static_cast<std::uint64_t>(info.st_size);
   if (size > max_bytes)
     throw IoError(path + ": the " + what + " is too large (" + std::to_string(size) + " bytes, at most " +

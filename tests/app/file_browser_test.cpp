@@ -1,5 +1,7 @@
 #include "app/file_browser.h"
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -144,4 +146,13 @@ TEST(RecentFiles, KeepsTheNewestFirstWithoutRepeatsAcrossSessionsAndHidesWhatIsG
   EXPECT_EQ(list.size(), RecentFiles::kLimit - 1);
   EXPECT_EQ(list[1], files[10]);
   fs::remove_all(dir);
+}
+
+// A FIFO (or /dev/zero) as the list hung the viewer at start.
+TEST(RecentFiles, AListThatIsAPipeOrADeviceStartsEmpty) {
+  const fs::path dir = fresh("recent_fifo");
+  const fs::path fifo = dir / "recent.txt";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  EXPECT_TRUE(RecentFiles(fifo).existing().empty());
+  EXPECT_TRUE(RecentFiles("/dev/zero").existing().empty());
 }

@@ -1,5 +1,6 @@
 // Starting scenes from files: a drop or `view MESH PHOTO` never changes the
 // open scene, and a new scene never takes an existing file's name.
+#include "app/demo_scenes.h"
 #include "app/new_scene.h"
 #include "core/synthetic_scene.h"
 #include "io/image.h"
@@ -7,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -91,4 +95,36 @@ TEST(NewScene, ANewSceneHasTheFilesAndNoFeatures) {
   EXPECT_FALSE(fs::exists(scene.path)) << "nothing is written until the user saves";
   EXPECT_THROW((void)new_scene((dir / "missing.off").string(), (dir / "photos" / "tube.png").string()), std::exception);
   fs::remove_all(dir);
+}
+
+// Without the elephant's assets the viewer opened any
+// $TMPDIR/morphotex-default-scene/scene.json, whoever wrote it.
+TEST(DefaultScene, IsGeneratedIntoAPrivateFolderNeverOneAnyoneCouldPlant) {
+  const fs::path root = fs::temp_directory_path() / "morphotex_default_scene_test";
+  fs::remove_all(root);
+  const fs::path planted = fs::temp_directory_path() / "morphotex-default-scene";
+  fs::create_directories(planted);
+  std::ofstream(planted / "scene.json") << "{\"planted\": true}";
+  const char* old_state = std::getenv("XDG_STATE_HOME");
+  const std::string saved = old_state ? old_state : "";
+  ::setenv("XDG_STATE_HOME", (root / "state").c_str(), 1);
+  const fs::path scene = generated_default_scene();
+  EXPECT_NE(scene.parent_path(), planted);
+  EXPECT_EQ(scene.parent_path().parent_path(), root / "state" / "morphotex");
+  struct stat info {};
+  ASSERT_EQ(::stat(scene.parent_path().c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0077, 0u) << "the folder is the user's alone";
+  EXPECT_TRUE(fs::exists(scene.parent_path() / "mesh.off"));
+  EXPECT_EQ(generated_default_scene(), scene.string()) << "the same folder the next time: its autosave waits there";
+  // A state folder others may write is not used: a fresh private folder instead.
+  fs::permissions(root / "state" / "morphotex", fs::perms::others_write, fs::perm_options::add);
+  const fs::path elsewhere = generated_default_scene();
+  EXPECT_NE(elsewhere.parent_path(), scene.parent_path());
+  ASSERT_EQ(::stat(elsewhere.parent_path().parent_path().c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0077, 0u);
+  if (old_state) ::setenv("XDG_STATE_HOME", saved.c_str(), 1);
+  else ::unsetenv("XDG_STATE_HOME");
+  fs::remove_all(elsewhere.parent_path().parent_path());
+  fs::remove_all(root);
+  fs::remove_all(planted);
 }

@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <fstream>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -285,5 +288,24 @@ TEST(SceneModel, AfterStepOrPauseAnEditWaitsForRun) {
   model.pause();
   EXPECT_FALSE(model.auto_run());
   model.flush_autosave();
+  fs::remove_all(dir);
+}
+
+// An autosave that is a FIFO hung the start; one nested 100,000 deep crashed it.
+TEST(SceneModel, AnAutosaveThatIsAPipeOrTooDeepIsRefusedAtOnce) {
+  const fs::path dir = fresh("hostile_autosave");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  ASSERT_TRUE(model.write_scene());
+  model.flush_autosave();
+  std::this_thread::sleep_for(20ms); // the autosave is newer than the scene
+  ASSERT_EQ(::mkfifo(model.autosave_path().c_str(), 0644), 0);
+  EXPECT_FALSE(model.restore_autosave());
+  EXPECT_NE(model.message().find("is not a regular file"), std::string::npos) << model.message();
+  fs::remove(model.autosave_path());
+  std::ofstream(model.autosave_path()) << std::string(100000, '[') << std::string(100000, ']');
+  EXPECT_FALSE(model.restore_autosave());
+  EXPECT_NE(model.message().find("nested deeper than 64 levels"), std::string::npos) << model.message();
+  EXPECT_EQ(model.editor().features().size(), model.scene().features.size()) << "the scene's own features stay";
   fs::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -317,4 +318,62 @@ TEST(SolverWorker, ARefusedEditIsSaidAndTheNextGoodOneSolvesAgain) {
     return s && s->generation == generation;
   }));
   EXPECT_TRUE(worker.status().error.empty()) << worker.status().error;
+}
+
+// A photo edit refused (three pairs) once overwrote the worker's copy of the
+// problem; the next feature edit then solved on the old photo's alpha.
+TEST(SolverWorker, ARefusedPhotoEditIsTakenWithTheNextGoodEdit) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  ASSERT_FALSE(problem.alpha.empty());
+  worker.set_problem(problem, core::SolverParams{}, true);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.latest() != nullptr; }));
+  const auto textured = [](const core::Snapshot& s) {
+    return std::count(s.textured.begin(), s.textured.end(), std::uint8_t{1});
+  };
+  ASSERT_GT(textured(*worker.latest()), 0);
+  // Another subject (none: transparent everywhere) with three pairs: refused.
+  core::Problem edited = problem;
+  std::fill(edited.alpha.begin(), edited.alpha.end(), std::uint8_t{0});
+  edited.features.resize(3);
+  worker.set_problem(edited, core::SolverParams{});
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return !worker.status().error.empty(); }));
+  // The fourth pair: the photo edit is taken with it.
+  const std::uint64_t generation = worker.set_features(problem.features);
+  worker.step();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation;
+  }));
+  EXPECT_TRUE(worker.status().error.empty()) << worker.status().error;
+  EXPECT_EQ(textured(*worker.latest()), 0) << "solved on the earlier photo's subject";
+}
+
+// Step pressed when the solve can take no step (converged, or at its limit)
+// was remembered and ran after the next edit, while paused.
+TEST(SolverWorker, AStepAskedOfAFinishedSolveIsForgotten) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  core::SolverParams params;
+  params.iterations = 2;
+  worker.set_problem(problem, params, true);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.status();
+    return s.iteration == 2 && !s.running && !s.busy;
+  }));
+  worker.step(); // nothing to do
+  const std::uint64_t generation = worker.set_features(problem.features); // an edit while paused
+  std::this_thread::sleep_for(1500ms);
+  const auto latest = worker.latest();
+  EXPECT_TRUE(!latest || latest->generation < generation) << "a step ran after the edit without Run or Step";
+  EXPECT_FALSE(worker.status().busy);
+  // Step now asked for is for this edit: it runs.
+  worker.step();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.latest();
+    return s && s->generation == generation;
+  }));
 }

@@ -107,7 +107,7 @@ TEST_F(Hardening, APipeOrADeviceAsAnInputIsRefusedAtOnce) {
   write(work_ / "scene" / "folder-mask.json", doc.dump());
   r = solve(work_ / "scene" / "folder-mask.json");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("masks: is a folder, not a mask"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("masks: is a folder; the mask must be a file"), std::string::npos) << r.err;
 }
 
 // A mask of a million points once ran for minutes (rows x points).

@@ -49,12 +49,45 @@ TEST(Solver, DeformationBeatsTextureOnlyOnKnownBend) {
 }
 
 TEST(Solver, LaplacianModeRunsAndKeepsShapeCloseWithoutRotations) {
+  const SyntheticScene& scene = bent_tube();
   SolverParams params;
   params.deform_mode = DeformMode::Laplacian;
   params.iterations = 5;
-  const Snapshot snap = solve(bent_tube().problem, params);
-  EXPECT_TRUE(snap.V.allFinite());
+  std::vector<Snapshot> steps;
+  const Snapshot snap = solve(scene.problem, params, &steps);
+  ASSERT_TRUE(snap.V.allFinite());
   EXPECT_GT(snap.detail_term, 0.0);
+  // It deforms towards the photo: the features' reprojection falls (by about
+  // 10 %: without rotations the bend is mostly left to the local cameras) ...
+  EXPECT_LT(snap.photo_term, 0.95 * steps.front().photo_term)
+      << "photo term " << steps.front().photo_term << " -> " << snap.photo_term;
+  // ... and keeps the shape close: no vertex moves more than the tube's length.
+  const double diagonal = (scene.problem.mesh.V.colwise().maxCoeff() - scene.problem.mesh.V.colwise().minCoeff()).norm();
+  EXPECT_LT((snap.V - scene.problem.mesh.V).rowwise().norm().maxCoeff(), 0.5 * diagonal);
+}
+
+// One vertex of no face once made every solve fail ("heat geodesics (heat
+// flow): the system matrix is not positive definite").
+TEST(Solver, AnIsolatedVertexIsPinnedAndNamed) {
+  Problem problem = bent_tube().problem;
+  const Eigen::Index nv = problem.mesh.V.rows();
+  problem.mesh.V.conservativeResize(nv + 1, 3);
+  problem.mesh.V.row(nv) = problem.mesh.V.topRows(nv).colwise().mean(); // inside the box: the same normalisation
+  SolverParams params;
+  params.iterations = 3;
+  Solver solver(problem, params);
+  const auto& warnings = solver.warnings();
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.front().find("1 vertex belongs to no face (vertex " + std::to_string(nv) + ")"), std::string::npos)
+      << warnings.front();
+  std::optional<Snapshot> last;
+  for (int k = 0; k < 3; ++k) last = solver.step();
+  ASSERT_TRUE(last);
+  ASSERT_EQ(last->V.rows(), nv + 1);
+  EXPECT_TRUE(last->V.allFinite());
+  EXPECT_NEAR((last->V.row(nv) - problem.mesh.V.row(nv)).norm(), 0.0, 1e-9);
+  const Snapshot without = solve(bent_tube().problem, params);
+  EXPECT_LT((last->V.topRows(nv) - without.V).norm(), 1e-4 * without.V.norm()) << "the other vertices solve as before";
 }
 
 TEST(Solver, LocalDeformCameraEnergyNeverRises) {
