@@ -7,7 +7,7 @@
 # prints where the picture is.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-"$root/scripts/setup.sh"
+"$root/scripts/setup.sh" morphotex # only what the demo runs: the tests build with ./scripts/test.sh
 bin="$root/build/src/cli/morphotex"
 demo="$root/build/demo"
 mkdir -p "$demo"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages morphotex builds, tests and runs with
-# (only those missing), then configures and builds into build/.
+# (only those missing), then configures and builds into build/: every target,
+# or only the targets named as arguments (the demo builds `morphotex` alone).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 
@@ -25,4 +26,6 @@ if ((${#missing[@]})); then
 fi
 
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$root/build" --parallel "$(nproc)"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$root/build" --parallel "$(nproc)" "${targets[@]}"

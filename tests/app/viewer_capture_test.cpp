@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -123,6 +124,34 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   EXPECT_GT(transparent, clear.rgba.size() / 4 / 3);
   ASSERT_EQ(sh(run + " --turntable 3 --screenshot " + (dir / "turn.png").string() + " >/dev/null"), 0);
   for (const char* name : {"turn_000.png", "turn_001.png", "turn_002.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  fs::remove_all(dir);
+}
+
+// `view MESH PHOTO --screenshot PHOTO` overwrote the input photo; a size that
+// wrapped (4294967456x120 read as 160x120) or had junk after it was taken.
+TEST(ViewerCapture, ScreenshotsNeverReplaceAnInputAndSizesAreReadStrictly) {
+  const fs::path dir = fresh("outputs");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path photo = dir / "scene" / "photo.png", mesh = dir / "scene" / "mesh.off";
+  const std::uintmax_t photo_bytes = fs::file_size(photo);
+  const std::string err = (dir / "err.txt").string();
+  const std::string view = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view ";
+  EXPECT_EQ(sh(view + mesh.string() + " " + photo.string() + " --screenshot " + photo.string() + " 2>" + err), 1);
+  std::ifstream in(err);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("is the input"), std::string::npos) << message;
+  EXPECT_EQ(fs::file_size(photo), photo_bytes);
+  const std::string scene = (dir / "scene" / "scene.json").string();
+  EXPECT_EQ(sh(view + scene + " --screenshot " + scene + " 2>/dev/null"), 1);
+  EXPECT_EQ(sh(view + scene + " --screenshot " + (dir / "missing" / "shot.png").string() + " 2>" + err), 1);
+  std::ifstream missing(err);
+  const std::string said((std::istreambuf_iterator<char>(missing)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("no folder " + (dir / "missing").string()), std::string::npos) << said;
+  EXPECT_EQ(said.find(".tmp-"), std::string::npos) << "names a temporary file: " << said;
+  EXPECT_EQ(sh(view + scene + " --size 4294967456x120 --screenshot " + (dir / "a.png").string() + " 2>/dev/null"), 1);
+  EXPECT_EQ(sh(view + scene + " --size 160x120junk --screenshot " + (dir / "b.png").string() + " 2>/dev/null"), 1);
+  EXPECT_EQ(sh(view + scene + " --orbit nan --screenshot " + (dir / "c.png").string() + " 2>/dev/null"), 1);
+  EXPECT_FALSE(fs::exists(dir / "a.png") || fs::exists(dir / "b.png") || fs::exists(dir / "c.png"));
   fs::remove_all(dir);
 }
 

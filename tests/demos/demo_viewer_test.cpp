@@ -82,8 +82,11 @@ TEST(DefaultScene, NoSceneOpensTheElephantOrFallsBackWithAHint) {
     EXPECT_EQ(err.find("elephant demo needs"), std::string::npos) << err;
   }
   // Without the demo (here: an empty examples folder) the generated scene opens, with one hint line.
-  const auto [out, err] = run("MORPHOTEX_EXAMPLES=" + dir.string());
-  EXPECT_NE(out.find("morphotex-default-scene"), std::string::npos) << out;
+  // It is generated into the user's own state folder, never a shared temporary one.
+  const auto [out, err] = run("MORPHOTEX_EXAMPLES=" + dir.string() + " XDG_STATE_HOME=" + (dir / "state").string());
+  EXPECT_NE(out.find("scene: " + (dir / "state" / "morphotex" / "default-scene" / "scene.json").string()),
+            std::string::npos)
+      << out;
   EXPECT_NE(err.find("the elephant demo needs its assets (run scripts/fetch-assets.sh)"), std::string::npos) << err;
   fs::remove_all(dir);
 }
