@@ -3,11 +3,13 @@
 #include "io/image.h"
 #include "io/mesh_io.h"
 #include "io/scene.h"
+#include "io/subject_mask.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <iterator>
+#include <random>
 #include <regex>
 
 #include <filesystem>
@@ -270,4 +272,37 @@ TEST(SubjectMask, AMaskGivesAPhotoWithoutAlphaItsSubject) {
   refused(R"({"polygons": [[[0, -1e308], [1, 0], [1e308, 1e308]]]})", "mask polygon 0 point 0 is -1e+308 pixels");
   refused("12", "bad.json: mask must be a file name");
   fs::remove_all(dir);
+}
+
+// The scanline fill over an edge table against the even-odd rule at every
+// pixel centre, on random polygons that cross themselves and the border.
+TEST(MaskRaster, EdgeTableFillMatchesTheEvenOddRuleAtEveryPixelCentre) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-10.0, 70.0);
+  const int width = 61, height = 47;
+  for (int trial = 0; trial < 40; ++trial) {
+    io::MaskPolygon polygon;
+    const int points = 3 + trial % 9;
+    for (int k = 0; k < points; ++k) {
+      // Some points on pixel-centre rows and columns: the half-open rule's cases.
+      const double x = trial % 3 == 0 ? std::round(coordinate(random)) + 0.5 : coordinate(random);
+      const double y = trial % 4 == 0 ? std::round(coordinate(random)) + 0.5 : coordinate(random);
+      polygon.emplace_back(x, y);
+    }
+    const std::vector<std::uint8_t> mask = io::rasterize_polygons({polygon}, width, height);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        bool inside = false;
+        for (std::size_t k = 0; k < polygon.size(); ++k) {
+          const auto& a = polygon[k];
+          const auto& b = polygon[(k + 1) % polygon.size()];
+          if ((a.y() <= py) == (b.y() <= py)) continue;
+          const double cross = a.x() + (py - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+          if (px >= cross) inside = !inside; // crossings left of the centre: x + 0.5 in [left, right)
+        }
+        ASSERT_EQ(mask[static_cast<std::size_t>(y) * width + x] != 0, inside)
+            << "trial " << trial << " pixel " << x << ", " << y;
+      }
+  }
 }
