@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 
 #include <climits>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -61,6 +63,20 @@ Eigen::Matrix<double, N, 1> vector_of(const json& value, const std::string& wher
   Eigen::Matrix<double, N, 1> v;
   for (int k = 0; k < N; ++k) v(k) = finite_number(value[k], where + "[" + std::to_string(k) + "]");
   return v;
+}
+
+/// A value that came from a float (a slider) written as the float's shortest
+/// decimal (0.6, not 0.6000000238418579); any other double as it is.
+double tidy(double x) {
+  const float f = static_cast<float>(x);
+  if (!std::isfinite(x) || static_cast<double>(f) != x) return x;
+  for (int digits = 1; digits <= 9; ++digits) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
+    const double shortest = std::strtod(text, nullptr);
+    if (static_cast<float>(shortest) == f) return shortest;
+  }
+  return x;
 }
 
 std::string resolve(const std::string& scene_path, const std::string& entry) {
@@ -260,11 +276,11 @@ json scene_to_json(const Scene& scene) {
     doc["features"].push_back(f);
   }
   json params = json::object();
-  if (scene.params.alpha) params["alpha"] = *scene.params.alpha;
-  if (scene.params.beta) params["beta"] = *scene.params.beta;
-  if (scene.params.epsilon) params["epsilon"] = *scene.params.epsilon;
-  if (scene.params.tolerance) params["tolerance"] = *scene.params.tolerance;
-  if (scene.params.silhouette) params["silhouette"] = *scene.params.silhouette;
+  if (scene.params.alpha) params["alpha"] = tidy(*scene.params.alpha);
+  if (scene.params.beta) params["beta"] = tidy(*scene.params.beta);
+  if (scene.params.epsilon) params["epsilon"] = tidy(*scene.params.epsilon);
+  if (scene.params.tolerance) params["tolerance"] = tidy(*scene.params.tolerance);
+  if (scene.params.silhouette) params["silhouette"] = tidy(*scene.params.silhouette);
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
   if (scene.params.silhouette_max_pairs) params["silhouette_max_pairs"] = *scene.params.silhouette_max_pairs;
   if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);

@@ -306,3 +306,18 @@ TEST(MaskRaster, EdgeTableFillMatchesTheEvenOddRuleAtEveryPixelCentre) {
       }
   }
 }
+
+// Parameters from the viewer's float sliders were saved as 0.6000000238418579.
+TEST(SceneIo, ParametersFromFloatSlidersAreSavedAsTheirShortestDecimal) {
+  io::Scene scene;
+  scene.mesh_entry = "mesh.off";
+  scene.image_entry = "photo.png";
+  scene.params.alpha = static_cast<double>(0.6f);
+  scene.params.beta = static_cast<double>(1.7f);
+  scene.params.epsilon = 0.01; // a double typed by hand stays as it is
+  const std::string text = io::scene_to_json(scene).dump();
+  EXPECT_NE(text.find("\"alpha\":0.6,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"beta\":1.7,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"epsilon\":0.01"), std::string::npos) << text;
+  EXPECT_EQ(static_cast<float>(io::scene_to_json(scene)["params"]["alpha"].get<double>()), 0.6f);
+}
