@@ -68,8 +68,10 @@ Eigen::Matrix<double, N, 1> vector_of(const json& value, const std::string& wher
 /// A value that came from a float (a slider) written as the float's shortest
 /// decimal (0.6, not 0.6000000238418579); any other double as it is.
 double tidy(double x) {
+  // Beyond a float's range the cast itself is undefined: such a value came from no slider.
+  if (!std::isfinite(x) || std::abs(x) > std::numeric_limits<float>::max()) return x;
   const float f = static_cast<float>(x);
-  if (!std::isfinite(x) || static_cast<double>(f) != x) return x;
+  if (static_cast<double>(f) != x) return x;
   for (int digits = 1; digits <= 9; ++digits) {
     char text[32];
     std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
