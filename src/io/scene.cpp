@@ -76,7 +76,7 @@ double tidy(double x) {
     char text[32];
     std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
     const double shortest = std::strtod(text, nullptr);
-    if (static_cast<float>(shortest) == f) return shortest;
+    if (std::abs(shortest) <= std::numeric_limits<float>::max() && static_cast<float>(shortest) == f) return shortest;
   }
   return x;
 }
