@@ -1,4 +1,5 @@
 #include "app/background_writer.h"
+#include "core/error.h"
 
 #include "io/atomic_output.h"
 
@@ -66,7 +67,7 @@ void BackgroundWriter::loop(std::stop_token stop) {
           std::filesystem::remove(path, ec);
         }
       } catch (const std::exception& e) {
-        error = e.what();
+        error = describe(e);
       }
     }
     {

@@ -1,5 +1,8 @@
 #include "app/scene_model.h"
 
+#include "app/new_scene.h"
+#include "core/error.h"
+
 #include "app/demo_scenes.h"
 #include "app/file_browser.h"
 #include "io/read_file.h"
@@ -93,7 +96,7 @@ void SceneModel::write_autosave() {
     }
     autosave_writer_.write(autosave_path(), io::scene_to_json(copy).dump(2) + "\n");
   } catch (const std::exception& e) {
-    say(std::string("autosave failed: ") + e.what());
+    say("autosave failed: " + describe(e));
   }
 }
 
@@ -113,7 +116,7 @@ bool SceneModel::restore_autosave() {
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
   } catch (const std::exception& e) {
-    say("could not read " + path + ": " + e.what());
+    say("could not read " + path + ": " + describe(e));
     return false;
   }
 }
@@ -130,7 +133,7 @@ void SceneModel::restart(bool from_original, bool photo_changed) {
                                 : worker_.set_features(io::to_features(scene_));
     if (auto_run_) worker_.run();
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
   }
   history_.clear();
 }
@@ -160,7 +163,8 @@ void SceneModel::report_worker_error() {
 }
 
 bool SceneModel::undo_edit(bool redo) {
-  const std::size_t before = editor_.features().size();
+  const FeatureEditor::Features earlier = editor_.features();
+  const std::size_t before = earlier.size();
   if (!(redo ? editor_.redo() : editor_.undo())) {
     say(redo ? "nothing to redo" : "nothing to undo");
     return false;
@@ -176,8 +180,24 @@ bool SceneModel::undo_edit(bool redo) {
   const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
   if (!outlines_changed) restart(false);
   std::string what;
-  if (features_changed || !outlines_changed)
-    what = std::to_string(editor_.features().size()) + " pairs (were " + std::to_string(before) + ")";
+  const auto& now = editor_.features();
+  std::vector<std::size_t> changed; // with as many pairs as before: which changed (moved or renamed)
+  if (now.size() == before)
+    for (std::size_t j = 0; j < now.size(); ++j)
+      if (now[j].pixel != earlier[j].pixel || now[j].vertex != earlier[j].vertex || now[j].face != earlier[j].face ||
+          now[j].bary != earlier[j].bary || now[j].name != earlier[j].name)
+        changed.push_back(j);
+  if (!changed.empty()) {
+    // Not "17 pairs (were 17)".
+    const auto label = [&](std::size_t j) {
+      return "pair " + std::to_string(j + 1) + (now[j].name.empty() ? "" : " \"" + now[j].name + "\"");
+    };
+    const bool renamed = changed.size() == 1 && now[changed[0]].name != earlier[changed[0]].name;
+    what = changed.size() == 1 ? label(changed[0]) + (renamed ? " renamed" : " moved")
+                               : std::to_string(changed.size()) + " pairs moved";
+  } else if (features_changed || !outlines_changed) {
+    what = std::to_string(now.size()) + " pairs (were " + std::to_string(before) + ")";
+  }
   if (outlines_changed)
     what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
             std::to_string(outlines) + ")";
@@ -279,6 +299,7 @@ void SceneModel::reset_params(bool as_saved) {
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
+  params_.iterations = kNewSceneIterations; // the viewer's own limit, as a new scene starts with
   if (as_saved) io::apply_scene_params(scene_.params, params_);
   apply_params(restart_from_original);
   say(as_saved ? "parameters as saved with the scene" : "default parameters");
@@ -312,7 +333,7 @@ bool SceneModel::write_scene() {
   try {
     io::save_scene(scene_.path, scene_);
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
     return false;
   }
   editor_.mark_saved();
@@ -339,7 +360,7 @@ bool SceneModel::write_scene_as(const std::string& path) {
   try {
     io::check_output_file(target.string(), input_files(false)); // over the scene itself is Save
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
     return false;
   }
   copy.mesh_entry = entry(scene_.mesh_path);
@@ -348,7 +369,7 @@ bool SceneModel::write_scene_as(const std::string& path) {
   try {
     io::save_scene(copy.path, copy);
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
     return false;
   }
   // The edits now live in the new file: the old scene's autosave would bring them back there.

@@ -148,7 +148,8 @@ std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver
     }
     usable = false; // until every part of the edit is taken
     if (photo_pending) {
-      solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features);
+      solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features,
+                        problem.alpha_from_mask);
       photo_pending = false;
     } else if (edit.features) {
       solver->set_features(*edit.features);
@@ -158,7 +159,7 @@ std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver
     solver->set_generation(edit.generation);
     usable = true;
   } catch (const std::exception& e) { // bad_alloc too: the viewer says it and lives on
-    return e.what();
+    return describe(e);
   }
   return {};
 }
@@ -236,7 +237,7 @@ void SolverWorker::loop(std::stop_token stop) {
     } catch (const std::bad_alloc&) {
       error = "not enough memory for this step";
     } catch (const std::exception& e) {
-      error = e.what();
+      error = describe(e);
     }
     std::function<void()> notify;
     {

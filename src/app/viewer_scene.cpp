@@ -60,7 +60,7 @@ bool Viewer::finish_loading() {
     show_loaded(loading_.get(), loading_fresh_);
     return true;
   } catch (const std::exception& e) {
-    say(e.what()); // the open scene stays as it was
+    say(describe(e)); // the open scene stays as it was
     return false;
   }
 }
@@ -167,7 +167,7 @@ void Viewer::export_obj(const std::string& dir) {
                      io::make_report(record, *snapshot_), nullptr);
     say("exported " + (fs::path(dir) / "result.obj").string());
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
   }
 }
 
@@ -181,7 +181,7 @@ void Viewer::export_glb(const std::string& path) {
     io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
     say("exported " + path);
   } catch (const std::exception& e) {
-    say(e.what());
+    say(describe(e));
   }
 }
 

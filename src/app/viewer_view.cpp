@@ -188,7 +188,7 @@ void Viewer::screenshot() {
                     display_.screenshot_transparent);
     say("saved " + path);
   } catch (const std::exception& e) {
-    say(std::string("screenshot failed: ") + e.what());
+    say("screenshot failed: " + describe(e));
   }
 }
 

@@ -50,10 +50,14 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   }
 
   core::Solver solver(io::to_problem(scene), params);
-  for (const auto& warning : solver.warnings()) print("warning: " + warning);
+  std::vector<std::string> warnings = solver.warnings();
+  if (options.silhouette_set && params.silhouette > 0 && !scene.image.has_alpha)
+    warnings.push_back("--silhouette: the photo has no subject (no alpha channel, and the scene has no \"mask\"), "
+                       "so the outline term is off; outline the subject in the viewer or give a mask");
+  for (const auto& warning : warnings) print("warning: " + warning);
 
   io::SolveRecord record = io::start_record(scene, params);
-  record.warnings = solver.warnings();
+  record.warnings = warnings;
   char line[256];
   std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features, alpha %.3g, beta %.3g, epsilon %.3g",
                 options.scene.c_str(), record.vertex_count, record.feature_count, params.alpha, params.beta,

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <new>
 #include <stdexcept>
 #include <stop_token>
 #include <string>
@@ -57,6 +58,13 @@ public:
 
 inline void throw_if_cancelled(const std::stop_token& stop) {
   if (stop.stop_requested()) throw Cancelled();
+}
+
+/// A failure as a person reads it: "not enough memory" rather than the
+/// library's "std::bad_alloc"; any other exception's own message.
+inline std::string describe(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e)) return "not enough memory for this scene";
+  return e.what();
 }
 
 } // namespace morphotex

@@ -852,7 +852,8 @@ void Solver::set_params(const SolverParams& params) {
   state_->restart();
 }
 
-void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features) {
+void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features,
+                       bool alpha_from_mask) {
   auto& s = *state_;
   Problem probe;
   probe.image_width = width;
@@ -866,6 +867,7 @@ void Solver::set_photo(int width, int height, std::vector<std::uint8_t> alpha, s
                      std::to_string(width) + " x " + std::to_string(height));
   const bool same = width == s.problem.image_width && height == s.problem.image_height && alpha == s.problem.alpha;
   s.adopt_features(std::move(features)); // first: it may refuse them, and then nothing changed
+  s.problem.alpha_from_mask = alpha_from_mask;
   s.problem.image_width = width;
   s.problem.image_height = height;
   s.problem.alpha = std::move(alpha);
@@ -959,8 +961,11 @@ const std::vector<std::string>& Solver::warnings() const {
   s.all_warnings.insert(s.all_warnings.end(), s.component_warnings.begin(), s.component_warnings.end());
   if (!s.problem.alpha.empty() &&
       std::all_of(s.problem.alpha.begin(), s.problem.alpha.end(), [](std::uint8_t a) { return a < 128; }))
-    s.all_warnings.push_back("the photo's alpha channel is transparent everywhere: it shows no subject, so no face "
-                             "is textured");
+    s.all_warnings.push_back(s.problem.alpha_from_mask
+                                 ? "the scene's mask covers no pixel of the photo: it shows no subject, so no face is "
+                                   "textured"
+                                 : "the photo's alpha channel is transparent everywhere: it shows no subject, so no "
+                                   "face is textured");
   return s.all_warnings;
 }
 

@@ -41,6 +41,8 @@ struct Problem {
   int image_height = 0;
   std::vector<Feature> features;
   std::vector<std::uint8_t> alpha; ///< optional, row-major width x height: the subject's silhouette
+  /// Where `alpha` comes from, for messages: the photo's own alpha channel, or a mask.
+  bool alpha_from_mask = false;
   /// Optional: the outline term's pairs known in advance (another tool's
   /// contour matching, a benchmark's ground truth), used every step instead
   /// of the term's own search on the alpha. Weighted by params.silhouette;
@@ -187,7 +189,8 @@ public:
   void set_params(const SolverParams& params);
   /// A new photo (its size and alpha silhouette) with its features, whose
   /// pixels are in its frame. \throw InputError (and keeps the old ones) when they do not fit
-  void set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features);
+  void set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features,
+                 bool alpha_from_mask = false);
   /// The generation the next snapshots carry.
   void set_generation(std::uint64_t generation);
 

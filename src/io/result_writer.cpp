@@ -88,7 +88,17 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       {"silhouette_margin", r.params.silhouette_margin},
       {"silhouette", r.params.silhouette},
       {"silhouette_max_pairs", r.params.silhouette_max_pairs},
+      // With these, the report holds every setting a run used: it can be run again.
+      {"silhouette_reach", r.params.silhouette_reach},
+      {"arap_iterations", r.params.arap_iterations},
+      {"tikhonov", r.params.tikhonov},
+      {"geodesic_tolerance", r.params.geodesic_tolerance},
+      {"linear_solver", core::to_string(r.params.linear_solver)},
   };
+  if (const auto& cam = r.params.known_camera)
+    report["params"]["known_camera"] = {
+        {"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
+        {"c", {cam->c(0), cam->c(1)}}};
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;
   report["converged"] = r.converged;

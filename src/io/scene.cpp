@@ -257,6 +257,7 @@ core::Problem to_problem(const Scene& scene) {
   problem.image_width = scene.image.width;
   problem.image_height = scene.image.height;
   if (scene.image.has_alpha) problem.alpha = scene.image.alpha();
+  problem.alpha_from_mask = !scene.mask.empty();
   problem.features = to_features(scene);
   return problem;
 }

@@ -1,6 +1,7 @@
 // The viewer's model without a window: snapshot adoption by generation and
 // mesh, Reset, a switch of scene, edits while a step runs, undo across a
 // switch, outlines and the autosave.
+#include "app/new_scene.h"
 #include "app/scene_model.h"
 #include "app/wait_for.h"
 #include "core/synthetic_scene.h"
@@ -280,8 +281,9 @@ TEST(SceneModel, AfterStepOrPauseAnEditWaitsForRun) {
   EXPECT_FALSE(model.auto_run());
   model.editor().remove(0);
   model.restart(false);
-  std::this_thread::sleep_for(200ms);
+  std::this_thread::sleep_for(1000ms);
   EXPECT_FALSE(model.worker().status().running) << "an edit after Step must not start the solver";
+  EXPECT_FALSE(model.take_snapshot()) << "a step of the edit was taken without Run or Step";
   model.run();
   EXPECT_TRUE(model.auto_run());
   ASSERT_TRUE(wait_for([&] { return model.take_snapshot() && model.snapshot()->iteration >= 2; }));
@@ -307,5 +309,45 @@ TEST(SceneModel, AnAutosaveThatIsAPipeOrTooDeepIsRefusedAtOnce) {
   EXPECT_FALSE(model.restore_autosave());
   EXPECT_NE(model.message().find("nested deeper than 64 levels"), std::string::npos) << model.message();
   EXPECT_EQ(model.editor().features().size(), model.scene().features.size()) << "the scene's own features stay";
+  fs::remove_all(dir);
+}
+
+// Step on a solve at its limit was remembered and replayed after the next edit.
+TEST(SceneModel, StepOnAFinishedSolveIsNotReplayedAfterAnEdit) {
+  const fs::path dir = fresh("replay");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  model.mutable_params().iterations = 1;
+  model.restart(true);
+  model.step_once();
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  ASSERT_TRUE(wait_for([&] { return !model.worker().status().busy; }));
+  model.step_once(); // at the limit: nothing to do
+  model.editor().remove(0);
+  model.restart(false);
+  std::this_thread::sleep_for(1000ms);
+  EXPECT_FALSE(model.take_snapshot()) << "the Step pressed before the edit ran after it";
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
+
+// Defaults once set 20 iterations where a new scene starts with 100; an undo
+// of a move said "17 pairs (were 17)".
+TEST(SceneModel, DefaultsKeepTheViewersLimitAndUndoSaysWhatChanged) {
+  const fs::path dir = fresh("defaults");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  model.mutable_params().iterations = 7;
+  model.reset_params(false);
+  EXPECT_EQ(model.params().iterations, app::kNewSceneIterations);
+  const auto before = model.editor().features();
+  model.editor().move_pixel(2, before[2].pixel + Eigen::Vector2d(5, 5));
+  model.restart(false);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.message(), "undone: pair 3 moved") << model.message();
+  model.editor().rename(1, "left ear");
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.message(), "undone: pair 2 renamed") << model.message();
+  model.flush_autosave();
   fs::remove_all(dir);
 }

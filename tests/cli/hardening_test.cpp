@@ -474,6 +474,43 @@ TEST_F(Hardening, APhotoWithNoSubjectIsWarnedAbout) {
   const Outcome r = solve(with_photo("clear.tga", tga));
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("warning: the photo's alpha channel is transparent everywhere"), std::string::npos) << r.out;
+  // A mask that covers no pixel is named as the mask, not as the photo's alpha.
+  json doc = scene_;
+  doc["mask"] = {{"polygons", {{{-50.0, -50.0}, {-10.0, -50.0}, {-10.0, -10.0}}}}};
+  const Outcome m = solve(write_scene(doc));
+  EXPECT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(m.out.find("warning: the scene's mask covers no pixel of the photo"), std::string::npos) << m.out;
+  EXPECT_EQ(m.out.find("alpha channel"), std::string::npos) << m.out;
+}
+
+// --silhouette on a photo with neither alpha nor mask was silently ignored.
+TEST_F(Hardening, AnOutlineWeightWithoutASubjectIsWarnedAbout) {
+  std::string tga = std::string{0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0} + le16(800) + le16(600) + std::string{24, 0};
+  for (int k = 0; k < 800 * 600; ++k) tga += std::string{0x40, 0x50, 0x60};
+  const fs::path scene = with_photo("opaque.tga", tga);
+  Outcome r = solve(scene, "--silhouette 5");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("warning: --silhouette: the photo has no subject"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(out() / "report.json").find("--silhouette: the photo has no subject"), std::string::npos);
+  r = solve(scene);
+  EXPECT_EQ(r.out.find("--silhouette"), std::string::npos) << "no warning when the flag is not given: " << r.out;
+}
+
+// report.json holds every setting of the run, so that it can be run again.
+TEST_F(Hardening, TheReportHoldsEverySettingOfTheRun) {
+  const Outcome r = solve(scene_path(), "--linear-solver ldlt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json params = json::parse(slurp(out() / "report.json"))["params"];
+  EXPECT_EQ(params["linear_solver"], "ldlt");
+  for (const char* key : {"silhouette_reach", "arap_iterations", "tikhonov", "geodesic_tolerance", "bending",
+                          "grazing_angle", "silhouette_margin", "silhouette_max_pairs", "global_camera"})
+    EXPECT_TRUE(params.contains(key)) << key;
+  json doc = scene_;
+  doc["camera"] = {{"M", {{100.0, 0.0, 0.0}, {0.0, -100.0, 0.0}}}, {"c", {400.0, 300.0}}};
+  ASSERT_EQ(solve(write_scene(doc)).code, 0);
+  const json known = json::parse(slurp(out() / "report.json"))["params"]["known_camera"];
+  EXPECT_DOUBLE_EQ(known["M"][1][1].get<double>(), -100.0);
+  EXPECT_DOUBLE_EQ(known["c"][0].get<double>(), 400.0);
 }
 
 // Read as other tools write them: a pixel a rounding error outside the photo.

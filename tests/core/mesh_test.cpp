@@ -122,3 +122,9 @@ TEST(Operators, CotanLaplacianIsExactOnLinearFunctions) {
   for (int j = 1; j < 8; ++j)
     for (int i = 1; i < 8; ++i) EXPECT_NEAR(Kf(j * 9 + i), 0.0, 1e-12); // interior vertices
 }
+
+// The viewer's status bar once showed a raw "std::bad_alloc".
+TEST(Errors, AFailedAllocationIsSaidInWords) {
+  EXPECT_EQ(morphotex::describe(std::bad_alloc()), "not enough memory for this scene");
+  EXPECT_EQ(morphotex::describe(morphotex::InputError("cow.off: line 3")), "cow.off: line 3");
+}
