@@ -91,8 +91,12 @@ RobustCameraFit fit_robust_camera(const Eigen::MatrixXd& X, const Eigen::MatrixX
       residual[j] = (cam.project(X.row(j).transpose()) - pixels.row(j).transpose()).norm();
     std::vector<double> sorted = residual;
     std::nth_element(sorted.begin(), sorted.begin() + P / 2, sorted.end());
-    // MAD scale, floored so that exact data does not make every weight 0 or 1 by noise.
-    const double sigma = std::max(1.4826 * sorted[P / 2], 0.25);
+    // The scale from the median residual, floored so that exact data does not
+    // make every weight 0 or 1 by noise. The residuals are 2-D norms: for
+    // Gaussian pixel noise of sigma per axis they are Rayleigh distributed,
+    // median sigma sqrt(2 ln 2), not the 1-D MAD's sigma / 1.4826.
+    constexpr double kRayleighMedian = 1.1774100225154747; // sqrt(2 ln 2)
+    const double sigma = std::max(sorted[P / 2] / kRayleighMedian, 0.25);
     Eigen::VectorXd next(P);
     for (Eigen::Index j = 0; j < P; ++j) {
       const double r = residual[j];
