@@ -28,12 +28,14 @@ capture() { xvfb-run -a -s "-screen 0 1600x900x24" "$bin" view "$@" --size 420x3
 cp "$tmp/result/preview.png" "$out/default-scene.png"
 cp "$tmp/texture-only/preview.png" "$out/default-scene-texture-only.png"
 
-# The whole viewer window on the elephant demo, once the solver has converged.
-xvfb-run -a -s "-screen 0 1600x900x24" bash -c '
+# The whole viewer window on the elephant demo, once the solver has converged;
+# opened by a relative name from the source folder, so that the status bar
+# shows no path of this machine.
+(cd "$root" && xvfb-run -a -s "-screen 0 1600x900x24" bash -c '
   "$1" view "$2" >/dev/null 2>&1 &
   sleep 10
   import -window root "$3"
-  kill $!' _ "$bin" "$root/examples/elephant.json" "$out/viewer.png"
+  kill $!' _ "$bin" "examples/elephant.json" "$out/viewer.png")
 
 # name | orbit degrees | elevation ("" keeps the photo's)
 demos=("elephant -50 10" "bull 40 10" "camel -50 10" "bottle 50 25")
@@ -83,7 +85,8 @@ PY
   echo "| bottle | 1,441 | 40 | 3 | 12.52 s |"
   echo "| woman | 4,865 | 70 | 4 | 15.24 s |"
   echo
-  echo "Measured by \`scripts/gallery.sh\` (Google Benchmark \`BM_DemoSolve\`, one thread) on"
+  echo "Measured by \`scripts/gallery.sh\` at commit $(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD -- src || echo ' (with local changes)'),"
+  echo "$(date -u +%Y-%m-%d) (Google Benchmark \`BM_DemoSolve\`, one thread) on"
   echo "$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; errors are the mean distance, under the"
   echo "global camera, from each feature's point on the result to its pixel (\`report.json\`)."
   echo
