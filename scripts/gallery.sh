@@ -10,7 +10,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="$root/build/src/cli/morphotex"
 out="$root/docs/images"
-command -v convert >/dev/null || {
+command -v import >/dev/null || { # import: ImageMagick itself (a convert alone may be another program)
   sudo_cmd=()
   [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
   "${sudo_cmd[@]}" apt-get update -qq

@@ -2,6 +2,8 @@
 
 #include "io/image.h"
 #include "io/mesh_io.h"
+#include "io/read_file.h"
+#include "io/scene.h"
 
 #include <filesystem>
 
@@ -64,24 +66,57 @@ OpenPlan plan_open(const std::vector<std::string>& paths, const std::string& cur
   return plan;
 }
 
+namespace {
+
+/// The k-th name a new scene of `mesh` and `photo` may take (stems, no
+/// extension): MESH, MESH-PHOTO, MESH-PHOTO-2, ...
+std::string candidate_name(const std::string& mesh, const std::string& photo, int k) {
+  const std::string stem = fs::path(mesh).stem().string();
+  if (k == 0) return stem;
+  const std::string both = stem + "-" + fs::path(photo).stem().string();
+  return k == 1 ? both : both + "-" + std::to_string(k);
+}
+
+} // namespace
+
 std::string new_scene_path(const std::string& mesh, const std::string& photo) {
   const fs::path folder = fs::absolute(mesh).parent_path();
-  const std::string stem = fs::path(mesh).stem().string();
-  const auto free = [&](const std::string& name) {
-    return !fs::exists(folder / (name + ".json")) && !fs::exists(folder / (name + ".autosave.json"));
-  };
-  if (free(stem)) return (folder / (stem + ".json")).string();
-  const std::string both = stem + "-" + fs::path(photo).stem().string();
-  if (free(both)) return (folder / (both + ".json")).string();
-  for (int k = 2;; ++k)
-    if (free(both + "-" + std::to_string(k))) return (folder / (both + "-" + std::to_string(k) + ".json")).string();
+  for (int k = 0;; ++k) {
+    const std::string name = candidate_name(mesh, photo, k);
+    if (!fs::exists(folder / (name + ".json")) && !fs::exists(folder / (name + ".autosave.json")))
+      return (folder / (name + ".json")).string();
+  }
+}
+
+std::optional<std::string> unsaved_scene_path(const std::string& mesh, const std::string& photo) {
+  const fs::path folder = fs::absolute(mesh).parent_path();
+  std::error_code ec;
+  // The names new scenes took, up to the first free one: an autosave among
+  // them without its scene file, of these very files, is an unsaved new scene.
+  for (int k = 0;; ++k) {
+    const std::string name = candidate_name(mesh, photo, k);
+    const fs::path scene = folder / (name + ".json"), autosave = folder / (name + ".autosave.json");
+    const bool saved = fs::exists(scene, ec), unsaved = fs::exists(autosave, ec);
+    if (!saved && !unsaved) return std::nullopt;
+    if (saved || !unsaved) continue;
+    try {
+      const io::Scene edits =
+          io::parse_scene(scene.string(), io::read_file(autosave.string(), "autosave", io::kMaxJsonBytes));
+      std::error_code same;
+      if (fs::equivalent(edits.mesh_path, mesh, same) && fs::equivalent(edits.image_path, photo, same))
+        return scene.string();
+    } catch (const std::exception&) {
+      // Not an autosave of these files: not this scene.
+    }
+  }
 }
 
 io::Scene new_scene(const std::string& mesh, const std::string& photo) {
   io::Scene scene;
   scene.mesh = io::load_mesh(mesh);
   io::set_photo(scene, io::load_image(photo, false));
-  scene.path = new_scene_path(mesh, photo);
+  // An unsaved new scene of the same files, closed with its edits in its autosave, is that scene again.
+  scene.path = unsaved_scene_path(mesh, photo).value_or(new_scene_path(mesh, photo));
   const fs::path folder = fs::path(scene.path).parent_path();
   scene.mesh_path = fs::absolute(mesh).string();
   scene.image_path = fs::absolute(photo).string();

@@ -5,6 +5,7 @@
 
 #include "io/scene.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,11 @@ struct OpenPlan {
 /// mesh, or MESH-STEM-PHOTO-STEM[-K].json when that name (or its autosave)
 /// is taken: never an existing file.
 [[nodiscard]] std::string new_scene_path(const std::string& mesh, const std::string& photo);
+
+/// The scene a new scene of these files was given before, when it was never
+/// saved but its edits wait in its autosave (the viewer was closed or
+/// killed): `view MESH PHOTO` again opens that scene with its edits.
+[[nodiscard]] std::optional<std::string> unsaved_scene_path(const std::string& mesh, const std::string& photo);
 
 /// The iteration limit a new scene starts with (saved with it).
 inline constexpr int kNewSceneIterations = 100;

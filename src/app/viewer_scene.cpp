@@ -31,9 +31,10 @@ void Viewer::start_new_scene(const std::string& mesh, const std::string& photo) 
 void Viewer::show_loaded(io::Scene scene, bool fresh) {
   adopt_scene(std::move(scene));
   if (fresh) {
-    restart(true);
     say("new scene " + scene_.path + " (not saved yet): click the mesh, then the photo, to add a pair; "
         "4 pairs or more solve");
+    (void)restore_autosave(); // an unsaved new scene of the same files, opened again: its edits come back
+    restart(true);
     return;
   }
   if (!is_demo()) recent_.add(scene_.path);

@@ -5,6 +5,7 @@
 #include "core/synthetic_scene.h"
 #include "io/image.h"
 #include "io/mesh_io.h"
+#include "io/scene.h"
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,42 @@ TEST(NewScene, ANewSceneHasTheFilesAndNoFeatures) {
   EXPECT_EQ(scene.params.iterations, kNewSceneIterations);
   EXPECT_FALSE(fs::exists(scene.path)) << "nothing is written until the user saves";
   EXPECT_THROW((void)new_scene((dir / "missing.off").string(), (dir / "photos" / "tube.png").string()), std::exception);
+  fs::remove_all(dir);
+}
+
+// An unsaved new scene whose viewer was closed could not be found again:
+// `view MESH PHOTO` made a fresh scene beside its autosave.
+TEST(NewScene, AnUnsavedNewSceneOfTheSameFilesIsOpenedAgain) {
+  const fs::path dir = fs::temp_directory_path() / "morphotex_new_scene_unsaved";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const core::SyntheticScene synthetic = core::make_bent_tube_scene();
+  io::save_mesh((dir / "tube.obj").string(), synthetic.problem.mesh);
+  io::Image photo;
+  photo.width = 64;
+  photo.height = 48;
+  photo.rgba.assign(64 * 48 * 4, 200);
+  io::save_png((dir / "tube.png").string(), photo);
+  io::save_png((dir / "other.png").string(), photo);
+  const std::string mesh = (dir / "tube.obj").string(), image = (dir / "tube.png").string();
+  EXPECT_FALSE(unsaved_scene_path(mesh, image));
+  // The first session: a new scene, closed unsaved, its edits in its autosave.
+  io::Scene first = new_scene(mesh, image);
+  ASSERT_EQ(first.path, (dir / "tube.json").string());
+  io::FeatureSpec pair;
+  pair.vertex = 3;
+  pair.pixel = {10, 20};
+  first.features = {pair};
+  std::ofstream(dir / "tube.autosave.json") << io::scene_to_json(first).dump(2);
+  // The same files again: the same scene; another photo: a new one.
+  EXPECT_EQ(unsaved_scene_path(mesh, image), (dir / "tube.json").string());
+  EXPECT_EQ(new_scene(mesh, image).path, (dir / "tube.json").string());
+  EXPECT_FALSE(unsaved_scene_path(mesh, (dir / "other.png").string()));
+  EXPECT_EQ(new_scene(mesh, (dir / "other.png").string()).path, (dir / "tube-other.json").string());
+  // Once saved, it is a scene of its own, opened as one: a new scene takes the next name.
+  std::ofstream(dir / "tube.json") << "{}";
+  EXPECT_FALSE(unsaved_scene_path(mesh, image));
+  EXPECT_EQ(new_scene(mesh, image).path, (dir / "tube-tube.json").string());
   fs::remove_all(dir);
 }
 
