@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command (and CI's): installs, fetches the real assets,
 # builds, runs the core, io and command-line tests again under AddressSanitizer
-# + UndefinedBehaviorSanitizer, runs each fuzz harness briefly, and runs every
+# + UndefinedBehaviorSanitizer, runs each fuzz harness briefly, installs the
+# Khronos glTF validator (npm), and runs every
 # test of the Release build.
 #   MORPHOTEX_FUZZ_RUNS (default 20000): inputs per fuzz harness, from a fixed
 #   seed; MORPHOTEX_FUZZ_SECONDS (default 60) caps each; 0 seconds skips fuzzing
@@ -10,6 +11,17 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/setup.sh"
 "$root/scripts/fetch-assets.sh"
+
+# The Khronos glTF validator, from the npm registry, for the test that result.glb passes it.
+if ! command -v npm >/dev/null; then
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+mkdir -p "$root/build/gltf-validator"
+cp "$root/tests/gltf/package.json" "$root/build/gltf-validator/package.json"
+npm install --prefix "$root/build/gltf-validator" --no-audit --no-fund --loglevel=error >/dev/null
+export MORPHOTEX_REQUIRE_VALIDATOR=1
 
 if [[ "${MORPHOTEX_SKIP_SANITIZERS:-0}" != 1 ]]; then
   echo "test: core, io and command-line tests under ASan + UBSan (build-asan/)"

@@ -34,6 +34,11 @@ morphotex_test(cli_tests
   cli/hardening_test.cpp
 )
 add_dependencies(cli_tests morphotex)
+# result.glb against the Khronos glTF validator (npm's gltf-validator, which
+# scripts/test.sh installs into build/gltf-validator); skipped without it.
+add_test(NAME GltfValidator.ResultGlbPasses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf/gltf_validator_test.sh $<TARGET_FILE:morphotex>)
+set_tests_properties(GltfValidator.ResultGlbPasses PROPERTIES SKIP_RETURN_CODE 77
+  ENVIRONMENT "GLTF_VALIDATOR=${PROJECT_BINARY_DIR}/gltf-validator")
 
 # The demo scenes on the fetched assets (examples/).
 morphotex_test(demo_tests demos/demo_scenes_test.cpp)
