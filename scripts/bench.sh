@@ -9,6 +9,10 @@ out=$(mktemp -d)
 for size in 0 1 2 3; do
   "$bin" --benchmark_filter="BM_(FirstStep|Step|StepKeepingDistances)/$size(/|\$)" --benchmark_format=json >"$out/$size.json"
 done
+commit=$(git -C "$root" rev-parse --short HEAD)
+git -C "$root" diff --quiet HEAD -- src bench || commit="$commit (with local changes)"
+echo "Measured by \`scripts/bench.sh\` at commit $commit, $(date -u +%Y-%m-%d), on $(lscpu | sed -n 's/^Model name: *//p' | head -1), one thread."
+echo
 python3 - "$out" <<'PY'
 import json, sys, glob, os
 rows = {}
