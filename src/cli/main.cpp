@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
@@ -19,8 +21,36 @@
 
 using namespace morphotex;
 
+namespace {
+
+std::atomic<bool> leaving{false};
+
+/// A library that ends the process by itself while morphotex works does so
+/// for want of memory (libgomp exits with 1 when it cannot start a thread
+/// under `ulimit -v`): said as such, with the machine's exit code.
+void on_unexpected_exit() {
+  if (leaving) return;
+  std::fputs("morphotex: not enough memory (a library ended the run: see its message above)\n", stderr);
+  std::_Exit(kExitEnvironment);
+}
+
+/// Leaves at once after a failure of the machine: with memory exhausted the
+/// libraries' own exit handlers can wait for ever (OpenBLAS's threads).
+[[noreturn]] int leave_now(int code) {
+  leaving = true;
+  std::cout.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
   core::keep_freed_memory();
+  std::atexit(on_unexpected_exit);
+  struct Leaving { // every return from main is an expected exit
+    ~Leaving() { leaving = true; }
+  } expected_exit;
   CLI::App app{"morphotex: texture and deform a triangle mesh from one casual photo"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", "morphotex " MORPHOTEX_VERSION);
@@ -104,6 +134,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    core::reserve_blas_workspace();
     if (*solve_cmd) {
       solve.params.deform = !no_deform;
       solve.params.deform_mode = *io::parse_deform_mode(deform_mode); // checked above
@@ -140,7 +171,7 @@ int main(int argc, char** argv) {
 #endif
   } catch (const EnvironmentError& e) {
     std::cerr << "morphotex: " << e.what() << std::endl;
-    return kExitEnvironment;
+    return leave_now(kExitEnvironment);
   } catch (const GlError& e) {
     std::cerr << "morphotex: graphics: " << e.what() << std::endl;
     return kExitEnvironment;
@@ -149,7 +180,7 @@ int main(int argc, char** argv) {
     return kExitInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "morphotex: not enough memory for this scene" << std::endl;
-    return kExitEnvironment;
+    return leave_now(kExitEnvironment);
   } catch (const std::filesystem::filesystem_error& e) {
     // A path the file system refuses: a symlink loop, a name too long, no permission.
     std::cerr << "morphotex: " << e.path1().string() << ": " << e.code().message() << std::endl;

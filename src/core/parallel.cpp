@@ -5,8 +5,14 @@
 #include <thread>
 #include <vector>
 
+#include "core/error.h"
+
 #include <dlfcn.h>
 #include <malloc.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+
+#include <string>
 
 namespace morphotex::core {
 
@@ -40,12 +46,42 @@ void limit_blas_threads() {
 }
 
 namespace {
+/// Under an address-space limit every parallel_for runs on one thread: each
+/// thread that calls the BLAS at the same time needs a workspace of its own.
+std::atomic<bool> one_workspace{false};
+} // namespace
+
+void reserve_blas_workspace() {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
+  limit_blas_threads(); // one BLAS thread: one workspace
+  one_workspace = true;
+  // Room for the workspace and what the first steps allocate beside it.
+  constexpr std::size_t kRoom = std::size_t{192} << 20;
+  void* probe = ::mmap(nullptr, kRoom, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (probe == MAP_FAILED)
+    throw EnvironmentError("not enough memory: the address-space limit (ulimit -v) of " +
+                           std::to_string(limit.rlim_cur >> 20) +
+                           " MiB leaves no room for the linear algebra's workspace (128 MiB)");
+  ::munmap(probe, kRoom);
+  // A 1 x 1 Cholesky factorisation: OpenBLAS maps its workspace and keeps it.
+  using Potrf = void (*)(const char*, const int*, double*, const int*, int*);
+  if (const auto potrf = reinterpret_cast<Potrf>(dlsym(RTLD_DEFAULT, "dpotrf_"))) {
+    const int n = 1;
+    int info = 0;
+    double a = 1;
+    potrf("L", &n, &a, &n, &info);
+  }
+}
+
+namespace {
 std::atomic<int> requested_threads{0};
 }
 
 void set_thread_count(int threads) { requested_threads = std::max(0, threads); }
 
 int thread_count() {
+  if (one_workspace) return 1;
   const int requested = requested_threads.load();
   if (requested > 0) return requested;
   return std::max(1u, std::thread::hardware_concurrency());

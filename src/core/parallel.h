@@ -23,6 +23,15 @@ void limit_blas_threads();
 /// once, early in main; the library never calls it itself.
 void keep_freed_memory();
 
+/// Under an address-space limit (`ulimit -v`), makes the BLAS take its
+/// workspace now, while the process is small: OpenBLAS maps 128 MiB per
+/// thread on first use and, when that mapping fails later, retries for ever.
+/// Under such a limit parallel_for then runs on one thread (each thread that
+/// calls the BLAS at once needs a workspace of its own). Without a limit it
+/// does nothing. Call once, early in main.
+/// \throw EnvironmentError "not enough memory: ..." when the limit leaves no room for it
+void reserve_blas_workspace();
+
 /// Calls body(begin, end) on disjoint chunks covering [0, n), in parallel.
 /// Small ranges run on the calling thread.
 void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,

@@ -132,6 +132,21 @@ TEST_F(Hardening, ASymlinkAsTheOutputFolderIsNamedAsOne) {
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(out())));
 }
 
+// Under a tight address-space limit the solve spun for ever in OpenBLAS's
+// allocator (or hung in the libraries' exit handlers after "not enough memory").
+TEST_F(Hardening, ATightAddressSpaceLimitEndsWithNotEnoughMemory) {
+  if (std::getenv("ASAN_OPTIONS"))
+    GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: it cannot run under ulimit -v";
+  for (const char* limit : {"300000", "450000"}) {
+    const Outcome r = run(solve_args(scene_path()), work_, std::string("ulimit -v ") + limit + "; timeout 60 ");
+    EXPECT_EQ(r.code, 2) << "ulimit -v " << limit << ": " << r.err;
+    EXPECT_NE(r.err.find("not enough memory"), std::string::npos) << r.err;
+  }
+  // With room for it, the same solve runs (one thread, the workspace taken first).
+  const Outcome r = run(solve_args(scene_path()), work_, "ulimit -v 700000; timeout 120 ");
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 } // namespace
 
 // 1. Data loss: a folder that merely holds a report.json is not an earlier result.
