@@ -32,11 +32,13 @@ const Eigen::MatrixXd& Viewer::shape() const {
   return (snapshot_ && !display_.show_original) ? snapshot_->V : scene_.mesh.V;
 }
 
-Viewer::PhotoFrame Viewer::photo_frame(double width, double height) const {
+Viewer::PhotoFrame Viewer::photo_frame(double width, double height, bool model_only) const {
   // The photo and the model as the global camera sees it, whichever reaches
   // farther, with a margin: nothing of either is cut off.
   PhotoFrame f{0, 0, double(scene_.image.width), double(scene_.image.height)};
-  if (global_bounds_) {
+  if (model_only && global_bounds_) {
+    f = *global_bounds_;
+  } else if (global_bounds_) {
     f.x0 = std::min(f.x0, global_bounds_->x0), f.y0 = std::min(f.y0, global_bounds_->y0);
     f.x1 = std::max(f.x1, global_bounds_->x1), f.y1 = std::max(f.y1, global_bounds_->y1);
   }
@@ -70,9 +72,17 @@ void Viewer::reset_view() {
   display_.global_view = false;
 }
 
+void Viewer::leave_global_view() {
+  if (!display_.global_view) return;
+  display_.global_view = false;
+  if (!snapshot_) return;
+  camera_.look_along(snapshot_->global_camera.view_direction());
+  camera_.frame(shape(), view_rect_.z / std::max(1.0f, view_rect_.w));
+}
+
 void Viewer::matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
   if (display_.global_view && snapshot_) {
-    const PhotoFrame f = photo_frame(width, height);
+    const PhotoFrame f = photo_frame(width, height, framing_model_);
     core::AffineCamera cam = snapshot_->global_camera;
     cam.c -= Eigen::Vector2d(f.x0, f.y0);
     CameraController::photo_matrices(cam, f.x1 - f.x0, f.y1 - f.y0, shape(), mv, proj);
@@ -184,6 +194,12 @@ void Viewer::screenshot() {
   const std::string path = (folder / ("morphotex-" + timestamp() + ".png")).string();
   try {
     fs::create_directories(folder); // throws in a read-only folder: said, not fatal
+    // A picture of the model: in the photo's view it is framed as the model, not the whole photo.
+    framing_model_ = true;
+    struct Restore {
+      bool& flag;
+      ~Restore() { flag = false; }
+    } restore{framing_model_};
     save_screenshot(path, int(view_rect_.z) * display_.screenshot_scale, int(view_rect_.w) * display_.screenshot_scale,
                     display_.screenshot_transparent);
     say("saved " + path);
@@ -225,12 +241,12 @@ void Viewer::handle_view_input() {
       }
     } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
-        display_.global_view = false;
+        leave_global_view();
         user_moved_view_ = true;
         camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
       }
     } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
-      display_.global_view = false;
+      leave_global_view();
       camera_.pan(io.MouseDelta.x, io.MouseDelta.y, view_rect_.w);
     }
   }
@@ -255,7 +271,7 @@ void Viewer::handle_view_input() {
       !ImGui::IsMouseDown(ImGuiMouseButton_Middle))
     view_dragging_ = false;
   if (over_view && !io.WantCaptureMouse && io.MouseWheel != 0) {
-    display_.global_view = false;
+    leave_global_view();
     camera_.zoom(io.MouseWheel);
   }
 }

@@ -140,11 +140,16 @@ private:
   struct PhotoFrame {
     double x0, y0, x1, y1;
   };
-  [[nodiscard]] PhotoFrame photo_frame(double width, double height) const;
+  /// The part of the photo plane the global view shows: the photo and the
+  /// model, or with `model_only` the model alone (an F12 screenshot), with a margin.
+  [[nodiscard]] PhotoFrame photo_frame(double width, double height, bool model_only = false) const;
   /// The model's extent in photo pixels under the global camera (for photo_frame); per snapshot.
   void update_global_bounds();
   /// Frames the model from the front (R): the viewport filled, with a margin.
   void reset_view();
+  /// Leaves the photo's view for the orbit camera looking the same way and
+  /// framed, so that the first drag or wheel after G starts from what is shown.
+  void leave_global_view();
   void matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const;
   /// Where a 3D point lands in the 3D view (screen pixels), or nothing if behind.
   [[nodiscard]] std::optional<ImVec2> to_screen(const Eigen::Vector3d& p) const;
@@ -211,6 +216,7 @@ private:
   std::vector<std::pair<int, int>> keys_;
   glm::mat4 frame_view_projection_{1.0f};
   std::optional<PhotoFrame> global_bounds_;
+  bool framing_model_ = false; ///< an F12 screenshot of the global view frames the model, not the photo
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
   core::DrawArrays original_draw_; ///< the scene's own shape as drawn (Show original), made with its first upload
   double upload_ms_ = 0;

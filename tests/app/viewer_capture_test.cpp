@@ -405,6 +405,48 @@ TEST(ViewerInput, EditsOfAKilledViewerAreRestoredWhenTheSceneOpensAgain) {
   fs::remove_all(dir);
 }
 
+// After G (the photo's view) the first wheel notch jumped back to the orbit
+// camera of before; F12 in the photo's view framed the whole photo, so the
+// model filled a fraction of the picture.
+TEST(ViewerInput, LeavingThePhotosViewStartsFromItAndF12FramesTheModel) {
+  const fs::path dir = fresh("leave_global");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 698 447 key F12
+    sleep 2
+    xdotool key r
+    sleep 0.5
+    xdotool mousedown 1
+    for x in 720 760 800 840 880 900; do xdotool mousemove $x 447; sleep 0.05; done
+    xdotool mouseup 1
+    sleep 0.5
+    xdotool key g
+    sleep 0.5
+    xdotool click 5
+    sleep 0.5
+    xdotool key F12
+    sleep 2
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string(),
+                           script),
+            0);
+  std::vector<fs::path> shots;
+  for (const auto& e : fs::directory_iterator(dir / "scene" / "screenshots")) shots.push_back(e.path());
+  std::sort(shots.begin(), shots.end());
+  ASSERT_EQ(shots.size(), 2u) << slurp(dir / "viewer.log");
+  const io::Image photo_view = io::load_image(shots[0].string()), after_wheel = io::load_image(shots[1].string());
+  const Box a = model_box(photo_view), b = model_box(after_wheel);
+  EXPECT_GT(std::max(a.width_share(photo_view), a.height_share(photo_view)), 0.75) << "the model framed, not the photo";
+  // One notch out from the photo's view: the model seen the same way, a little smaller.
+  const double aspect_a = double(a.x1 - a.x0) / (a.y1 - a.y0), aspect_b = double(b.x1 - b.x0) / (b.y1 - b.y0);
+  EXPECT_NEAR(aspect_b / aspect_a, 1.0, 0.25) << "the view jumped: aspect " << aspect_a << " -> " << aspect_b;
+  fs::remove_all(dir);
+}
+
 // The photo panel's outline tool: clicks around the subject, Enter closes
 // the outline, Ctrl+S saves it as the scene's mask; Ctrl+Z takes it back.
 TEST(ViewerInput, ASubjectOutlineDrawnOnThePhotoIsSavedAsTheScenesMask) {

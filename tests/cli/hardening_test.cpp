@@ -137,10 +137,16 @@ TEST_F(Hardening, ASymlinkAsTheOutputFolderIsNamedAsOne) {
 TEST_F(Hardening, ATightAddressSpaceLimitEndsWithNotEnoughMemory) {
   if (std::getenv("ASAN_OPTIONS"))
     GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: it cannot run under ulimit -v";
-  for (const char* limit : {"300000", "450000"}) {
+  // Too little for the libraries themselves: said at once.
+  const Outcome small = run(solve_args(scene_path()), work_, "ulimit -v 200000; timeout 60 ");
+  EXPECT_EQ(small.code, 2) << small.err;
+  EXPECT_NE(small.err.find("not enough memory"), std::string::npos) << small.err;
+  // Around what the solve needs (where it spun or hung before): solved, or
+  // "not enough memory" with exit 2; never a hang (timeout's 124) or another code.
+  for (const char* limit : {"300000", "400000", "450000", "500000", "600000"}) {
     const Outcome r = run(solve_args(scene_path()), work_, std::string("ulimit -v ") + limit + "; timeout 60 ");
-    EXPECT_EQ(r.code, 2) << "ulimit -v " << limit << ": " << r.err;
-    EXPECT_NE(r.err.find("not enough memory"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.code == 0 || (r.code == 2 && r.err.find("not enough memory") != std::string::npos))
+        << "ulimit -v " << limit << ": exit " << r.code << ", " << r.err;
   }
   // With room for it, the same solve runs (one thread, the workspace taken first).
   const Outcome r = run(solve_args(scene_path()), work_, "ulimit -v 700000; timeout 120 ");
