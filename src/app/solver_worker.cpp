@@ -104,6 +104,12 @@ std::shared_ptr<const core::Snapshot> SolverWorker::latest() const {
   return latest_;
 }
 
+std::vector<core::StepStats> SolverWorker::steps(std::uint64_t generation) const {
+  std::lock_guard lock(mutex_);
+  if (!latest_ || latest_->generation != generation) return {};
+  return steps_;
+}
+
 SolverWorker::Status SolverWorker::status() const {
   std::lock_guard lock(mutex_);
   Status s = status_;
@@ -252,6 +258,9 @@ void SolverWorker::loop(std::stop_token stop) {
       if (snap && snap->generation == generation_) {
         status_.iteration = snap->iteration;
         status_.converged = snap->converged;
+        // A solve restarts at iteration 1 (every edit restarts it): its steps start again.
+        if (snap->iteration == 1 || !latest_ || latest_->generation != snap->generation) steps_.clear();
+        steps_.push_back(core::StepStats::of(*snap));
         latest_ = std::make_shared<const core::Snapshot>(std::move(*snap));
         if (solver->converged() || solver->iteration() >= params_.iterations) running_ = false;
       }

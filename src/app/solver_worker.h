@@ -12,6 +12,7 @@
 #include <stop_token>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace morphotex::app {
 
@@ -49,6 +50,9 @@ public:
 
   /// The newest snapshot, or null before the first step. Cheap: a shared pointer copy.
   [[nodiscard]] std::shared_ptr<const core::Snapshot> latest() const;
+  /// Every published step of the solve of `generation`, first to latest (a
+  /// report's iterations; the viewer may have shown only some of them).
+  [[nodiscard]] std::vector<core::StepStats> steps(std::uint64_t generation) const;
 
   struct Status {
     bool running = false;
@@ -92,6 +96,7 @@ private:
   std::stop_source step_stop_;
   // Published, under mutex_.
   std::shared_ptr<const core::Snapshot> latest_;
+  std::vector<core::StepStats> steps_; ///< of the solve that latest_ belongs to
   std::function<void()> on_publish_;
   Status status_;
   std::uint64_t generation_ = 0;

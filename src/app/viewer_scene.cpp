@@ -163,7 +163,11 @@ void Viewer::export_obj(const std::string& dir) {
     edited.features = editor_.features();
     io::SolveRecord record = io::start_record(edited, params_);
     record.converged = snapshot_->converged;
-    record.steps.push_back(io::StepRecord::of(*snapshot_));
+    // Every step of the solve shown, up to the one shown (the worker may be a step ahead).
+    for (const auto& step : worker_.steps(snapshot_->generation))
+      if (step.iteration <= snapshot_->iteration) record.steps.push_back(step);
+    if (record.steps.empty() || record.steps.back().iteration != snapshot_->iteration)
+      record.steps = {io::StepRecord::of(*snapshot_)};
     io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
                      io::make_report(record, *snapshot_), nullptr);
     say("exported " + (fs::path(dir) / "result.obj").string());

@@ -831,6 +831,21 @@ Solver::Solver(Problem problem, const SolverParams& params, std::uint64_t genera
   s.adopt_features(std::move(features));
 }
 
+StepStats StepStats::of(const Snapshot& snap) {
+  StepStats r;
+  r.iteration = snap.iteration;
+  r.energy = snap.energy;
+  r.detail_term = snap.detail_term;
+  r.photo_term = snap.photo_term;
+  r.silhouette_term = snap.silhouette_term;
+  r.silhouette_pairs = snap.silhouette_pairs;
+  r.ms = snap.ms;
+  r.geodesics_recomputed = snap.geodesics_recomputed;
+  r.edge_length_change = snap.edge_length_change;
+  r.distance_error = snap.distance_error;
+  return r;
+}
+
 Solver::~Solver() = default;
 
 void Solver::set_features(std::vector<Feature> features) {

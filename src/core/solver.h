@@ -157,6 +157,19 @@ struct Snapshot {
   double distance_error = -1;    ///< when recomputed: max change of a distance, in diagonals (-1: not measured)
 };
 
+/// The numbers of one step without its arrays: what a report lists per iteration.
+struct StepStats {
+  int iteration = 0;
+  double energy = 0, detail_term = 0, photo_term = 0, silhouette_term = 0;
+  int silhouette_pairs = 0;
+  PhaseTimes ms;
+  bool geodesics_recomputed = false;
+  double edge_length_change = 0;
+  double distance_error = -1;
+
+  [[nodiscard]] static StepStats of(const Snapshot& snap);
+};
+
 /// The alternating least-squares solver of "Texturing and Deforming Meshes with
 /// Casual Images" (Shen, Wang, Chen & Chen). Each step runs five phases:
 /// geodesic distances, local cameras (FlexiStickers), the global camera, the

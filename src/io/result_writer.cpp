@@ -37,21 +37,6 @@ std::string photo_extension(const std::string& bytes) {
 
 } // namespace
 
-StepRecord StepRecord::of(const core::Snapshot& snap) {
-  StepRecord r;
-  r.iteration = snap.iteration;
-  r.energy = snap.energy;
-  r.detail_term = snap.detail_term;
-  r.photo_term = snap.photo_term;
-  r.silhouette_term = snap.silhouette_term;
-  r.silhouette_pairs = snap.silhouette_pairs;
-  r.ms = snap.ms;
-  r.geodesics_recomputed = snap.geodesics_recomputed;
-  r.edge_length_change = snap.edge_length_change;
-  r.distance_error = snap.distance_error;
-  return r;
-}
-
 SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
   SolveRecord record;
   record.scene_path = scene.path;

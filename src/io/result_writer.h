@@ -16,17 +16,7 @@ inline constexpr const char* kReportFormat = "morphotex report 1";
 
 /// One step's statistics: what the report lists per iteration (the shape and
 /// cameras of a step are not kept; only the last step's are written).
-struct StepRecord {
-  int iteration = 0;
-  double energy = 0, detail_term = 0, photo_term = 0, silhouette_term = 0;
-  int silhouette_pairs = 0;
-  core::PhaseTimes ms;
-  bool geodesics_recomputed = false;
-  double edge_length_change = 0;
-  double distance_error = -1;
-
-  [[nodiscard]] static StepRecord of(const core::Snapshot& snap);
-};
+using StepRecord = core::StepStats;
 
 /// What a solve produced, for the report.
 struct SolveRecord {

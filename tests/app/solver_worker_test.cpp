@@ -377,3 +377,30 @@ TEST(SolverWorker, AStepAskedOfAFinishedSolveIsForgotten) {
     return s && s->generation == generation;
   }));
 }
+
+// The viewer's exported report.json kept one iteration: the worker keeps every
+// published step of the current solve, for the report.
+TEST(SolverWorker, EveryStepOfTheCurrentSolveIsKeptForTheReport) {
+  app::SolverWorker worker;
+  const core::Problem problem = small_problem();
+  core::SolverParams params;
+  params.iterations = 5;
+  params.tolerance = 0;
+  const std::uint64_t generation = worker.set_problem(problem, params, true);
+  worker.run();
+  ASSERT_TRUE(wait_for([&] {
+    const auto s = worker.status();
+    return s.iteration == 5 && !s.running && !s.busy;
+  }));
+  const std::vector<core::StepStats> steps = worker.steps(generation);
+  ASSERT_EQ(steps.size(), 5u);
+  for (std::size_t k = 0; k < steps.size(); ++k) EXPECT_EQ(steps[k].iteration, static_cast<int>(k + 1));
+  EXPECT_DOUBLE_EQ(steps.back().energy, worker.latest()->energy);
+  // Another solve (a slider): its steps alone.
+  params.alpha = 0.6;
+  const std::uint64_t next = worker.set_params(params);
+  EXPECT_TRUE(worker.steps(next).empty());
+  worker.step();
+  ASSERT_TRUE(wait_for([&] { return worker.steps(next).size() == 1; }));
+  EXPECT_TRUE(worker.steps(generation).empty()) << "the earlier solve's steps are gone with it";
+}
