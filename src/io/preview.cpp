@@ -122,10 +122,12 @@ Image render_preview(const Eigen::MatrixXd& rest, const Eigen::MatrixXd& result,
                      const Eigen::MatrixXd& uv, const std::vector<std::uint8_t>& textured, const Image& photo,
                      const core::AffineCamera& global_camera, const Eigen::MatrixXd& feature_pixels, int width,
                      int height) {
-  // Panels at the photo's aspect, at most 400 pixels high, or as large as the asked size allows.
+  // Panels at the photo's aspect, 400 pixels high (a small photo enlarged,
+  // a large one reduced; four side by side at most about 4,000 wide), or as
+  // large as the asked size allows.
   const bool sized = width > 0 && height > 0;
   const double zoom = sized ? std::max(1e-3, std::min((width - 30.0) / (4.0 * photo.width), (height - 20.0) / photo.height))
-                            : std::min(1.0, 400.0 / photo.height);
+                            : std::min(400.0 / photo.height, 1000.0 / photo.width);
   const int w = std::max(1, static_cast<int>(photo.width * zoom)), h = std::max(1, static_cast<int>(photo.height * zoom));
   core::AffineCamera as_photo = global_camera;
   as_photo.M *= zoom;

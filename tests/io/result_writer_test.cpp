@@ -74,3 +74,28 @@ TEST(GltfWriter, BinaryGltfHasTheEmbeddedPhotoAndBothMaterials) {
   EXPECT_EQ(faces, static_cast<std::size_t>(scene.problem.mesh.face_count()));
   fs::remove(path);
 }
+
+#include "io/preview.h"
+
+// The preview of a small photo (297 x 47) was 1218 x 194: panels as small as the photo.
+TEST(Preview, ASmallPhotoIsEnlargedToPanelsOf400Pixels) {
+  const core::SyntheticScene scene = core::make_bent_tube_scene();
+  io::Image photo;
+  photo.width = 297;
+  photo.height = 47;
+  photo.rgba.assign(static_cast<std::size_t>(297) * 47 * 4, 180);
+  const Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(scene.problem.mesh.V.rows(), 2);
+  const std::vector<std::uint8_t> textured(static_cast<std::size_t>(scene.problem.mesh.F.rows()), 0);
+  core::AffineCamera camera;
+  camera.M << 100, 0, 0, 0, -100, 0;
+  camera.c << 150, 24;
+  const io::Image preview = io::render_preview(scene.problem.mesh.V, scene.problem.mesh.V, scene.problem.mesh.F, uv,
+                                               textured, photo, camera, Eigen::MatrixXd(0, 2), 0, 0);
+  // 400 high would make panels 2,528 wide; four of them are held to about 4,000 pixels.
+  EXPECT_GE(preview.height, 150);
+  EXPECT_LE(preview.width, 4100);
+  const io::Image tall = io::render_preview(scene.problem.mesh.V, scene.problem.mesh.V, scene.problem.mesh.F, uv, textured,
+                                            io::Image{120, 90, std::vector<std::uint8_t>(120 * 90 * 4, 180), false},
+                                            camera, Eigen::MatrixXd(0, 2), 0, 0);
+  EXPECT_EQ(tall.height, 420) << "panels 400 pixels high, a 20-pixel border";
+}
