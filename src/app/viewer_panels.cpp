@@ -70,6 +70,10 @@ void Viewer::build_ui() {
     if (ImGui::BeginMenu("View")) {
       if (ImGui::MenuItem("Reset view", "R")) reset_view();
       ImGui::MenuItem("View from the global camera", "G", &display_.global_view);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Turntable: 36 screenshots around the model", "Shift+F12")) save_turntable(36);
+      hint("From the view shown, turning about the vertical, all at one framing: PNGs in the screenshots folder\n"
+           "(as `morphotex view SCENE --turntable 36 --screenshot NAME.png`)");
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Help")) {
@@ -194,6 +198,7 @@ void Viewer::build_help_window() {
       {"  Ctrl+Z, Ctrl+Shift+Z", "undo, redo (every edit)"},
       {"  Ctrl+S", "save the scene (with its parameters)"},
       {"  F12", "screenshot of the 3D view"},
+      {"  Shift+F12", "turntable: 36 screenshots around the model"},
       {"  Ctrl+Q", "quit (asks first when edits are unsaved)"},
       {"  F1", "this window"},
       {"Drop files", ""},

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <cstdio>
 #include <numbers>
 
 namespace fs = std::filesystem;
@@ -208,6 +209,29 @@ void Viewer::screenshot() {
   }
 }
 
+void Viewer::save_turntable(int frames) {
+  const fs::path folder = output_folder() / "screenshots";
+  const std::string stem = "morphotex-" + timestamp() + "-turntable";
+  const CameraController before = camera_;
+  const bool was_global = display_.global_view;
+  const int width = int(view_rect_.z) * display_.screenshot_scale, height = int(view_rect_.w) * display_.screenshot_scale;
+  try {
+    fs::create_directories(folder);
+    start_turntable(frames, float(width) / float(std::max(1, height)));
+    for (int k = 0; k < frames; ++k) {
+      char suffix[16];
+      std::snprintf(suffix, sizeof suffix, "_%03d.png", k);
+      if (k > 0) camera_.turn(float(2 * std::numbers::pi / frames));
+      save_screenshot((folder / (stem + suffix)).string(), width, height, display_.screenshot_transparent);
+    }
+    say("saved " + std::to_string(frames) + " turntable frames: " + (folder / (stem + "_000.png")).string() + " ...");
+  } catch (const std::exception& e) {
+    say("turntable failed: " + describe(e));
+  }
+  camera_ = before;
+  display_.global_view = was_global;
+}
+
 void Viewer::handle_view_input() {
   ImGuiIO& io = ImGui::GetIO();
   const bool over_view = io.MousePos.x >= view_rect_.x && io.MousePos.x < view_rect_.x + view_rect_.z &&
@@ -297,6 +321,8 @@ void Viewer::handle_shortcuts() {
       ask_file(FilePurpose::Open);
     } else if (ctrl && key == GLFW_KEY_Q) {
       glfwSetWindowShouldClose(window_, GLFW_TRUE); // the quit dialog asks first when edits are unsaved
+    } else if (key == GLFW_KEY_F12 && shift) {
+      save_turntable(36);
     } else if (key == GLFW_KEY_F12) {
       screenshot();
     } else if (key == GLFW_KEY_F1) {

@@ -159,6 +159,9 @@ private:
   [[nodiscard]] std::optional<Eigen::Vector2d> feature_uv(const io::FeatureSpec& f) const;
   void render_to(render::OffscreenTarget& target, bool transparent) const;
   void screenshot();
+  /// `frames` screenshots around the model (as `view --turntable`), from the
+  /// view shown, into the screenshots folder; the view is put back after.
+  void save_turntable(int frames);
   void handle_view_input();
   void draw_overlays();
   /// Reads the drawn depth under each feature marker (after the 3D view is

@@ -447,6 +447,48 @@ TEST(ViewerInput, LeavingThePhotosViewStartsFromItAndF12FramesTheModel) {
   fs::remove_all(dir);
 }
 
+// A turntable existed only on the command line: Shift+F12 (View > Turntable)
+// saves 36 frames around the model from the view shown, then puts the view back.
+TEST(ViewerInput, ShiftF12SavesATurntableAndPutsTheViewBack) {
+  const fs::path dir = fresh("turntable");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 698 447 key r
+    sleep 0.5
+    xdotool key F12
+    sleep 1.5
+    xdotool key shift+F12
+    sleep 20
+    xdotool key F12
+    sleep 1.5
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string(),
+                           script),
+            0);
+  std::vector<fs::path> turntable, single;
+  for (const auto& e : fs::directory_iterator(dir / "scene" / "screenshots"))
+    (e.path().string().find("-turntable_") != std::string::npos ? turntable : single).push_back(e.path());
+  std::sort(turntable.begin(), turntable.end());
+  std::sort(single.begin(), single.end());
+  ASSERT_EQ(turntable.size(), 36u) << slurp(dir / "viewer.log");
+  EXPECT_NE(turntable.front().filename().string().find("_000.png"), std::string::npos);
+  // Frames a quarter turn apart see the model from another side.
+  const Box first = model_box(io::load_image(turntable[0].string())), quarter = model_box(io::load_image(turntable[9].string()));
+  EXPECT_GT(std::abs((first.x1 - first.x0) - (quarter.x1 - quarter.x0)), 5) << "every frame the same view";
+  // The view is back as it was: the screenshots before and after are the same picture.
+  ASSERT_EQ(single.size(), 2u);
+  const Box before = model_box(io::load_image(single[0].string())), after = model_box(io::load_image(single[1].string()));
+  EXPECT_EQ(before.x0, after.x0);
+  EXPECT_EQ(before.x1, after.x1);
+  EXPECT_EQ(before.y0, after.y0);
+  EXPECT_EQ(before.y1, after.y1);
+  fs::remove_all(dir);
+}
+
 // The photo panel's outline tool: clicks around the subject, Enter closes
 // the outline, Ctrl+S saves it as the scene's mask; Ctrl+Z takes it back.
 TEST(ViewerInput, ASubjectOutlineDrawnOnThePhotoIsSavedAsTheScenesMask) {
