@@ -89,6 +89,38 @@ int PhotoPanel::suggestion_at(const SceneModel& model, ImVec2 point, const ToPan
   return best;
 }
 
+void PhotoPanel::draw_magnifier(const SceneModel& model, const Frame& frame, const Eigen::Vector2d& pixel, float zoom,
+                                ImVec2 mouse) const {
+  // Where one photo pixel is less than a few screen pixels, a loupe beside the
+  // cursor shows the pixels about it enlarged, the one under the cursor marked.
+  constexpr float kScreenPixelsPerPhotoPixel = 10, kSize = 150;
+  if (zoom * 2 >= kScreenPixelsPerPhotoPixel) return;
+  const io::Image& image = model.scene().image;
+  const float half = kSize / kScreenPixelsPerPhotoPixel / 2; // photo pixels each side
+  const ImVec2 uv0(float((pixel.x() - half) / image.width), float((pixel.y() - half) / image.height));
+  const ImVec2 uv1(float((pixel.x() + half) / image.width), float((pixel.y() + half) / image.height));
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  const ImVec2 corner(mouse.x + 24, mouse.y + 24), far(corner.x + kSize, corner.y + kSize);
+  draw->AddRectFilled(corner, far, IM_COL32(40, 42, 46, 255));
+  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame.photo_texture)), corner, far, uv0, uv1);
+  const auto at = [&](const Eigen::Vector2d& p) {
+    return ImVec2(corner.x + float(p.x() - pixel.x() + half) * kScreenPixelsPerPhotoPixel,
+                  corner.y + float(p.y() - pixel.y() + half) * kScreenPixelsPerPhotoPixel);
+  };
+  draw->PushClipRect(corner, far, true);
+  for (const auto& f : model.editor().features()) draw->AddCircleFilled(at(f.pixel), 4.0f, IM_COL32(40, 220, 255, 255));
+  const ImVec2 c = at(pixel);
+  draw->AddLine(ImVec2(c.x - 12, c.y), ImVec2(c.x - 3, c.y), IM_COL32(255, 80, 80, 255), 1.5f);
+  draw->AddLine(ImVec2(c.x + 3, c.y), ImVec2(c.x + 12, c.y), IM_COL32(255, 80, 80, 255), 1.5f);
+  draw->AddLine(ImVec2(c.x, c.y - 12), ImVec2(c.x, c.y - 3), IM_COL32(255, 80, 80, 255), 1.5f);
+  draw->AddLine(ImVec2(c.x, c.y + 3), ImVec2(c.x, c.y + 12), IM_COL32(255, 80, 80, 255), 1.5f);
+  draw->PopClipRect();
+  draw->AddRect(corner, far, IM_COL32(255, 255, 255, 200));
+  char text[48];
+  std::snprintf(text, sizeof text, "(%.1f, %.1f)", pixel.x(), pixel.y());
+  draw->AddText(ImVec2(corner.x + 4, far.y - 16), IM_COL32(255, 255, 255, 230), text);
+}
+
 void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
   build_tools(model, frame);
   const io::Image& image = model.scene().image;
@@ -200,6 +232,8 @@ void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
     }
   }
   if (dragged_ >= static_cast<int>(editor.features().size())) dragged_ = -1; // undone meanwhile
+  if (hovered && inside && (frame.pair_pending || dragged_ >= 0))
+    draw_magnifier(model, frame, mouse_pixel, zoom, io.MousePos);
   if (dragged_ >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left) && inside) {
     auto moved = editor.features();
     moved[dragged_].pixel = mouse_pixel;

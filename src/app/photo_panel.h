@@ -50,6 +50,10 @@ private:
   void build_tools(SceneModel& model, const Frame& frame);
   /// Clicks and drags while the outline tool is on; true when it took the mouse.
   bool handle_drawing(SceneModel& model, bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom);
+  /// While a pair is placed or a marker dragged on a photo shown small: the
+  /// pixels about the cursor enlarged beside it.
+  void draw_magnifier(const SceneModel& model, const Frame& frame, const Eigen::Vector2d& pixel, float zoom,
+                      ImVec2 mouse) const;
   void close_outline(SceneModel& model);
   /// The suggestion drawn nearest the panel's point, within a marker's reach; -1 if none.
   template <typename ToPanel>
