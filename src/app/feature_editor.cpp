@@ -18,7 +18,12 @@ void FeatureEditor::push_undo(State before) {
   ++revision_;
 }
 
-void FeatureEditor::record() { push_undo({features_, mask_}); }
+void FeatureEditor::record() { push_undo({features_, mask_, params_}); }
+
+void FeatureEditor::change_params(const core::SolverParams& before, const core::SolverParams& after) {
+  push_undo({features_, mask_, before});
+  params_ = after;
+}
 
 void FeatureEditor::add(const io::FeatureSpec& feature) {
   record();
@@ -56,7 +61,7 @@ void FeatureEditor::preview(Features features) {
   ++revision_;
 }
 
-void FeatureEditor::commit_drag(const Features& before) { push_undo({before, mask_}); }
+void FeatureEditor::commit_drag(const Features& before) { push_undo({before, mask_, params_}); }
 
 void FeatureEditor::add_mask_polygon(io::MaskPolygon polygon) {
   if (polygon.size() < 3) return;
@@ -78,9 +83,10 @@ void FeatureEditor::replace_all(Features features, Mask mask) {
 
 bool FeatureEditor::undo() {
   if (undo_.empty()) return false;
-  redo_.push_back({features_, mask_});
+  redo_.push_back({features_, mask_, params_});
   features_ = std::move(undo_.back().features);
   mask_ = std::move(undo_.back().mask);
+  params_ = std::move(undo_.back().params);
   undo_.pop_back();
   dirty_ = true;
   ++revision_;
@@ -89,9 +95,10 @@ bool FeatureEditor::undo() {
 
 bool FeatureEditor::redo() {
   if (redo_.empty()) return false;
-  undo_.push_back({features_, mask_});
+  undo_.push_back({features_, mask_, params_});
   features_ = std::move(redo_.back().features);
   mask_ = std::move(redo_.back().mask);
+  params_ = std::move(redo_.back().params);
   redo_.pop_back();
   dirty_ = true;
   ++revision_;

@@ -1,15 +1,18 @@
 #pragma once
 
+#include "core/solver.h"
 #include "io/scene.h"
+
+#include <optional>
 
 #include <string>
 #include <vector>
 
 namespace morphotex::app {
 
-/// The scene's feature pairs and the subject outlines drawn on its photo,
-/// with undo and redo of every edit. Each edit stores the whole state before
-/// it, so undo restores it exactly.
+/// The scene's feature pairs, the subject outlines drawn on its photo and the
+/// solver's parameters (the sliders), with undo and redo of every edit. Each
+/// edit stores the whole state before it, so undo restores it exactly.
 class FeatureEditor {
 public:
   using Features = std::vector<io::FeatureSpec>;
@@ -35,6 +38,12 @@ public:
   /// Replaces the features and the polygons as one undoable step (an autosave restored).
   void replace_all(Features features, Mask mask);
 
+  /// The parameters as the history knows them: set when a scene is loaded
+  /// (not an edit), then changed by change_params (one undoable step).
+  void set_params(const core::SolverParams& params) { params_ = params; }
+  void change_params(const core::SolverParams& before, const core::SolverParams& after);
+  [[nodiscard]] const std::optional<core::SolverParams>& params() const { return params_; }
+
   bool undo();
   bool redo();
   [[nodiscard]] bool can_undo() const { return !undo_.empty(); }
@@ -48,11 +57,13 @@ private:
   struct State {
     Features features;
     Mask mask;
+    std::optional<core::SolverParams> params;
   };
   void record();
   void push_undo(State before);
   Features features_;
   Mask mask_;
+  std::optional<core::SolverParams> params_;
   std::vector<State> undo_, redo_;
   bool dirty_ = false;
   int revision_ = 0;

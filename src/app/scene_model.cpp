@@ -26,6 +26,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
   io::apply_scene_params(scene_.params, params_);
+  editor_.set_params(params_);
   snapshot_.reset();
   history_.clear();
   suggestions_.clear();
@@ -162,6 +163,43 @@ void SceneModel::report_worker_error() {
                   : status.error);
 }
 
+namespace {
+
+/// The parameters the solver panel sets.
+bool same_sliders(const core::SolverParams& a, const core::SolverParams& b) {
+  return a.alpha == b.alpha && a.beta == b.beta && a.epsilon == b.epsilon && a.silhouette == b.silhouette &&
+         a.silhouette_max_pairs == b.silhouette_max_pairs && a.iterations == b.iterations &&
+         a.deform_mode == b.deform_mode && a.deform == b.deform;
+}
+
+/// "alpha 0.6 -> 0.5, beta 2 -> 3": what an undo of the sliders changes.
+std::string describe_slider_change(const core::SolverParams& from, const core::SolverParams& to) {
+  std::string text;
+  const auto add = [&](const char* name, const std::string& a, const std::string& b) {
+    if (a != b) text += (text.empty() ? "" : ", ") + std::string(name) + " " + a + " -> " + b;
+  };
+  const auto number = [](double x) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.4g", x);
+    return std::string(s);
+  };
+  add("alpha", number(from.alpha), number(to.alpha));
+  add("beta", number(from.beta), number(to.beta));
+  add("epsilon", number(from.epsilon), number(to.epsilon));
+  add("outline", number(from.silhouette), number(to.silhouette));
+  add("outline pairs", std::to_string(from.silhouette_max_pairs), std::to_string(to.silhouette_max_pairs));
+  add("iterations", std::to_string(from.iterations), std::to_string(to.iterations));
+  add("deform", io::deform_mode_name(from.deform_mode), io::deform_mode_name(to.deform_mode));
+  add("deform the shape", from.deform ? "on" : "off", to.deform ? "on" : "off");
+  return text;
+}
+
+} // namespace
+
+void SceneModel::record_params_edit(const core::SolverParams& before) {
+  if (!same_sliders(before, params_)) editor_.change_params(before, params_);
+}
+
 bool SceneModel::undo_edit(bool redo) {
   const FeatureEditor::Features earlier = editor_.features();
   const std::size_t before = earlier.size();
@@ -177,8 +215,18 @@ bool SceneModel::undo_edit(bool redo) {
                                               return a.pixel == b.pixel && a.vertex == b.vertex && a.face == b.face &&
                                                      a.bary == b.bary && a.name == b.name;
                                             });
+  // The sliders' parameters of the state undone to, where they differ: taken
+  // first, so that the restart below solves with them.
+  std::string params_what;
+  if (const auto& recorded = editor_.params(); recorded && !same_sliders(*recorded, params_)) {
+    params_what = describe_slider_change(params_, *recorded);
+    params_ = *recorded;
+  }
   const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
-  if (!outlines_changed) restart(false);
+  if (!outlines_changed) {
+    if (!params_what.empty()) apply_params(restart_from_original);
+    restart(false);
+  }
   std::string what;
   const auto& now = editor_.features();
   std::vector<std::size_t> changed; // with as many pairs as before: which changed (moved or renamed)
@@ -195,12 +243,14 @@ bool SceneModel::undo_edit(bool redo) {
     const bool renamed = changed.size() == 1 && now[changed[0]].name != earlier[changed[0]].name;
     what = changed.size() == 1 ? label(changed[0]) + (renamed ? " renamed" : " moved")
                                : std::to_string(changed.size()) + " pairs moved";
-  } else if (features_changed || !outlines_changed) {
+  } else if (now.size() != before || (features_changed && params_what.empty()) ||
+             (!outlines_changed && params_what.empty())) {
     what = std::to_string(now.size()) + " pairs (were " + std::to_string(before) + ")";
   }
   if (outlines_changed)
     what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
             std::to_string(outlines) + ")";
+  if (!params_what.empty()) what += (what.empty() ? "" : ", ") + params_what;
   say(std::string(redo ? "redone" : "undone") + ": " + what);
   return true;
 }
@@ -296,12 +346,14 @@ void SceneModel::reset_solve() {
 }
 
 void SceneModel::reset_params(bool as_saved) {
+  const core::SolverParams before = params_;
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
   params_.iterations = kNewSceneIterations; // the viewer's own limit, as a new scene starts with
   if (as_saved) io::apply_scene_params(scene_.params, params_);
   apply_params(restart_from_original);
+  record_params_edit(before);
   say(as_saved ? "parameters as saved with the scene" : "default parameters");
 }
 

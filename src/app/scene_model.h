@@ -70,6 +70,9 @@ public:
   void reset_solve();
   /// Sends params_ to the worker, from the original shape or the current one.
   void apply_params(bool from_original);
+  /// A slider edit finished (released, or a choice made): one undoable step
+  /// from `before` to the parameters now.
+  void record_params_edit(const core::SolverParams& before);
   /// The defaults, or the scene's saved params over them, applied as a slider move is.
   void reset_params(bool as_saved);
   /// Where a parameter change solves from: the original shape (the same

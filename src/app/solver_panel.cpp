@@ -14,18 +14,34 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
   core::SolverParams& params = model.mutable_params();
   if (!ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
   bool changed = false;
+  const core::SolverParams before_frame = params;
+  std::optional<core::SolverParams> finished; // an edit that ends this frame, from these parameters
+  // A slider: grabbed, its parameters kept; released after a change, one undoable edit.
+  const auto drag = [&] {
+    if (ImGui::IsItemActivated()) before_drag_ = before_frame;
+    if (ImGui::IsItemDeactivatedAfterEdit() && before_drag_) finished = std::exchange(before_drag_, std::nullopt);
+  };
+  // A choice (a combo, a checkbox): one undoable edit when made.
+  const auto choice = [&](bool made) {
+    if (made) finished = before_frame;
+    return made;
+  };
   float alpha = float(params.alpha), beta = float(params.beta), epsilon = float(params.epsilon);
   float outline = float(params.silhouette);
   changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
+  drag();
   hint("How far the shape follows the photo: E = (1 - alpha) E_detail + alpha E_photo (the paper's Eq. 1).\n"
        "0 keeps the mesh's shape (texture only); towards 1 the features pull harder than the detail resists.");
   changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
+  drag();
   hint("How local each vertex's camera is: weights 1 / (epsilon + D^beta), D the geodesic distance\n"
        "to a feature. Larger beta: the nearest features dominate; smaller: all features blend.");
   changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
+  drag();
   hint("Regulariser of the camera weights (in bounding-box diagonals^beta): the weight a feature's\n"
        "own vertex gets is 1 / epsilon. Smaller: cameras pass closer through their features.");
   changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
+  drag();
   hint("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
        "1 weighs the outline as much as all features together, 0 turns it off");
   int max_pairs = params.silhouette_max_pairs;
@@ -33,17 +49,19 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
     params.silhouette_max_pairs = max_pairs;
     changed = true;
   }
+  drag();
   hint("The most contour vertices the outline pulls per step, spread along it (default 64).\n"
        "More fit the outline closer where there are many features; each costs the deformation a column.");
   changed |= ImGui::SliderInt("iterations", &params.iterations, 1, 200);
+  drag();
   hint("The iteration limit: the alternation stops here if it has not converged");
   int mode = static_cast<int>(params.deform_mode);
   const char* modes[] = {"laplacian", "arap", "sr-arap", "asap"}; // in DeformMode's order
-  changed |= ImGui::Combo("deform", &mode, modes, 4);
+  changed |= choice(ImGui::Combo("deform", &mode, modes, 4));
   hint("laplacian: Laplacian coordinates (the paper's Eq. 3), fast, no rotations;\n"
        "arap: as-rigid-as-possible with bending; sr-arap: smoothed rotations;\n"
        "asap (the default): as-similar-as-possible, arap whose parts may also grow or shrink (a taper, a squat cup)");
-  changed |= ImGui::Checkbox("deform the shape", &params.deform);
+  changed |= choice(ImGui::Checkbox("deform the shape", &params.deform));
   hint("Off: texture only, the mesh keeps its shape (as solve --no-deform)");
   int from = model.restart_from_original ? 0 : 1;
   const char* froms[] = {"the original shape", "the current shape"};
@@ -59,6 +77,7 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
     params.deform_mode = static_cast<core::DeformMode>(mode);
     model.apply_params(model.restart_from_original);
   }
+  if (finished) model.record_params_edit(*finished);
   if (ImGui::Button("Run")) model.run();
   hint("Solve until converged or the iteration limit");
   ImGui::SameLine();

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include "app/scene_model.h"
 
 namespace morphotex::app {
@@ -11,7 +13,11 @@ namespace morphotex::app {
 class SolverPanel {
 public:
   /// \param upload_ms what the window's last upload of a snapshot took
-  static void build(SceneModel& model, double upload_ms);
+  void build(SceneModel& model, double upload_ms);
+
+private:
+  /// The parameters when a slider was grabbed: its whole drag is one undoable edit.
+  std::optional<core::SolverParams> before_drag_;
 };
 
 } // namespace morphotex::app

@@ -92,7 +92,7 @@ void Viewer::build_ui() {
   ImGui::Begin("Controls", nullptr, fixed);
   // The labels' column fits the longest label; the controls take the rest.
   ImGui::PushItemWidth(-(ImGui::CalcTextSize("screenshot scale").x + ImGui::GetStyle().ItemInnerSpacing.x * 2));
-  SolverPanel::build(*this, upload_ms_);
+  solver_panel_.build(*this, upload_ms_);
   if (DisplayPanel::build(display_)) upload();
   {
     FeaturesPanel::Frame frame;

@@ -210,6 +210,7 @@ private:
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
   std::optional<FileDialog> dialog_;
   PhotoPanel photo_panel_;
+  SolverPanel solver_panel_;
   std::future<io::Scene> loading_;
   std::string loading_what_;
   bool loading_fresh_ = false;

@@ -351,3 +351,37 @@ TEST(SceneModel, DefaultsKeepTheViewersLimitAndUndoSaysWhatChanged) {
   model.flush_autosave();
   fs::remove_all(dir);
 }
+
+// Undo did not cover slider changes: a finished slider edit (or Defaults) is
+// one undoable step among the pair edits, and says what it changes back.
+TEST(SceneModel, UndoCoversSliderChangesAmongPairEdits) {
+  const fs::path dir = fresh("undo_params");
+  TestModel model;
+  model.adopt_scene(scene_of(24, dir / "a.json"));
+  const double alpha = model.params().alpha;
+  const std::size_t pairs = model.editor().features().size();
+  // A slider released at 0.8.
+  core::SolverParams before = model.params();
+  model.mutable_params().alpha = 0.8;
+  model.apply_params(true);
+  model.record_params_edit(before);
+  // A pair removed after it.
+  model.editor().remove(0);
+  model.restart(false);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.editor().features().size(), pairs);
+  EXPECT_DOUBLE_EQ(model.params().alpha, 0.8) << "the pair's undo leaves the slider";
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_DOUBLE_EQ(model.params().alpha, alpha);
+  EXPECT_NE(model.message().find("undone: alpha 0.8 -> 0.5"), std::string::npos) << model.message();
+  EXPECT_EQ(model.message().find("pairs (were"), std::string::npos) << model.message();
+  ASSERT_TRUE(model.undo_edit(true));
+  EXPECT_DOUBLE_EQ(model.params().alpha, 0.8);
+  // Defaults is one step too.
+  model.mutable_params().beta = 3;
+  model.reset_params(false);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_DOUBLE_EQ(model.params().beta, 3);
+  model.flush_autosave();
+  fs::remove_all(dir);
+}

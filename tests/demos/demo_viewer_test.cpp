@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -76,7 +77,11 @@ TEST(DefaultScene, NoSceneOpensTheElephantOrFallsBackWithAHint) {
     std::ifstream out(dir / "out.txt"), err(dir / "err.txt");
     return std::pair(std::string(std::istreambuf_iterator<char>(out), {}), std::string(std::istreambuf_iterator<char>(err), {}));
   };
-  if (assets_present("elephant")) {
+  if (!assets_present("elephant")) {
+    // The elephant half needs the fetched assets: a failure where the test command fetched them, said otherwise.
+    if (std::getenv("MORPHOTEX_REQUIRE_ASSETS")) ADD_FAILURE() << "elephant: assets missing, run scripts/fetch-assets.sh";
+    else std::printf("elephant: assets missing, only the fallback is checked (run scripts/fetch-assets.sh)\n");
+  } else {
     const auto [out, err] = run("");
     EXPECT_NE(out.find("scene: " + (examples / "elephant.json").string()), std::string::npos) << out;
     EXPECT_EQ(err.find("elephant demo needs"), std::string::npos) << err;

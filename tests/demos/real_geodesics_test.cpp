@@ -23,7 +23,7 @@ TEST_P(RealMeshGeodesics, WithinThreePercentMeanAndEightPercentP95) {
   const fs::path path = fs::path(MORPHOTEX_SOURCE_DIR) / "assets/fetched/cgal" / (GetParam() + ".off");
   if (!fs::exists(path)) {
     if (std::getenv("MORPHOTEX_REQUIRE_ASSETS")) FAIL() << path << " is missing: run scripts/fetch-assets.sh";
-    GTEST_SKIP() << path << " is missing";
+    GTEST_SKIP() << path << " is missing: run scripts/fetch-assets.sh";
   }
   core::Mesh mesh = io::load_mesh(path.string());
   mesh.V /= core::bounding_box_diagonal(mesh.V);
