@@ -49,6 +49,12 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     throw InputError(options.scene + " (params and flags): " + e.what());
   }
 
+  // About 12 KiB per vertex (docs/benchmarks.md) and the dense distance and
+  // weight matrices: refused now under an address-space limit it would not fit.
+  core::check_address_space(std::size_t(12) * 1024 * static_cast<std::size_t>(scene.mesh.vertex_count()) +
+                                std::size_t(32) * static_cast<std::size_t>(scene.mesh.vertex_count()) *
+                                    scene.features.size(),
+                            "this scene (" + std::to_string(scene.mesh.vertex_count()) + " vertices)");
   core::Solver solver(io::to_problem(scene), params);
   std::vector<std::string> warnings = solver.warnings();
   if (options.silhouette_set && params.silhouette > 0 && !scene.image.has_alpha)

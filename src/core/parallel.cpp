@@ -74,6 +74,18 @@ void reserve_blas_workspace() {
   }
 }
 
+void check_address_space(std::size_t bytes, const std::string& what) {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
+  const std::size_t room = bytes + (std::size_t{128} << 20);
+  void* probe = ::mmap(nullptr, room, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (probe == MAP_FAILED)
+    throw EnvironmentError("not enough memory: " + what + " needs about " + std::to_string(room >> 20) +
+                           " MiB more than the address-space limit (ulimit -v) of " +
+                           std::to_string(limit.rlim_cur >> 20) + " MiB leaves");
+  ::munmap(probe, room);
+}
+
 namespace {
 std::atomic<int> requested_threads{0};
 }

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 
 namespace morphotex::core {
 
@@ -31,6 +32,13 @@ void keep_freed_memory();
 /// does nothing. Call once, early in main.
 /// \throw EnvironmentError "not enough memory: ..." when the limit leaves no room for it
 void reserve_blas_workspace();
+
+/// Under an address-space limit, refuses at once a solve that would not fit:
+/// `bytes` (an estimate of what it allocates) and room for a second BLAS
+/// workspace must be free, or OpenBLAS may spin for ever when it runs out.
+/// Without a limit it does nothing.
+/// \throw EnvironmentError "not enough memory: ..."
+void check_address_space(std::size_t bytes, const std::string& what);
 
 /// Calls body(begin, end) on disjoint chunks covering [0, n), in parallel.
 /// Small ranges run on the calling thread.
