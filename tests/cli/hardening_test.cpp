@@ -153,6 +153,29 @@ TEST_F(Hardening, ATightAddressSpaceLimitEndsWithNotEnoughMemory) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A mask whose header claims 10,000 x 10,000 pixels was decoded whole (400 MB
+// as RGBA) before its size was compared with the photo's: under a memory
+// limit that decode failed with a misleading message.
+TEST_F(Hardening, AMaskOfTheWrongSizeIsRefusedFromItsHeader) {
+  if (std::getenv("ASAN_OPTIONS"))
+    GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: it cannot run under ulimit -v";
+  const fs::path mask = work_ / "scene" / "huge_mask.png";
+  // A valid grey PNG of 10,000 x 10,000 black pixels: rows of zeros deflate to about 100 KB.
+  const std::string make = "python3 -c \"import struct, zlib, sys\n"
+                           "w = h = 10000\n"
+                           "raw = zlib.compress(b''.join(b'\\\\x00' * (w + 1) for _ in range(h)), 9)\n"
+                           "chunk = lambda t, d: struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d))\n"
+                           "open(sys.argv[1], 'wb').write(b'\\\\x89PNG\\\\r\\\\n\\\\x1a\\\\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 0, 0, 0, 0))"
+                           " + chunk(b'IDAT', raw) + chunk(b'IEND', b''))\" " + mask.string();
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  json doc = scene_;
+  doc["mask"] = "huge_mask.png";
+  const Outcome r = run(solve_args(write_scene(doc)), work_, "ulimit -v 700000; timeout 60 ");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("huge_mask.png: the mask is 10000 x 10000 pixels, but the photo is 800 x 600"), std::string::npos)
+      << r.err;
+}
+
 } // namespace
 
 // 1. Data loss: a folder that merely holds a report.json is not an earlier result.
