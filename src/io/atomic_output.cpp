@@ -128,6 +128,8 @@ struct Marker {
 
 /// The marker of `dir`, or nullopt when it has none of ours.
 std::optional<Marker> read_marker(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(dir / kResultMarker, ec))) return std::nullopt; // a link is not ours
   std::string text;
   try {
     text = read_file((dir / kResultMarker).string(), "marker", kMaxJsonBytes);
@@ -272,6 +274,10 @@ void write_atomically(const std::string& path, const std::function<void(const st
   }
   try {
     write(temporary);
+    // A file replaced keeps its permissions (a private scene stays private).
+    struct stat existing {};
+    if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode))
+      ::chmod(temporary.c_str(), existing.st_mode & 07777);
     fsync_path(temporary, false);
     if (::rename(temporary.c_str(), path.c_str()) != 0) fail(path, "cannot write", errno);
     fsync_path(parent, true);
@@ -349,6 +355,12 @@ void write_folder_atomically(const std::string& dir, const std::function<void(co
   if (::mkdir(temporary.c_str(), 0755) != 0)
     throw EnvironmentError(dir + ": cannot create a folder beside it (" + errno_text(errno) + ")");
   const Descriptor lock = lock_folder(temporary, true); // ours while this run lives
+  if (lock.fd < 0) {
+    const int error = errno;
+    ::rmdir(temporary.c_str());
+    fail(dir, "cannot lock a folder beside it", error);
+  }
+  bool temporary_is_ours = true; // false once it holds the user's earlier folder and it could not go back
   try {
     write_marker(temporary, token, {}); // ours from the start, so that a later run may clean it up
     fill(temporary.string());
@@ -373,10 +385,16 @@ void write_folder_atomically(const std::string& dir, const std::function<void(co
       // must still be what was checked, or it goes back untouched.
       if (const std::string why = fs::is_empty(temporary, ec) ? std::string() : why_not_ours(temporary);
           !why.empty()) {
-        exchange(temporary, target);
+        if (!exchange(temporary, target)) {
+          // DIR was moved meanwhile: the earlier folder stays where it is, named, never removed.
+          temporary_is_ours = false;
+          throw InputError(dir + ": " + why + "; the earlier folder is now " + temporary.string());
+        }
         throw InputError(dir + ": " + why);
       }
       remove_tree(temporary);
+    } else if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
+      fail(dir, "cannot move the result into place", errno); // not a file system without the exchange
     } else {
       // No atomic exchange on this file system: move the earlier folder aside
       // first, under the name its own marker records, so that a run killed in
@@ -389,6 +407,11 @@ void write_folder_atomically(const std::string& dir, const std::function<void(co
       } else if (::rename(target.c_str(), old.c_str()) != 0) {
         fail(dir, "cannot replace the earlier result", errno);
       }
+      // Checked again, moved aside: a file put in meanwhile sends it back.
+      if (const std::string why = earlier ? why_not_ours(old) : std::string(); !why.empty()) {
+        ::rename(old.c_str(), target.c_str());
+        throw InputError(dir + ": " + why);
+      }
       if (::rename(temporary.c_str(), target.c_str()) != 0) {
         const int error = errno;
         if (earlier) ::rename(old.c_str(), target.c_str());
@@ -398,7 +421,7 @@ void write_folder_atomically(const std::string& dir, const std::function<void(co
     }
     fsync_path(parent, true);
   } catch (...) {
-    remove_tree(temporary);
+    if (temporary_is_ours) remove_tree(temporary);
     throw;
   }
 }

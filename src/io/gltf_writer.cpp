@@ -140,7 +140,7 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
   write_atomically(path, [&](const std::string& temporary) {
     tinygltf::TinyGLTF writer;
     if (!writer.WriteGltfSceneToFile(&model, temporary, true, true, false, true))
-      throw IoError(path + ": cannot write the glTF file");
+      throw EnvironmentError(path + ": cannot write the glTF file");
   });
 }
 

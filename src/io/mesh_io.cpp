@@ -151,7 +151,7 @@ void save_mesh(const std::string& path, const core::Mesh& mesh) {
     // OpenMesh picks the writer by extension: keep it on the temporary name.
     const std::string named = temporary + ext;
     if (!OpenMesh::IO::write_mesh(out, named, OpenMesh::IO::Options(), 10))
-      throw IoError(path + ": cannot write the mesh");
+      throw EnvironmentError(path + ": cannot write the mesh");
     std::filesystem::rename(named, temporary);
   });
 }

@@ -297,11 +297,8 @@ json scene_to_json(const Scene& scene) {
 
 void save_scene(const std::string& path, const Scene& scene) {
   const std::string text = scene_to_json(scene).dump(2) + "\n";
-  write_atomically(path, [&](const std::string& temporary) {
-    std::ofstream out(temporary);
-    out << text;
-    if (!out.good()) throw IoError(path + ": cannot write the scene");
-  });
+  // write_file checks every write and the close: a full disk is an error, never a truncated scene.
+  write_file_atomically(path, text);
 }
 
 SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene) {

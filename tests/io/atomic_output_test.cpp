@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -163,4 +164,69 @@ TEST(ParseJson, DepthIsBoundedAndStringsDoNotCount) {
   EXPECT_NO_THROW((void)io::parse_json("ok.json", nested));
   // Brackets inside strings (and escaped quotes) are text.
   EXPECT_NO_THROW((void)io::parse_json("names.json", "{\"name\": \"" + std::string(1000, '[') + "\\\"[\"}"));
+}
+
+// Saving replaced a private (0600) scene with a world-readable one.
+TEST_F(AtomicOutputTest, AFileReplacedKeepsItsPermissions) {
+  const fs::path scene = work_ / "private.json";
+  { std::ofstream(scene) << "{}"; }
+  fs::permissions(scene, fs::perms::owner_read | fs::perms::owner_write);
+  io::write_file_atomically(scene.string(), "{\"x\": 1}\n");
+  EXPECT_EQ(fs::status(scene).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(slurp(scene), "{\"x\": 1}\n");
+}
+
+// A marker that is a link is not ours: the folder is refused, its target kept.
+TEST_F(AtomicOutputTest, AMarkerThatIsALinkIsNotOurs) {
+  const fs::path dir = work_ / "out";
+  fs::create_directories(dir);
+  { std::ofstream(work_ / "elsewhere") << "morphotex output 2\ntoken 0123456789abcdef\n"; }
+  fs::create_symlink(work_ / "elsewhere", dir / io::kResultMarker);
+  EXPECT_FALSE(io::why_not_replaceable(dir.string()).empty());
+  EXPECT_THROW(io::write_folder_atomically(dir.string(), [](const std::string&) {}), InputError);
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / io::kResultMarker)));
+}
+
+// A scene saved onto a full disk: the ofstream's last buffer was flushed
+// unchecked, and a truncated scene replaced the user's.
+TEST_F(AtomicOutputTest, ASceneSavedOntoAFullDiskKeepsTheEarlierOne) {
+  const fs::path disk = work_ / "disk";
+  fs::create_directories(disk);
+  if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=64k") != 0) GTEST_SKIP() << "cannot mount a small tmpfs here (not root)";
+  struct Unmount {
+    fs::path at;
+    bool done = false;
+    void now() {
+      if (!done) ::umount(at.c_str());
+      done = true;
+    }
+    ~Unmount() { now(); }
+  } unmount{disk};
+  io::Scene scene;
+  scene.mesh_entry = "mesh.off";
+  scene.image_entry = "photo.png";
+  const std::string path = (disk / "scene.json").string();
+  io::save_scene(path, scene);
+  const std::string earlier = slurp(path);
+  for (int k = 0; k < 4000; ++k) {
+    io::FeatureSpec f;
+    f.vertex = k;
+    f.pixel = {k * 0.5, k * 0.25};
+    f.name = "a feature with a long name " + std::to_string(k);
+    scene.features.push_back(f);
+  }
+  bool refused = false;
+  try {
+    io::save_scene(path, scene);
+  } catch (const EnvironmentError& e) {
+    refused = std::string(e.what()).find("No space left on device") != std::string::npos;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not said as the machine's failure: " << e.what();
+  }
+  const std::string after = slurp(path);
+  const auto left = std::distance(fs::directory_iterator(disk), fs::directory_iterator());
+  unmount.now();
+  EXPECT_TRUE(refused) << "a full disk is the machine's failure, said as such";
+  EXPECT_EQ(after, earlier) << "the earlier scene must stay whole";
+  EXPECT_EQ(left, 1) << "no temporary left behind";
 }
