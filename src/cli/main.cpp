@@ -36,7 +36,7 @@ void on_unexpected_exit() {
 
 /// Leaves at once after a failure of the machine: with memory exhausted the
 /// libraries' own exit handlers can wait for ever (OpenBLAS's threads).
-[[noreturn]] int leave_now(int code) {
+[[noreturn]] void leave_now(int code) {
   leaving = true;
   std::cout.flush();
   std::fflush(nullptr);
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
 #endif
   } catch (const EnvironmentError& e) {
     std::cerr << "morphotex: " << e.what() << std::endl;
-    return leave_now(kExitEnvironment);
+    leave_now(kExitEnvironment);
   } catch (const GlError& e) {
     std::cerr << "morphotex: graphics: " << e.what() << std::endl;
     return kExitEnvironment;
@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
     return kExitInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "morphotex: not enough memory for this scene" << std::endl;
-    return leave_now(kExitEnvironment);
+    leave_now(kExitEnvironment);
   } catch (const std::filesystem::filesystem_error& e) {
     // A path the file system refuses: a symlink loop, a name too long, no permission.
     std::cerr << "morphotex: " << e.path1().string() << ": " << e.code().message() << std::endl;

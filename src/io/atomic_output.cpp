@@ -348,7 +348,8 @@ void write_folder_atomically(const std::string& dir, const std::function<void(co
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(dir + ": the folder above it does not exist");
   remove_interrupted_leftovers(dir);
-  if (const std::string why = why_not_replaceable(dir); !why.empty()) throw InputError(dir + ": " + why);
+  // Whether DIR may be replaced is checked at the swap (callers check before their work too):
+  // checking here as well would only read and hash the earlier result once more.
 
   const std::string token = random_token();
   const fs::path temporary = target.string() + kTemporaryInfix + token;

@@ -44,9 +44,9 @@ void check_output_folder(const std::string& dir);
 /// Fills a fresh temporary folder beside `dir` with fill(temporary), writes
 /// the marker, fsyncs everything, then puts it in place of `dir` so that at
 /// every instant `dir` is either the earlier folder or the new one (an atomic
-/// exchange of the two names), and removes the earlier one. `dir` is checked
-/// again just before and after the exchange: a file put into it meanwhile
-/// refuses the swap. Leftovers of interrupted runs beside `dir` are removed
+/// exchange of the two names), and removes the earlier one. Whether `dir`
+/// may be replaced is checked just before and after the exchange: a file put
+/// into it meanwhile refuses the swap. Leftovers of interrupted runs beside `dir` are removed
 /// first. On failure nothing of `dir` changes and
 /// the temporary folder is removed.
 /// \throw InputError when `dir` may not be replaced, EnvironmentError when it cannot be written
