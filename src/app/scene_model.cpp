@@ -26,6 +26,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
   io::apply_scene_params(scene_.params, params_);
+  io::apply_photo_cameras(scene_, params_);
   editor_.set_params(params_);
   snapshot_.reset();
   history_.clear();
@@ -44,6 +45,17 @@ io::Scene SceneModel::scene_file() const {
   file.mask.file_entry = scene_.mask.file_entry;
   file.mask.file_path = scene_.mask.file_path;
   file.mask.polygons = scene_.mask.polygons;
+  // Further photos as the file holds them (the viewer edits photo 0's features).
+  for (const io::ScenePhoto& photo : scene_.more_photos) {
+    io::ScenePhoto& entry = file.more_photos.emplace_back();
+    entry.image_entry = photo.image_entry;
+    entry.image_path = photo.image_path;
+    entry.features = photo.features;
+    entry.mask.file_entry = photo.mask.file_entry;
+    entry.mask.file_path = photo.mask.file_path;
+    entry.mask.polygons = photo.mask.polygons;
+    entry.camera = photo.camera;
+  }
   return file;
 }
 
@@ -57,7 +69,8 @@ bool SceneModel::sync_mask() {
 }
 
 std::vector<std::string> SceneModel::input_files(bool with_scene) const {
-  std::vector<std::string> inputs{scene_.mesh_path, scene_.image_path, scene_.mask.file_path};
+  std::vector<std::string> inputs = scene_.input_files();
+  inputs.erase(inputs.begin()); // the scene itself, first
   if (with_scene) inputs.push_back(scene_.path);
   return inputs;
 }
@@ -92,8 +105,11 @@ void SceneModel::write_autosave() {
       // Kept in the user's state folder: entries that open from there too.
       fs::create_directories(fs::path(autosave_path()).parent_path(), ec);
       copy.mesh_entry = fs::absolute(scene_.mesh_path, ec).string();
-      copy.image_entry = fs::absolute(scene_.image_path, ec).string();
-      if (!copy.mask.file_entry.empty()) copy.mask.file_entry = fs::absolute(scene_.mask.file_path, ec).string();
+      for (int k = 0; k < copy.photo_count(); ++k) {
+        io::ScenePhoto& photo = copy.photo_at(k);
+        photo.image_entry = fs::absolute(photo.image_path, ec).string();
+        if (!photo.mask.file_entry.empty()) photo.mask.file_entry = fs::absolute(photo.mask.file_path, ec).string();
+      }
     }
     autosave_writer_.write(autosave_path(), io::scene_to_json(copy).dump(2) + "\n");
   } catch (const std::exception& e) {
@@ -352,6 +368,7 @@ void SceneModel::reset_params(bool as_saved) {
   params_.deform = deform; // a view option (--no-deform), not a scene's
   params_.iterations = kNewSceneIterations; // the viewer's own limit, as a new scene starts with
   if (as_saved) io::apply_scene_params(scene_.params, params_);
+  io::apply_photo_cameras(scene_, params_);
   apply_params(restart_from_original);
   record_params_edit(before);
   say(as_saved ? "parameters as saved with the scene" : "default parameters");
@@ -416,8 +433,11 @@ bool SceneModel::write_scene_as(const std::string& path) {
     return false;
   }
   copy.mesh_entry = entry(scene_.mesh_path);
-  copy.image_entry = entry(scene_.image_path);
-  if (!scene_.mask.file_entry.empty()) copy.mask.file_entry = entry(scene_.mask.file_path);
+  for (int k = 0; k < copy.photo_count(); ++k) {
+    io::ScenePhoto& photo = copy.photo_at(k);
+    photo.image_entry = entry(photo.image_path);
+    if (!photo.mask.file_entry.empty()) photo.mask.file_entry = entry(photo.mask.file_path);
+  }
   try {
     io::save_scene(copy.path, copy);
   } catch (const std::exception& e) {
@@ -430,6 +450,10 @@ bool SceneModel::write_scene_as(const std::string& path) {
   scene_.mesh_entry = copy.mesh_entry;
   scene_.image_entry = copy.image_entry;
   scene_.mask.file_entry = copy.mask.file_entry;
+  for (std::size_t k = 0; k < scene_.more_photos.size(); ++k) {
+    scene_.more_photos[k].image_entry = copy.more_photos[k].image_entry;
+    scene_.more_photos[k].mask.file_entry = copy.more_photos[k].mask.file_entry;
+  }
   scene_.features = copy.features;
   scene_.params = copy.params;
   autosave_writer_.remove(autosave_path());

@@ -91,7 +91,7 @@ int run_view(const ViewerOptions& options) {
   if (!plan.scene.empty()) {
     const io::Scene scene = io::load_scene(plan.scene, false);
     files = {plan.scene};
-    inputs = {plan.scene, scene.mesh_path, scene.image_path, scene.mask.file_path};
+    inputs = scene.input_files();
   } else {
     (void)new_scene(plan.mesh, plan.photo);
     files = {plan.mesh, plan.photo};

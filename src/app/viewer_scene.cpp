@@ -168,8 +168,10 @@ void Viewer::export_obj(const std::string& dir) {
       if (step.iteration <= snapshot_->iteration) record.steps.push_back(step);
     if (record.steps.empty() || record.steps.back().iteration != snapshot_->iteration)
       record.steps = {io::StepRecord::of(*snapshot_)};
-    io::write_result(dir, scene_.mesh.F, *snapshot_, scene_.image_path, scene_.image,
-                     io::make_report(record, *snapshot_), nullptr);
+    std::vector<io::ResultPhoto> photos;
+    for (int k = 0; k < scene_.photo_count(); ++k)
+      photos.push_back({scene_.photo_at(k).image_path, &scene_.photo_at(k).image});
+    io::write_result(dir, scene_.mesh.F, *snapshot_, photos, io::make_report(record, *snapshot_), nullptr);
     say("exported " + (fs::path(dir) / "result.obj").string());
   } catch (const std::exception& e) {
     say(describe(e));
@@ -183,7 +185,9 @@ void Viewer::export_glb(const std::string& path) {
   }
   try {
     io::check_output_file(path, input_files(true));
-    io::write_glb(path, scene_.mesh.F, *snapshot_, scene_.image);
+    std::vector<const io::Image*> photos;
+    for (int k = 0; k < scene_.photo_count(); ++k) photos.push_back(&scene_.photo_at(k).image);
+    io::write_glb(path, scene_.mesh.F, *snapshot_, photos);
     say("exported " + path);
   } catch (const std::exception& e) {
     say(describe(e));

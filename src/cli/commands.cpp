@@ -28,7 +28,9 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (options.threads > 0) core::set_thread_count(options.threads);
   const io::Scene scene = io::load_scene(options.scene);
   // Before any work: the result must not replace the inputs or unrelated files.
-  io::check_result_folder(options.out, {options.scene, scene.mesh_path, scene.image_path, scene.mask.file_path});
+  std::vector<std::string> inputs = scene.input_files();
+  inputs.push_back(options.scene);
+  io::check_result_folder(options.out, inputs);
   core::SolverParams params = options.params;
   // Scene params under command-line flags.
   core::SolverParams from_scene = params;
@@ -42,6 +44,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.silhouette_max_pairs_set) params.silhouette_max_pairs = from_scene.silhouette_max_pairs;
   if (!options.deform_set) params.deform_mode = from_scene.deform_mode;
   if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
+  io::apply_photo_cameras(scene, params); // photos 1, 2, ... as photo 0, each with its own camera
 
   try {
     core::check_params(params);
@@ -49,11 +52,13 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     throw InputError(options.scene + " (params and flags): " + e.what());
   }
 
+  std::size_t total_features = 0;
+  for (int k = 0; k < scene.photo_count(); ++k) total_features += scene.photo_at(k).features.size();
   // About 12 KiB per vertex (docs/benchmarks.md) and the dense distance and
   // weight matrices: refused now under an address-space limit it would not fit.
   core::check_address_space(std::size_t(12) * 1024 * static_cast<std::size_t>(scene.mesh.vertex_count()) +
                                 std::size_t(32) * static_cast<std::size_t>(scene.mesh.vertex_count()) *
-                                    scene.features.size(),
+                                    total_features,
                             "this scene (" + std::to_string(scene.mesh.vertex_count()) + " vertices)");
   core::Solver solver(io::to_problem(scene), params);
   std::vector<std::string> warnings = solver.warnings();
@@ -64,10 +69,17 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
 
   io::SolveRecord record = io::start_record(scene, params);
   record.warnings = warnings;
-  char line[256];
-  std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features, alpha %.3g, beta %.3g, epsilon %.3g",
-                options.scene.c_str(), record.vertex_count, record.feature_count, params.alpha, params.beta,
-                params.epsilon);
+  char line[320];
+  std::string photos;
+  if (scene.photo_count() > 1) {
+    photos = " in " + std::to_string(scene.photo_count()) + " photos (";
+    for (int k = 0; k < scene.photo_count(); ++k)
+      photos += (k ? " + " : "") + std::to_string(scene.photo_at(k).features.size());
+    photos += ")";
+  }
+  std::snprintf(line, sizeof line, "solving %s: %d vertices, %d features%s, alpha %.3g, beta %.3g, epsilon %.3g",
+                options.scene.c_str(), record.vertex_count, static_cast<int>(total_features), photos.c_str(), params.alpha,
+                params.beta, params.epsilon);
   print(line);
   std::optional<core::Snapshot> last_step;
   while (!solver.converged() && solver.iteration() < params.iterations) {
@@ -87,7 +99,10 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   record.converged = solver.converged();
   const core::Snapshot& last = *last_step;
   std::size_t textured = 0;
-  for (auto t : last.textured) textured += t;
+  if (scene.photo_count() == 1)
+    for (auto t : last.textured) textured += t;
+  else
+    for (auto p : last.face_photo) textured += p >= 0;
   if (textured == 0) {
     record.warnings.push_back("no face is textured: no visible face of the mesh lands on the photo's subject");
     print("warning: " + record.warnings.back());
@@ -100,8 +115,11 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     preview = io::render_preview(scene.mesh.V, last.V, scene.mesh.F, last.uv, last.textured, scene.image,
                                  last.global_camera, pixels, options.preview_width, options.preview_height);
   }
-  io::write_result(options.out, scene.mesh.F, last, scene.image_path, scene.image, report,
-                   options.preview ? &preview : nullptr, options.glb);
+  std::vector<io::ResultPhoto> result_photos;
+  for (int k = 0; k < scene.photo_count(); ++k)
+    result_photos.push_back({scene.photo_at(k).image_path, &scene.photo_at(k).image});
+  io::write_result(options.out, scene.mesh.F, last, result_photos, report, options.preview ? &preview : nullptr,
+                   options.glb);
   std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
                 record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
                 last.textured.size(), options.out.c_str());

@@ -3,16 +3,21 @@ add_library(morphotex_core
   contour.cpp
   deformation.cpp
   dense_product.cpp
+  distance_cache.cpp
   draw_arrays.cpp
+  feature_term.cpp
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
   linear_solver.cpp
   mesh.cpp
   nearest_pixel.cpp
   operators.cpp
+  outline_term.cpp
   parallel.cpp
+  photo_term.cpp
   quality.cpp
   raster.cpp
+  shape_frame.cpp
   shapes.cpp
   solver.cpp
   synthetic_scene.cpp

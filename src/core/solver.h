@@ -34,9 +34,9 @@ struct OutlinePair {
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
 };
 
-/// What the solver works on: no files, no pixels beyond the optional alpha silhouette.
-struct Problem {
-  Mesh mesh;
+/// What the solver knows of one photo: its size, its features, and optionally
+/// its subject's silhouette and outline pairs known in advance.
+struct Photo {
   int image_width = 0;
   int image_height = 0;
   std::vector<Feature> features;
@@ -50,6 +50,21 @@ struct Problem {
   std::vector<OutlinePair> known_outline;
 };
 
+/// The most photos one solve takes.
+inline constexpr int kMaxPhotos = 16;
+
+/// What the solver works on: no files, no pixels beyond the optional alpha
+/// silhouettes. Photo 0 is the problem itself (the single-photo form every
+/// caller knows); further photos of the same subject follow in `more_photos`.
+struct Problem : Photo {
+  Mesh mesh;
+  std::vector<Photo> more_photos;
+
+  [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
+  [[nodiscard]] const Photo& photo(int k) const { return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)]; }
+  [[nodiscard]] Photo& photo(int k) { return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)]; }
+};
+
 enum class DeformCamera {
   Global, ///< the projection term uses the one global camera (decoupled, factored once)
   Local   ///< every vertex's own camera: exact block-coordinate descent of Eq. 1
@@ -60,22 +75,13 @@ enum class GlobalCameraChoice {
   Paper   ///< the local camera of the vertex with the least total geodesic distance to the features
 };
 
-struct SolverParams {
-  double alpha = 0.5;    ///< photo term weight in Eq. 1; 0 keeps the shape (texture only)
+/// The settings of one photo's term: its camera weights, its cameras, what
+/// of it textures, and its outline term.
+struct PhotoParams {
   double beta = 2.0;     ///< exponent of the geodesic distance in the camera weights
   double epsilon = 0.01; ///< regulariser of the camera weights, in bounding-box diagonals^beta
-  int iterations = 20;
-  double tolerance = 1e-3; ///< stop when |E_k - E_k-1| / E_k-1 falls below this
-  bool deform = true;
-  /// Asap by default: on the ground-truth poses of docs/accuracy.md and on every demo it fits
-  /// closer than Arap (parts may grow and shrink); Arap stays for shapes that must keep their size.
-  DeformMode deform_mode = DeformMode::Asap;
-  DeformCamera deform_camera = DeformCamera::Global;
   GlobalCameraChoice global_camera = GlobalCameraChoice::Robust;
-  double bending = 0.01;           ///< bending stiffness (see DeformSettings::bending)
-  int arap_iterations = 2;         ///< local/global rounds per alternation step
   double tikhonov = 1e-4;          ///< pull of each local camera towards the all-feature camera
-  double geodesic_tolerance = 0.02; ///< recompute distances when mean relative edge-length change exceeds this
   double grazing_angle_degrees = 80.0;
   /// Pixels around the photo's subject (its alpha silhouette) that still give
   /// texture, so that a shape slightly wider than the subject is not left grey
@@ -100,8 +106,31 @@ struct SolverParams {
   /// closer than 64 with many features (docs/accuracy.md), at about +40 % per
   /// step on a 7.5k-vertex mesh. A problem's known outline is never capped.
   int silhouette_max_pairs = 64;
+};
+
+/// The solve-wide settings, with photo 0's as the base; photo k > 0 takes
+/// more_photos[k - 1] where given, photo 0's otherwise.
+struct SolverParams : PhotoParams {
+  double alpha = 0.5;    ///< photo term weight in Eq. 1; 0 keeps the shape (texture only)
+  int iterations = 20;
+  double tolerance = 1e-3; ///< stop when |E_k - E_k-1| / E_k-1 falls below this
+  bool deform = true;
+  /// Asap by default: on the ground-truth poses of docs/accuracy.md and on every demo it fits
+  /// closer than Arap (parts may grow and shrink); Arap stays for shapes that must keep their size.
+  DeformMode deform_mode = DeformMode::Asap;
+  DeformCamera deform_camera = DeformCamera::Global;
+  double bending = 0.01;           ///< bending stiffness (see DeformSettings::bending)
+  int arap_iterations = 2;         ///< local/global rounds per alternation step
+  double geodesic_tolerance = 0.02; ///< recompute distances when mean relative edge-length change exceeds this
   /// The sparse solver behind the heat method and the deformation.
   LinearSolverKind linear_solver = LinearSolverKind::Cholmod;
+  /// Settings of photos 1, 2, ... (fewer than the photos: the rest take photo 0's).
+  std::vector<PhotoParams> more_photos;
+
+  [[nodiscard]] const PhotoParams& photo(int k) const {
+    return k == 0 || static_cast<std::size_t>(k) > more_photos.size() ? *this
+                                                                        : more_photos[static_cast<std::size_t>(k - 1)];
+  }
 };
 
 /// The smallest epsilon: the camera weights 1 / (epsilon + D^beta) then span
@@ -130,7 +159,21 @@ struct PhaseTimes {
   double geodesic = 0, cameras = 0, deform = 0, visibility = 0, total = 0; ///< milliseconds
 };
 
+/// What one photo's term made of a step: its cameras and what it textures.
+struct PhotoView {
+  Eigen::MatrixXd cameras;     ///< #V by 8 packed per-vertex cameras, mesh units to pixels
+  Eigen::MatrixXd uv;          ///< #V by 2 photo coordinates in pixels: M_i v_i + c_i
+  std::vector<float> stretch;  ///< #F: 0.5 log2(photo area / (3D area * scale^2)); 0 = no stretch
+  std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets this photo
+  AffineCamera global_camera;  ///< mesh units to pixels
+  double photo_term = 0;       ///< this photo's features at the new shape
+  double silhouette_term = 0;  ///< its outline term at the new shape (0 when off)
+  int silhouette_pairs = 0;    ///< contour vertices pulled onto its outline
+};
+
 /// Everything one alternation step produced, by value: safe to hand to another thread.
+/// Photo 0's view is the snapshot's own fields (cameras, uv, textured, ...);
+/// further photos' are in more_photos.
 struct Snapshot {
   int iteration = 0;           ///< 1 for the first step
   std::uint64_t generation = 0; ///< identifies the solve (changes when the problem or parameters change)
@@ -147,14 +190,25 @@ struct Snapshot {
   /// made by its worker thread, empty from Solver::step.
   DrawArrays draw;
   AffineCamera global_camera;  ///< mesh units to pixels
+  /// Eq. 1 and its terms; photo_term and silhouette_term sum over all photos.
   double energy = 0, detail_term = 0, photo_term = 0;
   double silhouette_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units
-  int silhouette_pairs = 0;      ///< contour vertices pulled onto the outline
+  int silhouette_pairs = 0;      ///< contour vertices pulled onto the outline (all photos)
   PhaseTimes ms;
   bool converged = false;
   bool geodesics_recomputed = false;
   double edge_length_change = 0; ///< mean relative edge-length change since distances were computed
   double distance_error = -1;    ///< when recomputed: max change of a distance, in diagonals (-1: not measured)
+  std::vector<PhotoView> more_photos; ///< photos 1, 2, ...
+  /// Photo 0's share of photo_term, silhouette_term and silhouette_pairs.
+  double first_photo_term = 0, first_silhouette_term = 0;
+  int first_silhouette_pairs = 0;
+  /// #F: the photo that textures each face (-1: none), the best-seen of those that texture it.
+  std::vector<std::int8_t> face_photo;
+
+  [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
+  /// Photo k's view (k = 0: a copy of the snapshot's own fields).
+  [[nodiscard]] PhotoView photo(int k) const;
 };
 
 /// The numbers of one step without its arrays: what a report lists per iteration.
@@ -204,6 +258,8 @@ public:
   /// pixels are in its frame. \throw InputError (and keeps the old ones) when they do not fit
   void set_photo(int width, int height, std::vector<std::uint8_t> alpha, std::vector<Feature> features,
                  bool alpha_from_mask = false);
+  /// New features for photo k (0: set_features). \throw InputError (and keeps the old ones) when they are bad
+  void set_photo_features(int k, std::vector<Feature> features);
   /// The generation the next snapshots carry.
   void set_generation(std::uint64_t generation);
 
@@ -231,11 +287,16 @@ private:
   std::unique_ptr<State> state_;
 };
 
-/// Validates features against the mesh and photo size.
-/// \throw InputError naming the feature: index out of range, barycentric
-///        coordinates not summing to 1, pixel outside the photo, NaN,
-///        duplicates, fewer than 4, or all on one line.
+/// Validates every photo's features against the mesh and photo size.
+/// \throw InputError naming the feature ("photo 1, feature 3: ..." when there
+///        are several photos): index out of range, barycentric coordinates
+///        not summing to 1, pixel outside the photo, NaN, duplicates, fewer
+///        than 4, or all on one line.
 void check_features(const Problem& problem);
+
+/// Validates one photo's features against the mesh's vertices V.
+/// \param name prefixes every message ("photo 1, "; empty for the only photo)
+void check_photo_features(const Eigen::MatrixXd& V, const Photo& photo, const std::string& name);
 
 /// \throw InputError for a parameter out of its range, saying which and why
 void check_params(const SolverParams& params);

@@ -50,78 +50,100 @@ int add_accessor(tinygltf::Model& model, int view, int component, int type, std:
 } // namespace
 
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result, const Image& photo) {
+  write_glb(path, F, result, std::vector<const Image*>{&photo});
+}
+
+void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result,
+               const std::vector<const Image*>& photos) {
   const Eigen::MatrixXd& V = result.V;
   const Eigen::MatrixXd N = core::vertex_normals(V, F);
+  const int n_photos = static_cast<int>(photos.size());
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "morphotex";
   model.buffers.resize(1);
 
-  std::vector<float> positions, normals, uvs;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+  std::vector<float> positions, normals;
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
     for (int k = 0; k < 3; ++k) {
       positions.push_back(static_cast<float>(V(v, k)));
       normals.push_back(static_cast<float>(N(v, k)));
     }
-    uvs.push_back(static_cast<float>(result.uv(v, 0) / photo.width));
-    uvs.push_back(static_cast<float>(result.uv(v, 1) / photo.height));
-  }
   const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
   const int pos = add_accessor(model, add_view(model, positions, TINYGLTF_TARGET_ARRAY_BUFFER),
                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V.rows(),
                                {lo(0), lo(1), lo(2)}, {hi(0), hi(1), hi(2)});
   const int nor = add_accessor(model, add_view(model, normals, TINYGLTF_TARGET_ARRAY_BUFFER),
                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V.rows());
-  const int tex = add_accessor(model, add_view(model, uvs, TINYGLTF_TARGET_ARRAY_BUFFER),
-                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, V.rows());
+  // One set of texture coordinates per photo: a vertex on a seam has one in each.
+  std::vector<int> tex;
+  for (int p = 0; p < n_photos; ++p) {
+    const Eigen::MatrixXd& uv = p == 0 ? result.uv : result.more_photos[static_cast<std::size_t>(p - 1)].uv;
+    std::vector<float> uvs;
+    for (Eigen::Index v = 0; v < V.rows(); ++v) {
+      uvs.push_back(static_cast<float>(uv(v, 0) / photos[p]->width));
+      uvs.push_back(static_cast<float>(uv(v, 1) / photos[p]->height));
+    }
+    tex.push_back(add_accessor(model, add_view(model, uvs, TINYGLTF_TARGET_ARRAY_BUFFER),
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, V.rows()));
+  }
 
-  // The photo, embedded as PNG bytes.
-  std::vector<unsigned char> png;
-  stbi_write_png_to_func(
-      [](void* context, void* data, int size) {
-        auto* out = static_cast<std::vector<unsigned char>*>(context);
-        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
-      },
-      &png, photo.width, photo.height, 4, photo.rgba.data(), photo.width * 4);
-  if (png.empty()) throw IoError(path + ": cannot encode the photo");
-  tinygltf::Image image;
-  image.mimeType = "image/png";
-  image.bufferView = add_view(model, png, 0);
-  model.bufferViews.back().target = 0;
-  model.images.push_back(image);
   tinygltf::Sampler sampler;
   sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
   sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
   sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
   model.samplers.push_back(sampler);
-  tinygltf::Texture texture;
-  texture.source = 0;
-  texture.sampler = 0;
-  model.textures.push_back(texture);
-
-  tinygltf::Material photo_material;
-  photo_material.name = "photo";
-  photo_material.pbrMetallicRoughness.baseColorTexture.index = 0;
-  photo_material.pbrMetallicRoughness.metallicFactor = 0.0;
-  photo_material.pbrMetallicRoughness.roughnessFactor = 0.9;
-  photo_material.doubleSided = false;
+  for (int p = 0; p < n_photos; ++p) {
+    // The photo, embedded as PNG bytes.
+    const Image& photo = *photos[p];
+    std::vector<unsigned char> png;
+    stbi_write_png_to_func(
+        [](void* context, void* data, int size) {
+          auto* out = static_cast<std::vector<unsigned char>*>(context);
+          out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+        },
+        &png, photo.width, photo.height, 4, photo.rgba.data(), photo.width * 4);
+    if (png.empty()) throw IoError(path + ": cannot encode the photo");
+    tinygltf::Image image;
+    image.mimeType = "image/png";
+    image.bufferView = add_view(model, png, 0);
+    model.bufferViews.back().target = 0;
+    model.images.push_back(image);
+    tinygltf::Texture texture;
+    texture.source = p;
+    texture.sampler = 0;
+    model.textures.push_back(texture);
+    tinygltf::Material material;
+    material.name = n_photos == 1 ? "photo" : "photo" + std::to_string(p);
+    material.pbrMetallicRoughness.baseColorTexture.index = p;
+    material.pbrMetallicRoughness.metallicFactor = 0.0;
+    material.pbrMetallicRoughness.roughnessFactor = 0.9;
+    material.doubleSided = false;
+    model.materials.push_back(material);
+  }
   tinygltf::Material grey;
   grey.name = "untextured";
   grey.pbrMetallicRoughness.baseColorFactor = {0.55, 0.55, 0.58, 1.0};
   grey.pbrMetallicRoughness.metallicFactor = 0.0;
   grey.pbrMetallicRoughness.roughnessFactor = 0.9;
-  model.materials = {photo_material, grey};
+  model.materials.push_back(grey);
 
+  // A primitive per photo with the faces it textures, then the untextured faces.
+  const auto material_of = [&](Eigen::Index f) {
+    if (n_photos == 1) return result.textured[f] ? 0 : 1;
+    const int p = result.face_photo.empty() ? -1 : result.face_photo[static_cast<std::size_t>(f)];
+    return p < 0 ? n_photos : p;
+  };
   tinygltf::Mesh mesh;
   mesh.name = "morphotex result";
-  for (int material = 0; material < 2; ++material) {
+  for (int material = 0; material <= n_photos; ++material) {
     std::vector<unsigned> indices;
     for (Eigen::Index f = 0; f < F.rows(); ++f)
-      if ((result.textured[f] != 0) == (material == 0))
+      if (material_of(f) == material)
         for (int k = 0; k < 3; ++k) indices.push_back(static_cast<unsigned>(F(f, k)));
     if (indices.empty()) continue;
     tinygltf::Primitive primitive;
-    primitive.attributes = {{"POSITION", pos}, {"NORMAL", nor}, {"TEXCOORD_0", tex}};
+    primitive.attributes = {{"POSITION", pos}, {"NORMAL", nor}, {"TEXCOORD_0", tex[material < n_photos ? material : 0]}};
     primitive.indices = add_accessor(model, add_view(model, indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
     primitive.material = material;

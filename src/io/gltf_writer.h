@@ -4,6 +4,7 @@
 #include "io/image.h"
 
 #include <string>
+#include <vector>
 
 namespace morphotex::io {
 
@@ -14,5 +15,11 @@ namespace morphotex::io {
 /// a second, grey primitive. Atomic (temporary name, then renamed).
 /// \throw IoError naming the file
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result, const Image& photo);
+
+/// The same for a result of several photos (photos[k] is photo k): a primitive
+/// per photo with the faces it textures (Snapshot::face_photo), each with
+/// that photo's texture coordinates and embedded photo, then the untextured faces.
+void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result,
+               const std::vector<const Image*>& photos);
 
 } // namespace morphotex::io

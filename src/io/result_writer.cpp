@@ -10,6 +10,7 @@
 #include "io/read_file.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,8 +53,76 @@ SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
     record.subject = scene.image.alpha();
     for (auto& a : record.subject) a = a >= 128 ? 1 : 0;
   }
+  for (const ScenePhoto& photo : scene.more_photos) {
+    PhotoRecord& more = record.more_photos.emplace_back();
+    more.features = to_features(scene, photo);
+    for (const auto& f : photo.features) more.feature_names.push_back(f.name);
+    more.photo_width = photo.image.width;
+    more.photo_height = photo.image.height;
+    if (photo.image.has_alpha) {
+      more.subject = photo.image.alpha();
+      for (auto& a : more.subject) a = a >= 128 ? 1 : 0;
+    }
+  }
   return record;
 }
+
+namespace {
+
+/// One photo's part of the report: how well its global camera explains it,
+/// how closely its texture passes through its features, whether it folds.
+json photo_summary(const PhotoRecord& r, const Eigen::MatrixXi& faces, const Eigen::MatrixXd& V,
+                   const core::PhotoView& view) {
+  json report = json::object();
+  if (!r.subject.empty()) {
+    // How well the result's outline under the global camera matches the photo subject's.
+    Eigen::MatrixXd projected(V.rows(), 2);
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      projected.row(i) = view.global_camera.project(V.row(i).transpose()).transpose();
+    const auto seen = core::covered_pixels(faces, projected, {}, r.photo_width, r.photo_height);
+    std::size_t both = 0, either = 0;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      both += seen[k] && r.subject[k];
+      either += seen[k] || r.subject[k];
+    }
+    report["silhouette_iou"] = either ? static_cast<double>(both) / static_cast<double>(either) : 0.0;
+  }
+  const auto& cam = view.global_camera;
+  report["global_camera"] = {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
+                             {"c", {cam.c(0), cam.c(1)}}};
+  const Eigen::VectorXd errors = core::reprojection_errors(r.features, V, view.global_camera);
+  Eigen::VectorXd local_errors(static_cast<Eigen::Index>(r.features.size()));
+  for (std::size_t j = 0; j < r.features.size(); ++j) {
+    const auto& point = r.features[j].point;
+    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 3; ++k) uv += point.bary(k) * view.uv.row(point.vertices(k)).transpose();
+    local_errors(static_cast<Eigen::Index>(j)) = (uv - r.features[j].pixel).norm();
+  }
+  const auto summary = [](const Eigen::VectorXd& e) {
+    std::vector<double> sorted(e.data(), e.data() + e.size());
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    return json{{"mean", e.mean()}, {"median", median}, {"max", sorted.back()}};
+  };
+  if (errors.size() > 0) {
+    report["reprojection_error"] = summary(errors);
+    report["texture_reprojection_error"] = summary(local_errors);
+    json per_feature = json::array();
+    for (Eigen::Index j = 0; j < errors.size(); ++j) {
+      json f = {{"index", j}, {"error", errors(j)}, {"texture_error", local_errors(j)}};
+      if (static_cast<std::size_t>(j) < r.feature_names.size() && !r.feature_names[j].empty())
+        f["name"] = r.feature_names[j];
+      per_feature.push_back(f);
+    }
+    report["feature_errors"] = per_feature;
+  }
+  report["flipped_textured_faces"] =
+      core::flipped_textured_faces(V, faces, view.uv, view.textured, view.global_camera);
+  return report;
+}
+
+} // namespace
 
 json make_report(const SolveRecord& r, const core::Snapshot& last) {
   json report;
@@ -112,55 +181,35 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   for (auto t : last.textured) textured += t;
   report["textured_faces"] = textured;
   report["faces"] = last.textured.size();
-  if (!r.subject.empty()) {
-    // How well the result's outline under the global camera matches the photo subject's.
-    Eigen::MatrixXd projected(last.V.rows(), 2);
-    for (Eigen::Index i = 0; i < last.V.rows(); ++i)
-      projected.row(i) = last.global_camera.project(last.V.row(i).transpose()).transpose();
-    const auto seen = core::covered_pixels(r.faces, projected, {}, r.photo_width, r.photo_height);
-    std::size_t both = 0, either = 0;
-    for (std::size_t k = 0; k < seen.size(); ++k) {
-      both += seen[k] && r.subject[k];
-      either += seen[k] || r.subject[k];
-    }
-    report["silhouette_iou"] = either ? static_cast<double>(both) / static_cast<double>(either) : 0.0;
-  }
-  const auto& cam = last.global_camera;
-  report["global_camera"] = {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
-                             {"c", {cam.c(0), cam.c(1)}}};
+  const PhotoRecord first{r.features, r.feature_names, r.subject, r.photo_width, r.photo_height};
+  const core::PhotoView first_view = last.photo(0);
+  json summary = photo_summary(first, r.faces, last.V, first_view);
   report["warnings"] = r.warnings;
-
-  // How well one camera explains the photo, how closely the texture (the
-  // per-vertex cameras) passes through the features, and whether it folds.
-  const Eigen::VectorXd errors = core::reprojection_errors(r.features, last.V, last.global_camera);
-  Eigen::VectorXd local_errors(static_cast<Eigen::Index>(r.features.size()));
-  for (std::size_t j = 0; j < r.features.size(); ++j) {
-    const auto& point = r.features[j].point;
-    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
-    for (int k = 0; k < 3; ++k) uv += point.bary(k) * last.uv.row(point.vertices(k)).transpose();
-    local_errors(static_cast<Eigen::Index>(j)) = (uv - r.features[j].pixel).norm();
-  }
-  const auto summary = [](const Eigen::VectorXd& e) {
-    std::vector<double> sorted(e.data(), e.data() + e.size());
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t n = sorted.size();
-    const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-    return json{{"mean", e.mean()}, {"median", median}, {"max", sorted.back()}};
-  };
-  if (errors.size() > 0) {
-    report["reprojection_error"] = summary(errors);
-    report["texture_reprojection_error"] = summary(local_errors);
-    json per_feature = json::array();
-    for (Eigen::Index j = 0; j < errors.size(); ++j) {
-      json f = {{"index", j}, {"error", errors(j)}, {"texture_error", local_errors(j)}};
-      if (static_cast<std::size_t>(j) < r.feature_names.size() && !r.feature_names[j].empty())
-        f["name"] = r.feature_names[j];
-      per_feature.push_back(f);
+  for (auto& [key, value] : summary.items()) report[key] = value;
+  if (!r.more_photos.empty()) {
+    // Each photo on its own, and the share of the surface it textures (Snapshot::face_photo).
+    const Eigen::VectorXd area = core::face_areas(last.V, r.faces);
+    const double total = std::max(area.sum(), 1e-300);
+    json photos = json::array();
+    for (int k = 0; k < last.photo_count(); ++k) {
+      const PhotoRecord& record = k == 0 ? first : r.more_photos[static_cast<std::size_t>(k - 1)];
+      json photo = k == 0 ? summary : photo_summary(record, r.faces, last.V, last.photo(k));
+      double share = 0;
+      std::size_t faces = 0;
+      for (std::size_t f = 0; f < last.face_photo.size(); ++f)
+        if (last.face_photo[f] == k) share += area(static_cast<Eigen::Index>(f)), ++faces;
+      photo["textured_area"] = share / total;
+      photo["textured_faces"] = faces;
+      photo["seen_faces"] = std::count(last.photo(k).textured.begin(), last.photo(k).textured.end(), 1);
+      photo["P"] = record.features.size();
+      photos.push_back(photo);
     }
-    report["feature_errors"] = per_feature;
+    report["photos"] = photos;
+    double any = 0;
+    for (std::size_t f = 0; f < last.face_photo.size(); ++f)
+      if (last.face_photo[f] >= 0) any += area(static_cast<Eigen::Index>(f));
+    report["textured_area"] = any / total;
   }
-  report["flipped_textured_faces"] =
-      core::flipped_textured_faces(last.V, r.faces, last.uv, last.textured, last.global_camera);
   return report;
 }
 
@@ -195,6 +244,49 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
     }
     const int a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
     std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
+    out << line;
+  }
+}
+
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
+               const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
+  char line[160];
+  const auto n = V.rows();
+  out << "# morphotex result: " << n << " vertices, " << F.rows() << " faces, " << uvs.size() << " photos\n";
+  out << "mtllib " << mtllib << "\n";
+  for (Eigen::Index v = 0; v < n; ++v) {
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
+    out << line;
+  }
+  // Photo k's coordinate of vertex v is vt k * #V + v + 1: a face takes its corners' from the photo that textures it.
+  for (std::size_t k = 0; k < uvs.size(); ++k)
+    for (Eigen::Index v = 0; v < n; ++v) {
+      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", (*uvs[k])(v, 0) / sizes[k][0],
+                    1.0 - (*uvs[k])(v, 1) / sizes[k][1]);
+      out << line;
+    }
+  const Eigen::MatrixXd N = core::vertex_normals(V, F);
+  for (Eigen::Index v = 0; v < N.rows(); ++v) {
+    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
+    out << line;
+  }
+  out << "s 1\n";
+  int current = -2;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int photo = face_photo[static_cast<std::size_t>(f)];
+    if (photo != current) {
+      out << (photo >= 0 ? "usemtl photo" + std::to_string(photo) + "\n" : std::string("usemtl untextured\n"));
+      current = photo;
+    }
+    const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
+    if (photo < 0) {
+      std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
+    } else {
+      const long long o = static_cast<long long>(photo) * n;
+      std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, a + o, a, b, b + o, b, c,
+                    c + o, c);
+    }
     out << line;
   }
 }
@@ -235,33 +327,60 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const json& report, const Image* preview,
                   bool glb) {
-  check_result_folder(dir, {photo_path});
-  // The photo keeps its own bytes where its format is one every tool reads;
-  // a photo with alpha is written as loaded (its background takes the
+  write_result(dir, F, last, std::vector<ResultPhoto>{{photo_path, &photo}}, report, preview, glb);
+}
+
+void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
+                  const std::vector<ResultPhoto>& photos, const json& report, const Image* preview, bool glb) {
+  std::vector<std::string> inputs;
+  for (const auto& p : photos) inputs.push_back(p.path);
+  check_result_folder(dir, inputs);
+  const bool several = photos.size() > 1;
+  // The photos keep their own bytes where their format is one every tool
+  // reads; a photo with alpha is written as loaded (its background takes the
   // subject's colours, see load_image), so that other tools show what the
-  // viewer shows. Its name is fixed, so that it never meets an output's.
-  const std::string& photo_bytes = photo.has_alpha ? std::string() : photo.file_bytes;
-  const std::string photo_ext = photo_extension(photo_bytes);
-  const std::string photo_name = "photo" + (photo_ext.empty() ? std::string(".png") : photo_ext);
+  // viewer shows. Their names are fixed, so that they never meet an output's.
+  std::vector<std::string> names, bytes;
+  for (std::size_t k = 0; k < photos.size(); ++k) {
+    const Image& photo = *photos[k].image;
+    bytes.push_back(photo.has_alpha ? std::string() : photo.file_bytes);
+    const std::string ext = photo_extension(bytes.back());
+    if (ext.empty()) bytes.back().clear();
+    names.push_back((several ? "photo" + std::to_string(k) : std::string("photo")) + (ext.empty() ? ".png" : ext));
+  }
   std::ostringstream obj;
-  write_obj(obj, last.V, F, last.uv, last.textured, photo.width, photo.height, "result.mtl");
+  if (!several) {
+    write_obj(obj, last.V, F, last.uv, last.textured, photos[0].image->width, photos[0].image->height, "result.mtl");
+  } else {
+    std::vector<const Eigen::MatrixXd*> uvs{&last.uv};
+    for (const auto& view : last.more_photos) uvs.push_back(&view.uv);
+    std::vector<std::array<int, 2>> sizes;
+    for (const auto& p : photos) sizes.push_back({p.image->width, p.image->height});
+    write_obj(obj, last.V, F, uvs, sizes, last.face_photo, "result.mtl");
+  }
+  std::string mtl = "# morphotex materials\n";
+  for (std::size_t k = 0; k < photos.size(); ++k)
+    mtl += "newmtl " + (several ? "photo" + std::to_string(k) : std::string("photo")) +
+           "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + names[k] + "\n\n";
+  mtl += "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n";
   const std::string report_text = report.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   write_folder_atomically(dir, [&](const std::string& tmp) {
     const fs::path folder(tmp);
     write_text(folder / "result.obj", obj.str());
-    write_text(folder / "result.mtl",
-               "# morphotex materials\n"
-               "newmtl photo\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " +
-                   photo_name +
-                   "\n\n"
-                   "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n");
-    if (photo_ext.empty())
-      save_png((folder / photo_name).string(), photo);
-    else
-      write_text(folder / photo_name, photo_bytes);
+    write_text(folder / "result.mtl", mtl);
+    for (std::size_t k = 0; k < photos.size(); ++k) {
+      if (bytes[k].empty())
+        save_png((folder / names[k]).string(), *photos[k].image);
+      else
+        write_text(folder / names[k], bytes[k]);
+    }
     write_text(folder / "report.json", report_text);
     if (preview) save_png((folder / "preview.png").string(), *preview);
-    if (glb) write_glb((folder / "result.glb").string(), F, last, photo);
+    if (glb) {
+      std::vector<const Image*> images;
+      for (const auto& p : photos) images.push_back(p.image);
+      write_glb((folder / "result.glb").string(), F, last, images);
+    }
   });
 }
 

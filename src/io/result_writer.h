@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,15 @@ inline constexpr const char* kReportFormat = "morphotex report 1";
 /// cameras of a step are not kept; only the last step's are written).
 using StepRecord = core::StepStats;
 
-/// What a solve produced, for the report.
+/// One photo's part of a solve record: its features, their names, its subject.
+struct PhotoRecord {
+  std::vector<core::Feature> features;
+  std::vector<std::string> feature_names;
+  std::vector<std::uint8_t> subject; ///< alpha >= 128, 0 / 1, row-major; empty without alpha
+  int photo_width = 0, photo_height = 0;
+};
+
+/// What a solve produced, for the report (photo 0's part inline, as with one photo).
 struct SolveRecord {
   std::string scene_path;
   core::SolverParams params;
@@ -33,13 +42,16 @@ struct SolveRecord {
   /// The photo subject's silhouette (alpha >= 128, 0 / 1, row-major), empty when the photo has no alpha.
   std::vector<std::uint8_t> subject;
   int photo_width = 0, photo_height = 0;
+  std::vector<PhotoRecord> more_photos; ///< photos 1, 2, ...
 };
 
 /// A record of what the scene brings: its path, the counts, the features (as
 /// surface points) with their names, the faces; steps and outcome to be added.
 [[nodiscard]] SolveRecord start_record(const Scene& scene, const core::SolverParams& params);
 
-/// report.json's content.
+/// report.json's content. With several photos it gains "photos" (each photo's
+/// errors, IoU, camera, faces and share of the area it textures) and
+/// "textured_area"; the top-level fields stay photo 0's.
 [[nodiscard]] nlohmann::json make_report(const SolveRecord& record, const core::Snapshot& last);
 
 /// Writes result.obj (vertices in input order at their deformed positions, one
@@ -51,6 +63,21 @@ struct SolveRecord {
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::string& photo_path, const Image& photo, const nlohmann::json& report,
                   const Image* preview, bool glb = false);
+
+/// A photo of the result: its file (never replaced) and its image as textured with.
+struct ResultPhoto {
+  std::string path;
+  const Image* image = nullptr;
+};
+
+/// The same for a result of several photos (photos[k] is photo k): result.obj
+/// with a vt per vertex and photo, each face's corners under the photo that
+/// textures it (`usemtl photo0`, `photo1`, ..., `untextured`), result.mtl with
+/// a map_Kd per photo, the photos as photo0.*, photo1.*, ... With one photo,
+/// exactly the single-photo result.
+void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
+                  const std::vector<ResultPhoto>& photos, const nlohmann::json& report, const Image* preview,
+                  bool glb = false);
 
 /// Refuses, before any work, an output folder that would lose something when
 /// replaced or cannot be written: one that contains any of the inputs, a file,
@@ -68,5 +95,12 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
 /// `f a/a/a b/b/b c/c/c` under "photo" or "untextured".
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib);
+
+/// The OBJ text of a result of several photos: v and vn per vertex, a vt per
+/// vertex and photo (photo k's of vertex v is k * #V + v + 1), each face's
+/// corners under the photo that textures it, `f a//a ...` where none does.
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
+               const std::vector<std::int8_t>& face_photo, const std::string& mtllib);
 
 } // namespace morphotex::io

@@ -89,23 +89,38 @@ std::string resolve(const std::string& scene_path, const std::string& entry) {
 
 } // namespace
 
-Scene parse_scene(const std::string& path, std::string_view text) {
-  const json doc = parse_json(path, text);
-  const std::string name = path + ": ";
-  if (!doc.is_object()) throw InputError(name + "the scene must be a JSON object");
-  Scene scene;
-  scene.path = path;
-  for (const char* key : {"mesh", "image"})
-    if (!doc.contains(key) || !doc[key].is_string())
-      throw InputError(name + "\"" + key + "\" must be a file name");
+namespace {
+
+core::AffineCamera parse_camera(const json& c, const std::string& where) {
+  if (!c.is_object() || !c.contains("M") || !c["M"].is_array() || c["M"].size() != 2 || !c.contains("c"))
+    throw InputError(where + " must be {\"M\": [[m00, m01, m02], [m10, m11, m12]], \"c\": [cx, cy]}");
+  core::AffineCamera camera;
+  for (int r = 0; r < 2; ++r) camera.M.row(r) = vector_of<3>(c["M"][r], where + ".M").transpose();
+  camera.c = vector_of<2>(c["c"], where + ".c");
+  // Beyond this a projection leaves every range the rasteriser can cover.
+  constexpr double kMaxEntry = 1e12;
+  if (camera.M.cwiseAbs().maxCoeff() > kMaxEntry || camera.c.cwiseAbs().maxCoeff() > kMaxEntry)
+    throw InputError(where + ": an entry beyond 1e12 (mesh units to pixels) projects the mesh out of any photo");
+  if (!(camera.M.row(0).cross(camera.M.row(1)).norm() > 0))
+    throw InputError(where + ": its two rows are parallel, so it sees no picture");
+  return camera;
+}
+
+json camera_to_json(const core::AffineCamera& cam) {
+  return {{"M", {{cam.M(0, 0), cam.M(0, 1), cam.M(0, 2)}, {cam.M(1, 0), cam.M(1, 1), cam.M(1, 2)}}},
+          {"c", {cam.c(0), cam.c(1)}}};
+}
+
+/// A photo's "image", "features", "mask" and "camera", from the scene itself
+/// (the single-photo form) or from an entry of "photos".
+/// \param name "SCENE: " or "SCENE: photo 1, ", before every message
+void parse_photo(const json& doc, const std::string& path, const std::string& name, ScenePhoto& photo) {
+  if (!doc.contains("image") || !doc["image"].is_string()) throw InputError(name + "\"image\" must be a file name");
   if (!doc.contains("features") || !doc["features"].is_array())
     throw InputError(name + "\"features\" must be an array");
-  scene.mesh_entry = doc["mesh"].get<std::string>();
-  scene.image_entry = doc["image"].get<std::string>();
-  for (const auto& [key, entry] : {std::pair{"mesh", scene.mesh_entry}, std::pair{"image", scene.image_entry}})
-    if (entry.empty()) throw InputError(name + "\"" + key + "\" is empty: it must name a file");
-  scene.mesh_path = resolve(path, scene.mesh_entry);
-  scene.image_path = resolve(path, scene.image_entry);
+  photo.image_entry = doc["image"].get<std::string>();
+  if (photo.image_entry.empty()) throw InputError(name + "\"image\" is empty: it must name a file");
+  photo.image_path = resolve(path, photo.image_entry);
 
   for (std::size_t j = 0; j < doc["features"].size(); ++j) {
     const json& f = doc["features"][j];
@@ -126,8 +141,50 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       if (!f["name"].is_string()) throw InputError(where + " name must be a string");
       spec.name = f["name"].get<std::string>();
     }
-    scene.features.push_back(spec);
+    photo.features.push_back(spec);
   }
+  if (doc.contains("camera")) photo.camera = parse_camera(doc["camera"], name + "camera");
+  if (doc.contains("mask") && !doc["mask"].is_null()) {
+    photo.mask = parse_mask(doc["mask"], name);
+    if (!photo.mask.file_entry.empty()) photo.mask.file_path = resolve(path, photo.mask.file_entry);
+  }
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& path, std::string_view text) {
+  const json doc = parse_json(path, text);
+  const std::string name = path + ": ";
+  if (!doc.is_object()) throw InputError(name + "the scene must be a JSON object");
+  Scene scene;
+  scene.path = path;
+  if (!doc.contains("mesh") || !doc["mesh"].is_string()) throw InputError(name + "\"mesh\" must be a file name");
+  scene.mesh_entry = doc["mesh"].get<std::string>();
+  if (scene.mesh_entry.empty()) throw InputError(name + "\"mesh\" is empty: it must name a file");
+  scene.mesh_path = resolve(path, scene.mesh_entry);
+
+  if (doc.contains("photos")) {
+    for (const char* key : {"image", "features", "mask", "camera"})
+      if (doc.contains(key))
+        throw InputError(name + "\"" + key + "\" belongs in an entry of \"photos\" when the scene has \"photos\"");
+    const json& photos = doc["photos"];
+    if (!photos.is_array() || photos.empty())
+      throw InputError(name + "\"photos\" must be an array of at least one photo");
+    if (photos.size() > static_cast<std::size_t>(core::kMaxPhotos))
+      throw InputError(name + std::to_string(photos.size()) + " photos: at most " + std::to_string(core::kMaxPhotos) +
+                       " are supported");
+    for (std::size_t k = 0; k < photos.size(); ++k) {
+      const std::string where = name + "photo " + std::to_string(k) + ", ";
+      if (!photos[k].is_object()) throw InputError(name + "photo " + std::to_string(k) + " must be an object");
+      ScenePhoto& photo = k == 0 ? static_cast<ScenePhoto&>(scene) : scene.more_photos.emplace_back();
+      parse_photo(photos[k], path, where, photo);
+    }
+  } else {
+    parse_photo(doc, path, name, scene);
+  }
+  scene.params.camera = scene.camera; // photo 0's camera is the scene's
+  scene.camera.reset();
+
   if (doc.contains("params")) {
     const json& p = doc["params"];
     if (!p.is_object()) throw InputError(name + "\"params\" must be an object");
@@ -148,70 +205,61 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       scene.params.deform = *parsed;
     }
   }
-
-  if (doc.contains("camera")) {
-    const json& c = doc["camera"];
-    const std::string where = name + "camera";
-    if (!c.is_object() || !c.contains("M") || !c["M"].is_array() || c["M"].size() != 2 || !c.contains("c"))
-      throw InputError(where + " must be {\"M\": [[m00, m01, m02], [m10, m11, m12]], \"c\": [cx, cy]}");
-    core::AffineCamera camera;
-    for (int r = 0; r < 2; ++r) camera.M.row(r) = vector_of<3>(c["M"][r], where + ".M").transpose();
-    camera.c = vector_of<2>(c["c"], where + ".c");
-    // Beyond this a projection leaves every range the rasteriser can cover.
-    constexpr double kMaxEntry = 1e12;
-    if (camera.M.cwiseAbs().maxCoeff() > kMaxEntry || camera.c.cwiseAbs().maxCoeff() > kMaxEntry)
-      throw InputError(where + ": an entry beyond 1e12 (mesh units to pixels) projects the mesh out of any photo");
-    if (!(camera.M.row(0).cross(camera.M.row(1)).norm() > 0))
-      throw InputError(where + ": its two rows are parallel, so it sees no picture");
-    scene.params.camera = camera;
-  }
-
-  if (doc.contains("mask") && !doc["mask"].is_null()) {
-    scene.mask = parse_mask(doc["mask"], name);
-    if (!scene.mask.file_entry.empty()) scene.mask.file_path = resolve(path, scene.mask.file_entry);
-  }
   return scene;
 }
 
+std::vector<std::string> Scene::input_files() const {
+  std::vector<std::string> files{path, mesh_path};
+  for (int k = 0; k < photo_count(); ++k) {
+    files.push_back(photo_at(k).image_path);
+    if (!photo_at(k).mask.file_path.empty()) files.push_back(photo_at(k).mask.file_path);
+  }
+  return files;
+}
+
 void check_scene_features(Scene& scene, bool solvable) {
-  const std::string name = scene.path + ": ";
+  const bool several = scene.photo_count() > 1;
   // Index ranges are checked here, where the message can say vertex or face.
   const int nv = scene.mesh.vertex_count(), nf = scene.mesh.face_count();
-  for (std::size_t j = 0; j < scene.features.size(); ++j) {
-    const FeatureSpec& spec = scene.features[j];
-    const std::string where = name + "feature " + std::to_string(j);
-    if (spec.vertex && (*spec.vertex < 0 || *spec.vertex >= nv))
-      throw InputError(where + ": vertex " + std::to_string(*spec.vertex) + " is out of range (the mesh has " +
-                       std::to_string(nv) + " vertices)");
-    if (spec.face && (*spec.face < 0 || *spec.face >= nf))
-      throw InputError(where + ": face " + std::to_string(*spec.face) + " is out of range (the mesh has " +
-                       std::to_string(nf) + " faces)");
-  }
-  for (FeatureSpec& f : scene.features) {
-    // A pixel a rounding error outside the photo's border is on the border.
-    const Eigen::Vector2d size(scene.image.width, scene.image.height);
-    if ((f.pixel.array() >= -kPixelTolerance).all() && (f.pixel.array() <= size.array() + kPixelTolerance).all())
-      f.pixel = f.pixel.cwiseMax(Eigen::Vector2d::Zero()).cwiseMin(size);
-  }
-  for (std::size_t j = 0; j < scene.features.size(); ++j) {
-    FeatureSpec& f = scene.features[j];
-    if (!f.face) continue;
-    // Tools print coordinates rounded (6 decimals: sums of 1 +- 3e-6, corners
-    // of -1e-7): such a point is read, and normalised back onto its face.
-    if (std::abs(f.bary.sum() - 1.0) > kBaryTolerance)
-      throw InputError(name + "feature " + std::to_string(j) + ": barycentric coordinates sum to " +
-                       std::to_string(f.bary.sum()) + ", not 1");
-    if ((f.bary.array() < -kBaryTolerance).any())
-      throw InputError(name + "feature " + std::to_string(j) +
-                       ": negative barycentric coordinate (the point is outside its face)");
-    f.bary = f.bary.cwiseMax(0.0);
-    f.bary /= f.bary.sum();
+  for (int k = 0; k < scene.photo_count(); ++k) {
+    ScenePhoto& photo = scene.photo_at(k);
+    const std::string name = scene.path + ": " + (several ? "photo " + std::to_string(k) + ", " : "");
+    for (std::size_t j = 0; j < photo.features.size(); ++j) {
+      const FeatureSpec& spec = photo.features[j];
+      const std::string where = name + "feature " + std::to_string(j);
+      if (spec.vertex && (*spec.vertex < 0 || *spec.vertex >= nv))
+        throw InputError(where + ": vertex " + std::to_string(*spec.vertex) + " is out of range (the mesh has " +
+                         std::to_string(nv) + " vertices)");
+      if (spec.face && (*spec.face < 0 || *spec.face >= nf))
+        throw InputError(where + ": face " + std::to_string(*spec.face) + " is out of range (the mesh has " +
+                         std::to_string(nf) + " faces)");
+    }
+    for (FeatureSpec& f : photo.features) {
+      // A pixel a rounding error outside the photo's border is on the border.
+      const Eigen::Vector2d size(photo.image.width, photo.image.height);
+      if ((f.pixel.array() >= -kPixelTolerance).all() && (f.pixel.array() <= size.array() + kPixelTolerance).all())
+        f.pixel = f.pixel.cwiseMax(Eigen::Vector2d::Zero()).cwiseMin(size);
+    }
+    for (std::size_t j = 0; j < photo.features.size(); ++j) {
+      FeatureSpec& f = photo.features[j];
+      if (!f.face) continue;
+      // Tools print coordinates rounded (6 decimals: sums of 1 +- 3e-6, corners
+      // of -1e-7): such a point is read, and normalised back onto its face.
+      if (std::abs(f.bary.sum() - 1.0) > kBaryTolerance)
+        throw InputError(name + "feature " + std::to_string(j) + ": barycentric coordinates sum to " +
+                         std::to_string(f.bary.sum()) + ", not 1");
+      if ((f.bary.array() < -kBaryTolerance).any())
+        throw InputError(name + "feature " + std::to_string(j) +
+                         ": negative barycentric coordinate (the point is outside its face)");
+      f.bary = f.bary.cwiseMax(0.0);
+      f.bary /= f.bary.sum();
+    }
   }
   if (solvable) {
     try {
       core::check_features(to_problem(scene));
     } catch (const InputError& e) {
-      throw InputError(name + e.what());
+      throw InputError(scene.path + ": " + e.what());
     }
   }
 }
@@ -221,23 +269,28 @@ Scene load_scene(const std::string& path, bool solvable) {
   if (!fs::exists(path, ec)) throw IoError(path + ": scene file not found");
   Scene scene = parse_scene(path, read_file(path, "scene file", kMaxJsonBytes));
   scene.mesh = load_mesh(scene.mesh_path);
-  Image photo = load_image(scene.image_path, false);
-  load_mask_file(scene.mask, photo.width, photo.height);
-  set_photo(scene, std::move(photo));
+  for (int k = 0; k < scene.photo_count(); ++k) {
+    ScenePhoto& entry = scene.photo_at(k);
+    Image photo = load_image(entry.image_path, false);
+    load_mask_file(entry.mask, photo.width, photo.height);
+    set_photo(entry, std::move(photo));
+  }
   check_scene_features(scene, solvable);
   return scene;
 }
 
-void set_photo(Scene& scene, Image photo) {
+void set_photo(ScenePhoto& scene, Image photo) {
   scene.photo = std::move(photo);
   update_subject(scene);
 }
 
-void update_subject(Scene& scene) { scene.image = compose_subject(scene.photo, scene.mask); }
+void update_subject(ScenePhoto& scene) { scene.image = compose_subject(scene.photo, scene.mask); }
 
-std::vector<core::Feature> to_features(const Scene& scene) {
+std::vector<core::Feature> to_features(const Scene& scene) { return to_features(scene, scene); }
+
+std::vector<core::Feature> to_features(const Scene& scene, const ScenePhoto& photo) {
   std::vector<core::Feature> features;
-  for (const FeatureSpec& spec : scene.features) {
+  for (const FeatureSpec& spec : photo.features) {
     core::Feature feature;
     if (spec.vertex) {
       feature.point = core::SurfacePoint::at_vertex(*spec.vertex);
@@ -254,20 +307,35 @@ std::vector<core::Feature> to_features(const Scene& scene) {
 core::Problem to_problem(const Scene& scene) {
   core::Problem problem;
   problem.mesh = scene.mesh;
-  problem.image_width = scene.image.width;
-  problem.image_height = scene.image.height;
-  if (scene.image.has_alpha) problem.alpha = scene.image.alpha();
-  problem.alpha_from_mask = !scene.mask.empty();
-  problem.features = to_features(scene);
+  problem.more_photos.resize(scene.more_photos.size());
+  for (int k = 0; k < scene.photo_count(); ++k) {
+    const ScenePhoto& from = scene.photo_at(k);
+    core::Photo& photo = problem.photo(k);
+    photo.image_width = from.image.width;
+    photo.image_height = from.image.height;
+    if (from.image.has_alpha) photo.alpha = from.image.alpha();
+    photo.alpha_from_mask = !from.mask.empty();
+    photo.features = to_features(scene, from);
+  }
   return problem;
 }
 
-json scene_to_json(const Scene& scene) {
-  json doc;
-  doc["mesh"] = scene.mesh_entry;
-  doc["image"] = scene.image_entry;
+void apply_photo_cameras(const Scene& scene, core::SolverParams& params) {
+  params.more_photos.clear();
+  for (const ScenePhoto& photo : scene.more_photos) {
+    core::PhotoParams p = params;
+    p.known_camera = photo.camera;
+    params.more_photos.push_back(p);
+  }
+}
+
+namespace {
+
+/// A photo's entries: "image", "features" and, where set, "mask" and "camera".
+void photo_to_json(const ScenePhoto& photo, const std::optional<core::AffineCamera>& camera, json& doc) {
+  doc["image"] = photo.image_entry;
   doc["features"] = json::array();
-  for (const FeatureSpec& spec : scene.features) {
+  for (const FeatureSpec& spec : photo.features) {
     json f;
     if (spec.vertex) f["vertex"] = *spec.vertex;
     if (spec.face) {
@@ -278,6 +346,15 @@ json scene_to_json(const Scene& scene) {
     if (!spec.name.empty()) f["name"] = spec.name;
     doc["features"].push_back(f);
   }
+  if (!photo.mask.empty()) doc["mask"] = mask_to_json(photo.mask);
+  if (camera) doc["camera"] = camera_to_json(*camera);
+}
+
+} // namespace
+
+json scene_to_json(const Scene& scene) {
+  json doc;
+  doc["mesh"] = scene.mesh_entry;
   json params = json::object();
   if (scene.params.alpha) params["alpha"] = tidy(*scene.params.alpha);
   if (scene.params.beta) params["beta"] = tidy(*scene.params.beta);
@@ -287,11 +364,24 @@ json scene_to_json(const Scene& scene) {
   if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
   if (scene.params.silhouette_max_pairs) params["silhouette_max_pairs"] = *scene.params.silhouette_max_pairs;
   if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);
+  if (scene.more_photos.empty()) {
+    // The single-photo form, key for key as scenes were always written.
+    json photo;
+    photo_to_json(scene, std::nullopt, photo);
+    doc["image"] = photo["image"];
+    doc["features"] = photo["features"];
+    if (!params.empty()) doc["params"] = params;
+    if (photo.contains("mask")) doc["mask"] = photo["mask"];
+    if (const auto& cam = scene.params.camera) doc["camera"] = camera_to_json(*cam);
+    return doc;
+  }
+  doc["photos"] = json::array();
+  for (int k = 0; k < scene.photo_count(); ++k) {
+    json photo;
+    photo_to_json(scene.photo_at(k), k == 0 ? scene.params.camera : scene.photo_at(k).camera, photo);
+    doc["photos"].push_back(photo);
+  }
   if (!params.empty()) doc["params"] = params;
-  if (!scene.mask.empty()) doc["mask"] = mask_to_json(scene.mask);
-  if (const auto& cam = scene.params.camera)
-    doc["camera"] = {{"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
-                     {"c", {cam->c(0), cam->c(1)}}};
   return doc;
 }
 

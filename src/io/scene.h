@@ -43,21 +43,41 @@ struct SceneParams {
   std::optional<core::AffineCamera> camera;
 };
 
-/// SCENE.json: {"mesh": ..., "image": ..., "features": [...], "params": {...},
-/// "camera": {"M": [[3], [3]], "c": [2]}, "mask": ...}, paths relative to the
-/// scene file; params, camera and mask (SubjectMask) optional.
-struct Scene {
-  std::string path;       ///< the scene file
-  std::string mesh_path;  ///< as resolved against the scene's folder
-  std::string image_path;
-  std::string mesh_entry; ///< as written in the file
-  std::string image_entry;
-  core::Mesh mesh;
+/// One photo of a scene: its file, what it shows (the subject, through an
+/// optional mask) and its features.
+struct ScenePhoto {
+  std::string image_path;  ///< as resolved against the scene's folder
+  std::string image_entry; ///< as written in the file
   Image photo;      ///< as decoded: the colours and alpha of the file
   SubjectMask mask; ///< where the scene says what the subject is
   Image image;      ///< what is textured with: the photo, the mask as its alpha (set_photo, update_subject)
   std::vector<FeatureSpec> features;
+  /// Photos 1, 2, ... only: the photo's known camera (photo 0's is params.camera).
+  std::optional<core::AffineCamera> camera;
+};
+
+/// SCENE.json, with one photo: {"mesh": ..., "image": ..., "features": [...],
+/// "params": {...}, "camera": {"M": [[3], [3]], "c": [2]}, "mask": ...}; with
+/// several: {"mesh": ..., "photos": [{"image": ..., "features": [...],
+/// "mask": ..., "camera": ...}, ...], "params": {...}}. Paths are relative to
+/// the scene file; params, camera and mask optional. Photo 0 is the scene
+/// itself (the single-photo form), further photos are in more_photos; a
+/// scene with one photo is written in the single-photo form.
+struct Scene : ScenePhoto {
+  std::string path;       ///< the scene file
+  std::string mesh_path;  ///< as resolved against the scene's folder
+  std::string mesh_entry; ///< as written in the file
+  core::Mesh mesh;
   SceneParams params;
+  std::vector<ScenePhoto> more_photos;
+
+  [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
+  [[nodiscard]] const ScenePhoto& photo_at(int k) const {
+    return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)];
+  }
+  [[nodiscard]] ScenePhoto& photo_at(int k) { return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)]; }
+  /// Every file the scene reads: the scene, the mesh, each photo and mask.
+  [[nodiscard]] std::vector<std::string> input_files() const;
 };
 
 /// The scene file's content alone (entries resolved against `path`; no mesh
@@ -79,15 +99,20 @@ void check_scene_features(Scene& scene, bool solvable);
 /// \throw InputError naming the file and feature for bad content
 [[nodiscard]] Scene load_scene(const std::string& path, bool solvable = true);
 
-/// Sets the scene's photo (as decoded, colours untouched) and composes the
-/// image textured with from it and the scene's mask.
-void set_photo(Scene& scene, Image photo);
+/// Sets a photo (as decoded, colours untouched) and composes the image
+/// textured with from it and the photo's mask.
+void set_photo(ScenePhoto& scene, Image photo);
 
 /// Composes the image again after the mask changed.
-void update_subject(Scene& scene);
+void update_subject(ScenePhoto& scene);
 
-/// The scene's features as surface points with their pixels.
+/// Photo 0's features as surface points with their pixels.
 [[nodiscard]] std::vector<core::Feature> to_features(const Scene& scene);
+/// A photo's features as surface points on the scene's mesh.
+[[nodiscard]] std::vector<core::Feature> to_features(const Scene& scene, const ScenePhoto& photo);
+
+/// The solver settings of photos 1, 2, ...: photo 0's, each with its own known camera.
+void apply_photo_cameras(const Scene& scene, core::SolverParams& params);
 
 /// Turns the scene into the solver's problem (features as surface points, the
 /// photo's alpha as silhouette).
