@@ -17,6 +17,7 @@ morphotex_test(core_tests
   core/quality_test.cpp
   core/solver_test.cpp
   core/solver_edit_test.cpp
+  core/several_photos_test.cpp
   core/silhouette_test.cpp
 )
 # The heat method against exact geodesics: CGAL (header-only, libcgal-dev) as a test-only oracle.

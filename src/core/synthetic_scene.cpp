@@ -43,10 +43,17 @@ SyntheticScene make_posed_scene(Mesh mesh, Eigen::MatrixXd posed, const Syntheti
 
   // Scaled orthographic, seen a little from above and from the side; image y points down.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(-0.25, Eigen::Vector3d::UnitY()))
+                             Eigen::AngleAxisd(-0.25 + o.yaw_degrees * std::numbers::pi / 180.0,
+                                               Eigen::Vector3d::UnitY()))
                                 .toRotationMatrix();
   const Eigen::RowVector3d lo = scene.bent.colwise().minCoeff(), hi = scene.bent.colwise().maxCoeff();
-  const double s = 0.8 * std::min(o.width / (hi - lo).head<2>().x(), o.height / (hi - lo).head<2>().y());
+  Eigen::Vector2d extent = (hi - lo).head<2>().transpose();
+  if (o.yaw_degrees != 0) {
+    // Turned, the photo frames the pose as this camera sees it.
+    const Eigen::MatrixXd seen = scene.bent * R.topRows<2>().transpose();
+    extent = (seen.colwise().maxCoeff() - seen.colwise().minCoeff()).transpose();
+  }
+  const double s = 0.8 * std::min(o.width / extent.x(), o.height / extent.y());
   scene.camera.M.row(0) = s * R.row(0);
   scene.camera.M.row(1) = -s * R.row(1);
   const Eigen::Vector3d mid = 0.5 * (lo + hi).transpose();

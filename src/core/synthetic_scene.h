@@ -16,6 +16,8 @@ struct SyntheticSceneOptions {
   double noise_pixels = 0.5;   ///< standard deviation of the feature pixels' noise
   int width = 800, height = 600;
   unsigned seed = 1;
+  /// The camera turned further about the vertical axis (a second view of the same pose: 90 sees it from the side).
+  double yaw_degrees = 0;
 };
 
 /// A scene with a known answer: a straight capsule (the mesh), a photo

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -333,4 +334,71 @@ TEST_F(SolveCommand, AMaskGivesAnOpaquePhotoTheSubjectItsAlphaHad) {
   const morphotex::io::Image written = morphotex::io::load_image((work_ / "masked" / "photo.png").string(), false);
   ASSERT_TRUE(written.has_alpha);
   EXPECT_EQ(written.alpha(), morphotex::io::load_image((work_ / "alpha" / "photo.png").string(), false).alpha());
+}
+
+TEST_F(SolveCommand, AScenesSeveralPhotosGiveAMaterialAndTextureCoordinatesEachAndAReportEach) {
+  fs::copy_file(work_ / "scene" / scene_["image"].get<std::string>(), work_ / "scene" / "again.png");
+  json doc = {{"mesh", scene_["mesh"]},
+              {"photos",
+               {{{"image", scene_["image"]}, {"features", scene_["features"]}},
+                {{"image", "again.png"}, {"features", scene_["features"]}}}},
+              {"params", {{"iterations", 3}}}};
+  const fs::path out = work_ / "out";
+  const Outcome r = run("solve " + write_scene(doc).string() + " --out " + out.string() + " --glb --no-preview", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("24 features in 2 photos (12 + 12)"), std::string::npos) << r.out;
+
+  const std::string obj = slurp(out / "result.obj");
+  std::istringstream lines(obj);
+  std::string line;
+  long vertices = 0, coordinates = 0;
+  std::string material;
+  std::map<std::string, int> faces_under;
+  while (std::getline(lines, line)) {
+    if (line.rfind("v ", 0) == 0) ++vertices;
+    if (line.rfind("vt ", 0) == 0) ++coordinates;
+    if (line.rfind("usemtl ", 0) == 0) material = line.substr(7);
+    if (line.rfind("f ", 0) == 0) {
+      ++faces_under[material];
+      // Each corner's vt is the vertex's in the block of its face's photo.
+      std::istringstream corners(line.substr(2));
+      std::string corner;
+      while (corners >> corner) {
+        const auto slash = corner.find('/'), second = corner.find('/', slash + 1);
+        const long v = std::stol(corner.substr(0, slash));
+        if (material == "untextured") {
+          EXPECT_EQ(second, slash + 1) << line;
+          continue;
+        }
+        const long t = std::stol(corner.substr(slash + 1, second - slash - 1));
+        const long photo = std::stol(material.substr(5));
+        EXPECT_EQ(t, photo * vertices + v) << line;
+      }
+    }
+  }
+  EXPECT_EQ(coordinates, 2 * vertices);
+  EXPECT_GT(faces_under["photo0"], 0);
+  for (const auto& [name, count] : faces_under)
+    EXPECT_TRUE(name == "photo0" || name == "photo1" || name == "untextured") << name;
+  const std::string mtl = slurp(out / "result.mtl");
+  EXPECT_NE(mtl.find("newmtl photo0\n"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("newmtl photo1\n"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("map_Kd photo1.png"), std::string::npos) << mtl;
+  EXPECT_TRUE(fs::exists(out / "photo0.png"));
+  EXPECT_TRUE(fs::exists(out / "photo1.png"));
+  EXPECT_TRUE(fs::exists(out / "result.glb"));
+
+  const json report = json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["photos"].size(), 2u);
+  EXPECT_EQ(report["P"], 12) << "the top-level fields stay photo 0's";
+  double share = 0;
+  for (const auto& photo : report["photos"]) {
+    EXPECT_EQ(photo["P"], 12);
+    EXPECT_TRUE(photo.contains("reprojection_error"));
+    EXPECT_TRUE(photo.contains("global_camera"));
+    share += photo["textured_area"].get<double>();
+  }
+  EXPECT_NEAR(share, report["textured_area"].get<double>(), 1e-9);
+  EXPECT_GT(share, 0.1);
+  EXPECT_EQ(report["photos"][0]["reprojection_error"], report["reprojection_error"]);
 }

@@ -321,3 +321,97 @@ TEST(SceneIo, ParametersFromFloatSlidersAreSavedAsTheirShortestDecimal) {
   EXPECT_NE(text.find("\"epsilon\":0.01"), std::string::npos) << text;
   EXPECT_EQ(static_cast<float>(io::scene_to_json(scene)["params"]["alpha"].get<double>()), 0.6f);
 }
+
+TEST(SceneIo, SeveralPhotosRoundTripAndOnePhotoIsWrittenAsAlways) {
+  const fs::path dir = fresh_folder("photos");
+  const auto front = core::make_bent_tube_scene({.segments = 24, .rings = 16, .width = 320, .height = 240});
+  auto side_options = core::SyntheticSceneOptions{.segments = 24, .rings = 16, .width = 200, .height = 160};
+  side_options.yaw_degrees = 90;
+  const auto side = core::make_bent_tube_scene(side_options);
+  io::save_mesh((dir / "m.off").string(), front.problem.mesh);
+  io::save_png((dir / "front.png").string(), io::Image{320, 240, front.rgba, true});
+  io::save_png((dir / "side.png").string(), io::Image{200, 160, side.rgba, true});
+  const auto features = [](const core::Problem& p) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& f : p.features)
+      list.push_back({{"vertex", f.point.vertices(0)}, {"pixel", {f.pixel.x(), f.pixel.y()}}});
+    return list;
+  };
+  nlohmann::json doc = {
+      {"mesh", "m.off"},
+      {"photos",
+       {{{"image", "front.png"}, {"features", features(front.problem)}},
+        {{"image", "side.png"},
+         {"features", features(side.problem)},
+         {"camera", {{"M", {{100, 0, 0}, {0, -100, 0}}}, {"c", {100, 80}}}}}}},
+      {"params", {{"alpha", 0.6}}}};
+  std::ofstream(dir / "two.json") << doc.dump(1);
+  const io::Scene scene = io::load_scene((dir / "two.json").string());
+  ASSERT_EQ(scene.photo_count(), 2);
+  EXPECT_EQ(scene.more_photos[0].image.width, 200);
+  EXPECT_EQ(scene.more_photos[0].features.size(), side.problem.features.size());
+  ASSERT_TRUE(scene.more_photos[0].camera);
+  EXPECT_FALSE(scene.params.camera) << "photo 0 has no camera of its own";
+  const core::Problem problem = io::to_problem(scene);
+  ASSERT_EQ(problem.photo_count(), 2);
+  EXPECT_EQ(problem.photo(1).image_height, 160);
+  EXPECT_EQ(problem.photo(1).alpha.size(), 200u * 160u);
+  core::SolverParams params;
+  io::apply_scene_params(scene.params, params);
+  io::apply_photo_cameras(scene, params);
+  ASSERT_EQ(params.more_photos.size(), 1u);
+  EXPECT_EQ(params.photo(1).known_camera->c, Eigen::Vector2d(100, 80));
+  EXPECT_DOUBLE_EQ(params.photo(1).beta, params.beta);
+  EXPECT_EQ(scene.input_files().size(), 4u); // scene, mesh, two photos
+
+  // Saved with its photos, read back the same.
+  io::save_scene((dir / "again.json").string(), scene);
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(dir / "again.json"));
+  EXPECT_FALSE(saved.contains("image"));
+  ASSERT_EQ(saved["photos"].size(), 2u);
+  EXPECT_EQ(saved["photos"][1]["image"], "side.png");
+  EXPECT_TRUE(saved["photos"][1].contains("camera"));
+  const io::Scene back = io::load_scene((dir / "again.json").string());
+  EXPECT_EQ(back.more_photos[0].features.size(), scene.more_photos[0].features.size());
+
+  // One photo in "photos" is saved in the single-photo form, key for key.
+  nlohmann::json one = doc;
+  one["photos"].erase(1);
+  std::ofstream(dir / "one.json") << one.dump();
+  io::save_scene((dir / "one-saved.json").string(), io::load_scene((dir / "one.json").string()));
+  nlohmann::json single = {{"mesh", "m.off"}, {"image", "front.png"}, {"features", features(front.problem)},
+                           {"params", {{"alpha", 0.6}}}};
+  std::ofstream(dir / "single.json") << single.dump();
+  io::save_scene((dir / "single-saved.json").string(), io::load_scene((dir / "single.json").string()));
+  std::ifstream a(dir / "one-saved.json"), b(dir / "single-saved.json");
+  const std::string text_a{std::istreambuf_iterator<char>(a), {}}, text_b{std::istreambuf_iterator<char>(b), {}};
+  EXPECT_EQ(text_a, text_b);
+  EXPECT_EQ(text_a.find("photos"), std::string::npos);
+
+  // Errors name the photo; the two forms do not mix.
+  const auto refused = [&](nlohmann::json bad, const std::string& expected) {
+    std::ofstream(dir / "bad.json") << bad.dump();
+    try {
+      (void)io::load_scene((dir / "bad.json").string());
+      ADD_FAILURE() << "taken: " << bad.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  nlohmann::json bad = doc;
+  bad["photos"][1]["features"][3]["vertex"] = 100000;
+  refused(bad, "photo 1, feature 3: vertex 100000 is out of range");
+  bad = doc;
+  bad["photos"][1]["features"][2]["pixel"] = {500, 10};
+  refused(bad, "photo 1, feature 2: pixel");
+  bad = doc;
+  bad["image"] = "front.png";
+  refused(bad, "\"image\" belongs in an entry of \"photos\"");
+  bad = doc;
+  bad["photos"] = nlohmann::json::array();
+  refused(bad, "\"photos\" must be an array of at least one photo");
+  bad = doc;
+  bad["photos"][1].erase("image");
+  refused(bad, "photo 1, \"image\" must be a file name");
+  fs::remove_all(dir);
+}
