@@ -119,9 +119,14 @@ class LowRankUpdate {
 public:
   /// Prepares the capacitance matrix for these terms; G belongs to `version` of the columns.
   void build(const std::vector<ConstraintSet::Term>& terms, double alpha, const Eigen::MatrixXd& G,
-             std::uint64_t version) {
-    if (build_shared(terms, alpha, G, version)) return;
+             std::uint64_t version, const std::vector<Eigen::Index>& slots) {
+    two_level_ = false;
+    if (build_shared(terms, alpha, G, version)) {
+      two_level_cache_ = false; // its blocks share members with the shared path's
+      return;
+    }
     shared_ = false;
+    if (build_two_level(terms, alpha, G, slots)) return;
     const std::size_t P = terms.size();
     L_.resize(P);
     offset_.assign(P + 1, 0);
@@ -150,6 +155,7 @@ public:
   /// no large right-hand side is solved and cancelled again, however stiff the term.
   [[nodiscard]] Eigen::MatrixXd coefficients(const Eigen::MatrixXd& SY) const {
     const Eigen::Index P = SY.rows();
+    if (two_level_) return two_level_coefficients(SY);
     if (shared_) {
       // Block k of L_ref = basis sqrt(lambda): u_k = C_k^-1 (sqrt(alpha c_j lambda_k) basis_k^T y_j - w_jk)_j.
       // The correction lies in the basis' span: Z times one column per basis vector, not three.
@@ -244,7 +250,178 @@ private:
     return true;
   }
 
+  /// Most terms a multiple of one matrix (the features under one camera) and
+  /// a few not (outline pairs, another photo's features, a point with both):
+  /// C = [C_ss C_so; C_os C_oo] with C_ss the shared blocks of build_shared,
+  /// kept across steps while the shared points and weights stay, and the
+  /// rest through the Schur complement C_oo - C_os C_ss^-1 C_so (R_o x R_o,
+  /// SPD like C: Cholesky).
+  bool build_two_level(const std::vector<ConstraintSet::Term>& terms, double alpha, const Eigen::MatrixXd& G,
+                       const std::vector<Eigen::Index>& slots) {
+    const std::size_t P = terms.size();
+    if (P < 8) return false;
+    // The reference: the first term's or the largest one's, whichever more terms are multiples of.
+    std::vector<std::size_t> best_group;
+    Eigen::Matrix3d best_ref;
+    std::size_t largest = 0;
+    for (std::size_t j = 1; j < P; ++j)
+      if (terms[j].Q.trace() > terms[largest].Q.trace()) largest = j;
+    for (std::size_t candidate : {std::size_t(0), largest}) {
+      const double trace = terms[candidate].Q.trace();
+      if (!(trace > 0)) continue;
+      const Eigen::Matrix3d ref = terms[candidate].Q / trace;
+      std::vector<std::size_t> group;
+      for (std::size_t j = 0; j < P; ++j) {
+        const double c = terms[j].Q.trace();
+        if (c > 0 && (terms[j].Q - c * ref).norm() <= 1e-12 * terms[j].Q.norm()) group.push_back(j);
+      }
+      if (group.size() > best_group.size()) best_group = std::move(group), best_ref = ref;
+    }
+    if (best_group.size() < 8 || best_group.size() == P) return false;
+
+    shared_index_ = best_group;
+    other_index_.clear();
+    {
+      std::vector<std::uint8_t> in(P, 0);
+      for (std::size_t j : shared_index_) in[j] = 1;
+      for (std::size_t j = 0; j < P; ++j)
+        if (!in[j]) other_index_.push_back(j);
+    }
+    const auto Ps = static_cast<Eigen::Index>(shared_index_.size());
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> L = factor_term(best_ref);
+    const Eigen::VectorXd lambda = L.colwise().squaredNorm().transpose();
+    basis_lambda_ = lambda;
+    basis_.resize(3, L.cols());
+    for (Eigen::Index k = 0; k < L.cols(); ++k) basis_.col(k) = L.col(k) / std::sqrt(lambda(k));
+    Eigen::VectorXd scale(Ps);
+    for (Eigen::Index a = 0; a < Ps; ++a) scale(a) = std::sqrt(alpha * terms[shared_index_[a]].Q.trace());
+    std::vector<double> wanted;
+    block_of_.assign(static_cast<std::size_t>(L.cols()), 0);
+    for (Eigen::Index k = 0; k < L.cols(); ++k) {
+      std::size_t b = 0;
+      // Equal to rounding: a projection's two eigenvalues, which the direct 3 x 3
+      // eigensolver gives to about 1e-8 only, take one block.
+      while (b < wanted.size() && std::abs(wanted[b] - lambda(k)) > 1e-6 * lambda(k)) ++b;
+      if (b == wanted.size()) wanted.push_back(lambda(k));
+      block_of_[k] = b;
+    }
+    // The shared blocks depend only on the shared points' columns (their slots) and weights.
+    // A slot's column is its point's while the point keeps the slot: both must match.
+    std::vector<Eigen::Index> shared_slots;
+    std::vector<SurfacePoint> shared_points;
+    for (std::size_t j : shared_index_) shared_slots.push_back(slots[j]), shared_points.push_back(terms[j].point);
+    // The weights as the cached blocks have them where they differ by rounding
+    // only (a turned camera's projection has the same trace to 1e-15).
+    const bool same_scale = scale.size() == scale_.size() && ((scale - scale_).array().abs() <= 1e-12 * scale_.array()).all();
+    const bool cached = two_level_cache_ && shared_slots == cached_slots_ && shared_points == cached_points_ &&
+                        same_scale && wanted.size() == block_lambda_.size() &&
+                        std::equal(wanted.begin(), wanted.end(), block_lambda_.begin(),
+                                   [](double a, double b) { return std::abs(a - b) <= 1e-6 * b; });
+    if (cached) scale = scale_;
+    shared_w_.resize(Ps, L.cols());
+    for (Eigen::Index a = 0; a < Ps; ++a)
+      for (Eigen::Index k = 0; k < L.cols(); ++k)
+        shared_w_(a, k) = basis_.col(k).dot(alpha * terms[shared_index_[a]].r) / (scale(a) * std::sqrt(lambda(k)));
+    if (!cached) {
+      Eigen::MatrixXd Gss(Ps, Ps);
+      for (Eigen::Index a = 0; a < Ps; ++a)
+        for (Eigen::Index b = 0; b < Ps; ++b) Gss(a, b) = G(shared_index_[a], shared_index_[b]);
+      shared_blocks_.clear();
+      for (double l : wanted) {
+        Eigen::MatrixXd C = l * (scale.asDiagonal() * Gss * scale.asDiagonal());
+        C.diagonal().array() += 1.0;
+        shared_blocks_.emplace_back(C);
+      }
+      block_lambda_ = wanted;
+      scale_ = scale;
+      cached_slots_ = std::move(shared_slots);
+      cached_points_ = std::move(shared_points);
+      two_level_cache_ = true;
+    }
+
+    // The other terms: a block of columns each, as in the general case.
+    const std::size_t Po = other_index_.size();
+    L_.resize(Po);
+    offset_.assign(Po + 1, 0);
+    for (std::size_t o = 0; o < Po; ++o) {
+      L_[o] = factor_term(alpha * terms[other_index_[o]].Q);
+      offset_[o + 1] = offset_[o] + L_[o].cols();
+    }
+    const Eigen::Index Ro = offset_[Po];
+    w_.resize(Ro);
+    for (std::size_t o = 0; o < Po; ++o)
+      for (Eigen::Index m = 0; m < L_[o].cols(); ++m)
+        w_(offset_[o] + m) = L_[o].col(m).dot(alpha * terms[other_index_[o]].r) / L_[o].col(m).squaredNorm();
+    Eigen::MatrixXd Coo = Eigen::MatrixXd::Identity(Ro, Ro);
+    for (std::size_t o = 0; o < Po; ++o)
+      for (std::size_t q = 0; q < Po; ++q)
+        if (L_[o].cols() && L_[q].cols())
+          Coo.block(offset_[o], offset_[q], L_[o].cols(), L_[q].cols()) +=
+              G(other_index_[o], other_index_[q]) * (L_[o].transpose() * L_[q]);
+    // E_k = C_so's rows of basis vector k; X_k = C_k^-1 E_k.
+    cross_.assign(static_cast<std::size_t>(L.cols()), Eigen::MatrixXd());
+    cross_solved_.assign(static_cast<std::size_t>(L.cols()), Eigen::MatrixXd());
+    Eigen::MatrixXd schur = Coo;
+    for (Eigen::Index k = 0; k < L.cols(); ++k) {
+      Eigen::MatrixXd E(Ps, Ro);
+      for (std::size_t o = 0; o < Po; ++o)
+        for (Eigen::Index m = 0; m < L_[o].cols(); ++m) {
+          const double along = std::sqrt(lambda(k)) * basis_.col(k).dot(L_[o].col(m));
+          for (Eigen::Index a = 0; a < Ps; ++a)
+            E(a, offset_[o] + m) = scale(a) * G(shared_index_[a], other_index_[o]) * along;
+        }
+      Eigen::MatrixXd X = shared_blocks_[block_of_[k]].solve(E);
+      schur.noalias() -= E.transpose() * X;
+      cross_[k] = std::move(E);
+      cross_solved_[k] = std::move(X);
+    }
+    schur_.compute(schur);
+    if (schur_.info() != Eigen::Success) return false;
+    two_level_ = true;
+    return true;
+  }
+
+  [[nodiscard]] Eigen::MatrixXd two_level_coefficients(const Eigen::MatrixXd& SY) const {
+    const Eigen::Index P = SY.rows(), K = basis_.cols();
+    const auto Ps = static_cast<Eigen::Index>(shared_index_.size());
+    Eigen::MatrixXd shared_y(Ps, 3);
+    for (Eigen::Index a = 0; a < Ps; ++a) shared_y.row(a) = SY.row(static_cast<Eigen::Index>(shared_index_[a]));
+    std::vector<Eigen::VectorXd> bs(static_cast<std::size_t>(K));
+    Eigen::VectorXd bo(offset_.back());
+    for (std::size_t o = 0; o < other_index_.size(); ++o)
+      if (L_[o].cols())
+        bo.segment(offset_[o], L_[o].cols()) =
+            L_[o].transpose() * SY.row(static_cast<Eigen::Index>(other_index_[o])).transpose();
+    bo -= w_;
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const double root = std::sqrt(basis_lambda_(k));
+      bs[k] = root * (scale_.asDiagonal() * (shared_y * basis_.col(k))) - shared_w_.col(k);
+      bo.noalias() -= cross_solved_[k].transpose() * bs[k];
+    }
+    const Eigen::VectorXd uo = schur_.solve(bo);
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(P, 3);
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const double root = std::sqrt(basis_lambda_(k));
+      const Eigen::VectorXd us = shared_blocks_[block_of_[k]].solve(bs[k]) - cross_solved_[k] * uo;
+      for (Eigen::Index a = 0; a < Ps; ++a)
+        c.row(static_cast<Eigen::Index>(shared_index_[a])) += (root * scale_(a) * us(a)) * basis_.col(k).transpose();
+    }
+    for (std::size_t o = 0; o < other_index_.size(); ++o)
+      if (L_[o].cols())
+        c.row(static_cast<Eigen::Index>(other_index_[o])) =
+            (L_[o] * uo.segment(offset_[o], L_[o].cols())).transpose();
+    return c;
+  }
+
   bool shared_ = false;
+  // Two levels: the shared points' blocks (kept while their slots and weights stay) and the others' Schur complement.
+  bool two_level_ = false, two_level_cache_ = false;
+  std::vector<std::size_t> shared_index_, other_index_;
+  std::vector<Eigen::Index> cached_slots_;
+  std::vector<SurfacePoint> cached_points_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> shared_blocks_;
+  std::vector<Eigen::MatrixXd> cross_, cross_solved_;
+  Eigen::LLT<Eigen::MatrixXd> schur_;
   // General: one block of columns per point.
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> L_;
   std::vector<Eigen::Index> offset_;
@@ -568,7 +745,7 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
   if (has_photo) {
     d.require_columns(terms);
     throw_if_cancelled(stop);
-    d.update.build(terms, alpha, d.G, d.columns_version);
+    d.update.build(terms, alpha, d.G, d.columns_version, d.term_slot);
   }
 
   Result result;
