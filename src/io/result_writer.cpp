@@ -193,14 +193,15 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
     json photos = json::array();
     for (int k = 0; k < last.photo_count(); ++k) {
       const PhotoRecord& record = k == 0 ? first : r.more_photos[static_cast<std::size_t>(k - 1)];
-      json photo = k == 0 ? summary : photo_summary(record, r.faces, last.V, last.photo(k));
+      const core::PhotoView view = k == 0 ? first_view : last.photo(k);
+      json photo = k == 0 ? summary : photo_summary(record, r.faces, last.V, view);
       double share = 0;
       std::size_t faces = 0;
       for (std::size_t f = 0; f < last.face_photo.size(); ++f)
         if (last.face_photo[f] == k) share += area(static_cast<Eigen::Index>(f)), ++faces;
       photo["textured_area"] = share / total;
       photo["textured_faces"] = faces;
-      photo["seen_faces"] = std::count(last.photo(k).textured.begin(), last.photo(k).textured.end(), 1);
+      photo["seen_faces"] = std::count(view.textured.begin(), view.textured.end(), 1);
       photo["P"] = record.features.size();
       photos.push_back(photo);
     }
