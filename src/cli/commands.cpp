@@ -45,6 +45,8 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   if (!options.deform_set) params.deform_mode = from_scene.deform_mode;
   if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
   io::apply_photo_cameras(scene, params); // photos 1, 2, ... as photo 0, each with its own camera
+  if (options.global_camera_set)
+    for (auto& photo : params.more_photos) photo.known_camera.reset(); // --global-camera fits every photo's
 
   try {
     core::check_params(params);

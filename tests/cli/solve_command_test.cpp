@@ -402,3 +402,25 @@ TEST_F(SolveCommand, AScenesSeveralPhotosGiveAMaterialAndTextureCoordinatesEachA
   EXPECT_GT(share, 0.1);
   EXPECT_EQ(report["photos"][0]["reprojection_error"], report["reprojection_error"]);
 }
+
+TEST_F(SolveCommand, APhotosOwnCameraIsUsedUnlessGlobalCameraSaysFitIt) {
+  fs::copy_file(work_ / "scene" / scene_["image"].get<std::string>(), work_ / "scene" / "again.png");
+  const json camera = {{"M", {{300.0, 0.0, 0.0}, {0.0, -300.0, 0.0}}}, {"c", {400.0, 300.0}}};
+  json doc = {{"mesh", scene_["mesh"]},
+              {"photos",
+               {{{"image", scene_["image"]}, {"features", scene_["features"]}},
+                {{"image", "again.png"}, {"features", scene_["features"]}, {"camera", camera}}}},
+              {"params", {{"iterations", 2}}}};
+  const fs::path scene = write_scene(doc);
+  const Outcome given = run("solve " + scene.string() + " --out " + (work_ / "given").string() + " --no-preview", work_);
+  ASSERT_EQ(given.code, 0) << given.err;
+  const json a = json::parse(slurp(work_ / "given" / "report.json"));
+  EXPECT_EQ(a["photos"][1]["global_camera"]["c"], camera["c"]);
+  const Outcome fitted = run("solve " + scene.string() + " --out " + (work_ / "fitted").string() +
+                                 " --global-camera robust --no-preview",
+                             work_);
+  ASSERT_EQ(fitted.code, 0) << fitted.err;
+  const json b = json::parse(slurp(work_ / "fitted" / "report.json"));
+  EXPECT_NE(b["photos"][1]["global_camera"]["c"], camera["c"]);
+  EXPECT_EQ(b["photos"][1]["global_camera"], b["photos"][0]["global_camera"]) << "the same photo, fitted alike";
+}
