@@ -214,19 +214,31 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   return report;
 }
 
-void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
-               const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib) {
+namespace {
+
+/// The OBJ of a result: v and vn per vertex, a block of vt per vertex for each
+/// photo (photo k's of vertex v is k * #V + v + 1), faces in input order under
+/// the material of the photo that textures them. One photo: `usemtl photo`,
+/// and untextured faces keep their (unused) vt, as results always had them.
+void write_obj_text(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                    const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
+                    const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
+  const bool several = uvs.size() > 1;
   char line[160];
-  out << "# morphotex result: " << V.rows() << " vertices, " << F.rows() << " faces\n";
-  out << "mtllib " << mtllib << "\n";
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+  const auto n = V.rows();
+  out << "# morphotex result: " << n << " vertices, " << F.rows() << " faces";
+  if (several) out << ", " << uvs.size() << " photos";
+  out << "\nmtllib " << mtllib << "\n";
+  for (Eigen::Index v = 0; v < n; ++v) {
     std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
     out << line;
   }
-  for (Eigen::Index v = 0; v < uv.rows(); ++v) {
-    std::snprintf(line, sizeof line, "vt %.9g %.9g\n", uv(v, 0) / width, 1.0 - uv(v, 1) / height);
-    out << line;
-  }
+  for (std::size_t k = 0; k < uvs.size(); ++k)
+    for (Eigen::Index v = 0; v < n; ++v) {
+      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", (*uvs[k])(v, 0) / sizes[k][0],
+                    1.0 - (*uvs[k])(v, 1) / sizes[k][1]);
+      out << line;
+    }
   // One normal per vertex, in the same order, so that Blender and MeshLab shade it smooth.
   const Eigen::MatrixXd N = core::vertex_normals(V, F);
   for (Eigen::Index v = 0; v < N.rows(); ++v) {
@@ -236,60 +248,38 @@ void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixX
   // Faces keep the input order; the material switches where it changes. One
   // smoothing group: importers that go by groups, not normals (Blender's), shade it smooth too.
   out << "s 1\n";
-  int current = -1;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int material = textured[f] ? 1 : 0;
-    if (material != current) {
-      out << (material ? "usemtl photo\n" : "usemtl untextured\n");
-      current = material;
-    }
-    const int a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
-    std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
-    out << line;
-  }
-}
-
-void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
-               const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
-  char line[160];
-  const auto n = V.rows();
-  out << "# morphotex result: " << n << " vertices, " << F.rows() << " faces, " << uvs.size() << " photos\n";
-  out << "mtllib " << mtllib << "\n";
-  for (Eigen::Index v = 0; v < n; ++v) {
-    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
-    out << line;
-  }
-  // Photo k's coordinate of vertex v is vt k * #V + v + 1: a face takes its corners' from the photo that textures it.
-  for (std::size_t k = 0; k < uvs.size(); ++k)
-    for (Eigen::Index v = 0; v < n; ++v) {
-      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", (*uvs[k])(v, 0) / sizes[k][0],
-                    1.0 - (*uvs[k])(v, 1) / sizes[k][1]);
-      out << line;
-    }
-  const Eigen::MatrixXd N = core::vertex_normals(V, F);
-  for (Eigen::Index v = 0; v < N.rows(); ++v) {
-    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
-    out << line;
-  }
-  out << "s 1\n";
   int current = -2;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int photo = face_photo[static_cast<std::size_t>(f)];
     if (photo != current) {
-      out << (photo >= 0 ? "usemtl photo" + std::to_string(photo) + "\n" : std::string("usemtl untextured\n"));
+      out << "usemtl " << (photo < 0 ? "untextured" : several ? "photo" + std::to_string(photo) : "photo") << "\n";
       current = photo;
     }
     const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
-    if (photo < 0) {
+    if (photo < 0 && several) {
       std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
     } else {
-      const long long o = static_cast<long long>(photo) * n;
+      const long long o = static_cast<long long>(std::max(photo, 0)) * n;
       std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, a + o, a, b, b + o, b, c,
                     c + o, c);
     }
     out << line;
   }
+}
+
+} // namespace
+
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
+               const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib) {
+  std::vector<std::int8_t> face_photo(textured.size());
+  for (std::size_t f = 0; f < textured.size(); ++f) face_photo[f] = textured[f] ? 0 : -1;
+  write_obj_text(out, V, F, {&uv}, {{width, height}}, face_photo, mtllib);
+}
+
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
+               const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
+  write_obj_text(out, V, F, uvs, sizes, face_photo, mtllib);
 }
 
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs) {
