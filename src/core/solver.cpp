@@ -103,6 +103,26 @@ void check_params(const SolverParams& params) {
     check_photo_params(params.more_photos[k], "photo " + std::to_string(k + 1) + ": ");
 }
 
+namespace {
+
+/// The dense distance, weight and Woodbury matrices of `count` features on
+/// `nv` vertices, with room for copies (the capacitance matrix is up to 3P x 3P).
+void check_feature_memory(int nv, std::size_t features, const std::string& name) {
+  const double count = static_cast<double>(features);
+  const double bytes = 8.0 * (4.0 * nv * count + 13.0 * count * count);
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (memory > 0 && bytes > 0.75 * memory) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%zu features on %d vertices need about %.1f GB for the distances and weights, more than this "
+                  "machine's %.1f GB allow",
+                  features, nv, bytes / 1e9, memory / 1e9);
+    throw InputError(name + text);
+  }
+}
+
+} // namespace
+
 void check_photo_features(const Eigen::MatrixXd& V, const Photo& problem, const std::string& name) {
   const auto& features = problem.features;
   const auto nv = static_cast<int>(V.rows());
@@ -112,19 +132,7 @@ void check_photo_features(const Eigen::MatrixXd& V, const Photo& problem, const 
   if (features.size() > kMaxFeatures)
     throw InputError(name + std::to_string(features.size()) + " features: at most " + std::to_string(kMaxFeatures) +
                      " are supported (the solver keeps dense #V x #P and #P x #P matrices)");
-  // The dense distance, weight and Woodbury matrices, with room for copies
-  // (the capacitance matrix is up to 3P x 3P).
-  const double count = static_cast<double>(features.size());
-  const double bytes = 8.0 * (4.0 * nv * count + 13.0 * count * count);
-  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
-  if (memory > 0 && bytes > 0.75 * memory) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "%zu features on %d vertices need about %.1f GB for the distances and weights, more than this "
-                  "machine's %.1f GB allow",
-                  features.size(), nv, bytes / 1e9, memory / 1e9);
-    throw InputError(name + text);
-  }
+  check_feature_memory(nv, features.size(), name);
   Eigen::MatrixXd X(features.size(), 3), P(features.size(), 2);
   for (std::size_t j = 0; j < features.size(); ++j) {
     const Feature& f = features[j];
@@ -162,8 +170,13 @@ void check_features(const Problem& problem) {
     throw InputError(std::to_string(problem.photo_count()) + " photos: at most " + std::to_string(kMaxPhotos) +
                      " are supported");
   const bool several = problem.photo_count() > 1;
-  for (int k = 0; k < problem.photo_count(); ++k)
+  std::size_t total = 0;
+  for (int k = 0; k < problem.photo_count(); ++k) {
     check_photo_features(problem.mesh.V, problem.photo(k), several ? "photo " + std::to_string(k) + ", " : "");
+    total += problem.photo(k).features.size();
+  }
+  // Each photo may fit alone and all of them together not.
+  if (several) check_feature_memory(problem.mesh.vertex_count(), total, "the photos together: ");
 }
 
 void check_known_outline(const Problem& problem) {

@@ -11,6 +11,9 @@
 
 #include <algorithm>
 #include <numbers>
+#include <random>
+
+#include <unistd.h>
 
 using namespace morphotex::core;
 using morphotex::InputError;
@@ -197,4 +200,33 @@ TEST(SeveralPhotos, ErrorsNameThePhoto) {
   EXPECT_THROW(solver.set_photo_features(1, bad), InputError);
   EXPECT_EQ(solver.problem().photo(1).features.size(), photo_of(views.side).features.size());
   EXPECT_THROW(solver.set_photo_features(2, bad), InputError);
+}
+
+TEST(SeveralPhotos, PhotosThatFitAloneButNotTogetherAreRefusedBeforeAnyWork) {
+  // 9,000 features on 5,000 vertices need about 10 GB of dense matrices, two
+  // such photos about 36 GB: taken alone on a 24 GB machine, refused together.
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (memory < 16e9 || memory > 44e9) GTEST_SKIP() << "made for a machine of 16 to 44 GB, this one has " << memory / 1e9;
+  Problem problem;
+  problem.mesh = grid_plane(50, 100, 1.0, 2.0);
+  problem.image_width = problem.image_height = 1000;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pixel(0, 1000);
+  for (int j = 0; j < 9000; ++j) {
+    Feature f;
+    const auto face = j % problem.mesh.face_count();
+    const double t = 0.1 + 0.8 * (j / problem.mesh.face_count()) / 2.0;
+    f.point.vertices = problem.mesh.F.row(face).transpose();
+    f.point.bary = Eigen::Vector3d(t, (1 - t) / 2, (1 - t) / 2);
+    f.pixel = Eigen::Vector2d(pixel(rng), pixel(rng));
+    problem.features.push_back(f);
+  }
+  ASSERT_NO_THROW(check_features(problem));
+  problem.more_photos.push_back(static_cast<const Photo&>(problem));
+  try {
+    check_features(problem);
+    FAIL() << "two photos of 9,000 features were taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the photos together: 18000 features"), std::string::npos) << e.what();
+  }
 }
