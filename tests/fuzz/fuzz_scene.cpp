@@ -1,5 +1,5 @@
 // libFuzzer harness for the scene JSON: parsing, then the feature checks
-// against a fixed tetrahedron and a 64 x 48 photo, as load_scene does.
+// against a fixed tetrahedron and a 64 x 48 photo for every photo, as load_scene does.
 #include "core/error.h"
 #include "io/scene.h"
 
@@ -14,9 +14,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     scene.mesh.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
     scene.mesh.F.resize(4, 3);
     scene.mesh.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
-    scene.image.width = 64;
-    scene.image.height = 48;
-    scene.image.rgba.assign(64 * 48 * 4, 255);
+    for (int k = 0; k < scene.photo_count(); ++k) {
+      morphotex::io::Image& image = scene.photo_at(k).image;
+      image.width = 64;
+      image.height = 48;
+      image.rgba.assign(64 * 48 * 4, 255);
+    }
     morphotex::io::check_scene_features(scene, true);
     (void)morphotex::io::scene_to_json(scene).dump();
   } catch (const morphotex::Error&) {
