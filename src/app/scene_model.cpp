@@ -34,28 +34,31 @@ void SceneModel::adopt_scene(io::Scene scene) {
   on_scene_adopted();
 }
 
+namespace {
+
+/// What the file holds of a photo: its entries, paths, features, outlines and camera; no pixels.
+void copy_photo_entries(const io::ScenePhoto& from, io::ScenePhoto& to) {
+  to.image_entry = from.image_entry;
+  to.image_path = from.image_path;
+  to.features = from.features;
+  to.mask.file_entry = from.mask.file_entry;
+  to.mask.file_path = from.mask.file_path;
+  to.mask.polygons = from.mask.polygons;
+  to.camera = from.camera;
+}
+
+} // namespace
+
 io::Scene SceneModel::scene_file() const {
   // What the file holds: no mesh or photo (copied on every edit, they would cost a frame).
   io::Scene file;
   file.path = scene_.path;
   file.mesh_entry = scene_.mesh_entry;
-  file.image_entry = scene_.image_entry;
-  file.features = scene_.features;
+  file.mesh_path = scene_.mesh_path;
   file.params = scene_.params;
-  file.mask.file_entry = scene_.mask.file_entry;
-  file.mask.file_path = scene_.mask.file_path;
-  file.mask.polygons = scene_.mask.polygons;
+  copy_photo_entries(scene_, file);
   // Further photos as the file holds them (the viewer edits photo 0's features).
-  for (const io::ScenePhoto& photo : scene_.more_photos) {
-    io::ScenePhoto& entry = file.more_photos.emplace_back();
-    entry.image_entry = photo.image_entry;
-    entry.image_path = photo.image_path;
-    entry.features = photo.features;
-    entry.mask.file_entry = photo.mask.file_entry;
-    entry.mask.file_path = photo.mask.file_path;
-    entry.mask.polygons = photo.mask.polygons;
-    entry.camera = photo.camera;
-  }
+  for (const io::ScenePhoto& photo : scene_.more_photos) copy_photo_entries(photo, file.more_photos.emplace_back());
   return file;
 }
 

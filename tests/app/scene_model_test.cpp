@@ -5,6 +5,7 @@
 #include "app/scene_model.h"
 #include "app/wait_for.h"
 #include "core/synthetic_scene.h"
+#include "io/mesh_io.h"
 #include "io/read_file.h"
 
 #include <gtest/gtest.h>
@@ -383,5 +384,41 @@ TEST(SceneModel, UndoCoversSliderChangesAmongPairEdits) {
   ASSERT_TRUE(model.undo_edit(false));
   EXPECT_DOUBLE_EQ(model.params().beta, 3);
   model.flush_autosave();
+  fs::remove_all(dir);
+}
+
+// Save As into another folder rewrites every photo's entries to reach the
+// same files from there, photo 0's included, and keeps every photo.
+TEST(SceneModel, SaveAsElsewhereKeepsEveryPhotoReachable) {
+  const fs::path dir = fresh("save_as_photos");
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  io::save_png((dir / "side.png").string(), made.photo);
+  fs::create_directories(dir / "elsewhere");
+  {
+    // One photo, as every scene had.
+    io::save_scene((dir / "one.json").string(), made);
+    TestModel model;
+    model.adopt_scene(io::load_scene((dir / "one.json").string()));
+    ASSERT_TRUE(model.write_scene_as((dir / "elsewhere" / "one.json").string()));
+    model.flush_autosave();
+    const io::Scene back = io::load_scene((dir / "elsewhere" / "one.json").string());
+    EXPECT_TRUE(fs::equivalent(back.image_path, dir / "photo.png")) << back.image_path;
+  }
+  made.more_photos.emplace_back();
+  made.more_photos[0].image_entry = "side.png";
+  made.more_photos[0].features = made.features;
+  io::save_scene((dir / "a.json").string(), made);
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  ASSERT_TRUE(model.write_scene_as((dir / "elsewhere" / "b.json").string()));
+  model.flush_autosave();
+  const io::Scene back = io::load_scene((dir / "elsewhere" / "b.json").string());
+  ASSERT_EQ(back.photo_count(), 2);
+  EXPECT_TRUE(fs::equivalent(back.image_path, dir / "photo.png")) << back.image_path;
+  EXPECT_TRUE(fs::equivalent(back.more_photos[0].image_path, dir / "side.png")) << back.more_photos[0].image_path;
+  EXPECT_TRUE(fs::equivalent(back.mesh_path, dir / "mesh.off"));
+  EXPECT_EQ(back.more_photos[0].features.size(), made.features.size());
   fs::remove_all(dir);
 }
