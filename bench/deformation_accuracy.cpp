@@ -61,15 +61,15 @@ std::vector<OutlinePair> true_outline(const SyntheticScene& scene) {
   return pairs;
 }
 
-int max_pairs = SolverParams{}.silhouette_max_pairs; // --max-pairs N
+int max_pairs = SolverParams{}.outline_max_pairs; // --max-pairs N
 
 Outcome solve(const SyntheticScene& scene, bool deform, DeformMode mode, double silhouette = 0,
               std::vector<OutlinePair> known_outline = {}) {
   SolverParams params;
-  params.silhouette_max_pairs = max_pairs;
+  params.outline_max_pairs = max_pairs;
   params.deform = deform;
   params.deform_mode = mode;
-  params.silhouette = silhouette;
+  params.outline = silhouette;
   params.epsilon = 1e-3;
   params.iterations = 40;
   Problem problem = scene.problem;

@@ -146,15 +146,15 @@ void BM_StepWithOutline(benchmark::State& state) {
   core::set_thread_count(1);
   const core::Problem& problem = lion_problem_with_subject(static_cast<int>(state.range(0)));
   core::SolverParams params;
-  params.silhouette = static_cast<double>(state.range(1));
-  if (state.range(2) > 0) params.silhouette_max_pairs = static_cast<int>(state.range(2));
+  params.outline = static_cast<double>(state.range(1));
+  if (state.range(2) > 0) params.outline_max_pairs = static_cast<int>(state.range(2));
   core::Solver solver(problem, params);
   (void)solver.step();
   std::vector<core::Snapshot> steps;
   for (auto _ : state) steps.push_back(*solver.step());
   report(state, steps);
   double pairs = 0;
-  for (const auto& s : steps) pairs += s.silhouette_pairs / static_cast<double>(steps.size());
+  for (const auto& s : steps) pairs += s.outline_pairs / static_cast<double>(steps.size());
   state.counters["outline_pairs"] = pairs;
 }
 
@@ -181,7 +181,7 @@ void BM_DemoSolve(benchmark::State& state) {
   const std::string name = demos.at(static_cast<std::size_t>(state.range(0)));
   const io::Scene scene = io::load_scene(MORPHOTEX_SOURCE_DIR "/examples/" + name + ".json");
   core::SolverParams params;
-  io::apply_scene_params(scene.params, params);
+  io::apply_scene_params(scene, params);
   const core::Problem problem = io::to_problem(scene);
   std::vector<core::Snapshot> steps;
   bool converged = false;

@@ -33,6 +33,7 @@ target_link_libraries(io_tests PRIVATE morphotex::stb) # RGB test photos
 morphotex_test(cli_tests
   cli/solve_command_test.cpp
   cli/hardening_test.cpp
+  cli/param_table_test.cpp
 )
 add_dependencies(cli_tests morphotex)
 # result.glb against the Khronos glTF validator (npm's gltf-validator, which

@@ -123,7 +123,7 @@ io::Scene new_scene(const std::string& mesh, const std::string& photo) {
   scene.mesh_entry = fs::relative(scene.mesh_path, folder).string();
   scene.image_entry = fs::relative(scene.image_path, folder).string();
   // The command line's default of 20 stops most real scenes short (the demos converge in 21 to 61).
-  scene.params.iterations = kNewSceneIterations;
+  scene.params.values["iterations"] = kNewSceneIterations;
   return scene;
 }
 

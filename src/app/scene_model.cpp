@@ -5,6 +5,7 @@
 
 #include "app/demo_scenes.h"
 #include "app/file_browser.h"
+#include "core/param_table.h"
 #include "io/read_file.h"
 #include "io/result_writer.h"
 
@@ -25,8 +26,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
-  io::apply_scene_params(scene_.params, params_);
-  io::apply_photo_cameras(scene_, params_);
+  io::apply_scene_params(scene_, params_);
   editor_.set_params(params_);
   snapshot_.reset();
   history_.clear();
@@ -184,17 +184,16 @@ void SceneModel::report_worker_error() {
 
 namespace {
 
-/// The parameters the solver panel sets.
+/// The parameters the solver panel sets: the table's, the mode and whether to deform.
 bool same_sliders(const core::SolverParams& a, const core::SolverParams& b) {
-  return a.alpha == b.alpha && a.beta == b.beta && a.epsilon == b.epsilon && a.silhouette == b.silhouette &&
-         a.silhouette_max_pairs == b.silhouette_max_pairs && a.iterations == b.iterations &&
+  return core::same_table_values(a, b, 1 + static_cast<int>(std::max(a.more_photos.size(), b.more_photos.size()))) &&
          a.deform_mode == b.deform_mode && a.deform == b.deform;
 }
 
 /// "alpha 0.6 -> 0.5, beta 2 -> 3": what an undo of the sliders changes.
 std::string describe_slider_change(const core::SolverParams& from, const core::SolverParams& to) {
   std::string text;
-  const auto add = [&](const char* name, const std::string& a, const std::string& b) {
+  const auto add = [&](std::string_view name, const std::string& a, const std::string& b) {
     if (a != b) text += (text.empty() ? "" : ", ") + std::string(name) + " " + a + " -> " + b;
   };
   const auto number = [](double x) {
@@ -202,12 +201,8 @@ std::string describe_slider_change(const core::SolverParams& from, const core::S
     std::snprintf(s, sizeof s, "%.4g", x);
     return std::string(s);
   };
-  add("alpha", number(from.alpha), number(to.alpha));
-  add("beta", number(from.beta), number(to.beta));
-  add("epsilon", number(from.epsilon), number(to.epsilon));
-  add("outline", number(from.silhouette), number(to.silhouette));
-  add("outline pairs", std::to_string(from.silhouette_max_pairs), std::to_string(to.silhouette_max_pairs));
-  add("iterations", std::to_string(from.iterations), std::to_string(to.iterations));
+  for (const core::ParamInfo& info : core::param_table())
+    add(info.slider.label.empty() ? info.key : info.slider.label, number(info.get(from)), number(info.get(to)));
   add("deform", io::deform_mode_name(from.deform_mode), io::deform_mode_name(to.deform_mode));
   add("deform the shape", from.deform ? "on" : "off", to.deform ? "on" : "off");
   return text;
@@ -370,8 +365,8 @@ void SceneModel::reset_params(bool as_saved) {
   params_ = core::SolverParams{};
   params_.deform = deform; // a view option (--no-deform), not a scene's
   params_.iterations = kNewSceneIterations; // the viewer's own limit, as a new scene starts with
-  if (as_saved) io::apply_scene_params(scene_.params, params_);
-  io::apply_photo_cameras(scene_, params_);
+  if (as_saved) io::apply_scene_params(scene_, params_);
+  else io::apply_photo_cameras(scene_, params_);
   apply_params(restart_from_original);
   record_params_edit(before);
   say(as_saved ? "parameters as saved with the scene" : "default parameters");
@@ -401,7 +396,7 @@ void SceneModel::apply_params(bool from_original) {
 bool SceneModel::write_scene() {
   sync_mask(); // the outlines drawn are part of the file
   scene_.features = editor_.features();
-  scene_.params = io::scene_params_of(params_, scene_.params); // what the sliders say is kept with the scene
+  io::keep_params(params_, scene_); // what the sliders say is kept with the scene
   try {
     io::save_scene(scene_.path, scene_);
   } catch (const std::exception& e) {
@@ -428,7 +423,7 @@ bool SceneModel::write_scene_as(const std::string& path) {
   copy.path = target.string();
   copy.features = editor_.features();
   copy.mask.polygons = editor_.mask();
-  copy.params = io::scene_params_of(params_, scene_.params);
+  io::keep_params(params_, copy);
   try {
     io::check_output_file(target.string(), input_files(false)); // over the scene itself is Save
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include "app/progress.h"
 #include "app/ui_hint.h"
+#include "core/param_table.h"
 
 #include <imgui.h>
 
@@ -26,35 +27,32 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
     if (made) finished = before_frame;
     return made;
   };
-  float alpha = float(params.alpha), beta = float(params.beta), epsilon = float(params.epsilon);
-  float outline = float(params.silhouette);
-  changed |= ImGui::SliderFloat("alpha", &alpha, 0.0f, 1.0f, "%.3f");
-  drag();
-  hint("How far the shape follows the photo: E = (1 - alpha) E_detail + alpha E_photo (the paper's Eq. 1).\n"
-       "0 keeps the mesh's shape (texture only); towards 1 the features pull harder than the detail resists.");
-  changed |= ImGui::SliderFloat("beta", &beta, 0.25f, 6.0f, "%.2f");
-  drag();
-  hint("How local each vertex's camera is: weights 1 / (epsilon + D^beta), D the geodesic distance\n"
-       "to a feature. Larger beta: the nearest features dominate; smaller: all features blend.");
-  changed |= ImGui::SliderFloat("epsilon", &epsilon, 1e-4f, 1.0f, "%.4f", ImGuiSliderFlags_Logarithmic);
-  drag();
-  hint("Regulariser of the camera weights (in bounding-box diagonals^beta): the weight a feature's\n"
-       "own vertex gets is 1 / epsilon. Smaller: cameras pass closer through their features.");
-  changed |= ImGui::SliderFloat("outline", &outline, 0.0f, 4.0f, "%.2f");
-  drag();
-  hint("Pulls the mesh's contour onto the photo subject's outline (its alpha);\n"
-       "1 weighs the outline as much as all features together, 0 turns it off");
-  int max_pairs = params.silhouette_max_pairs;
-  if (ImGui::SliderInt("outline pairs", &max_pairs, 8, 1024, "%d", ImGuiSliderFlags_Logarithmic)) {
-    params.silhouette_max_pairs = max_pairs;
-    changed = true;
+  // A slider for each setting the table gives one (core/param_table.cpp); it sets every photo's.
+  for (const core::ParamInfo& info : core::param_table()) {
+    const core::ParamSlider& slider = info.slider;
+    if (slider.label.empty()) continue;
+    const std::string label(slider.label), format(slider.format);
+    const ImGuiSliderFlags flags = slider.logarithmic ? ImGuiSliderFlags_Logarithmic : 0;
+    bool moved = false;
+    double value = 0;
+    if (info.integer()) {
+      int v = static_cast<int>(info.get(params));
+      moved = ImGui::SliderInt(label.c_str(), &v, static_cast<int>(slider.min), static_cast<int>(slider.max),
+                               format.c_str(), flags);
+      value = v;
+    } else {
+      float v = static_cast<float>(info.get(params));
+      moved = ImGui::SliderFloat(label.c_str(), &v, static_cast<float>(slider.min), static_cast<float>(slider.max),
+                                 format.c_str(), flags);
+      value = v;
+    }
+    if (moved) {
+      info.set_everywhere(params, value);
+      changed = true;
+    }
+    drag();
+    hint(std::string(slider.hint.empty() ? info.help : slider.hint).c_str());
   }
-  drag();
-  hint("The most contour vertices the outline pulls per step, spread along it (default 64).\n"
-       "More fit the outline closer where there are many features; each costs the deformation a column.");
-  changed |= ImGui::SliderInt("iterations", &params.iterations, 1, 200);
-  drag();
-  hint("The iteration limit: the alternation stops here if it has not converged");
   int mode = static_cast<int>(params.deform_mode);
   const char* modes[] = {"laplacian", "arap", "sr-arap", "asap"}; // in DeformMode's order
   changed |= choice(ImGui::Combo("deform", &mode, modes, 4));
@@ -70,10 +68,6 @@ void SolverPanel::build(SceneModel& model, double upload_ms) {
        "give the same result. The current shape: quicker to settle, but the result remembers the path.\n"
        "Feature edits always go on from the current shape; Reset goes back to the original.");
   if (changed) {
-    params.alpha = alpha;
-    params.beta = beta;
-    params.epsilon = epsilon;
-    params.silhouette = outline;
     params.deform_mode = static_cast<core::DeformMode>(mode);
     model.apply_params(model.restart_from_original);
   }

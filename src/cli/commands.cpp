@@ -2,11 +2,13 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/param_table.h"
 #include "io/default_scene.h"
 #include "io/preview.h"
 #include "io/result_writer.h"
 #include "io/scene.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -16,9 +18,9 @@ namespace {
 
 /// ", outline E (K pairs)" when the silhouette term is on.
 std::string outline_text(const core::Snapshot& snap) {
-  if (snap.silhouette_pairs == 0) return "";
+  if (snap.outline_pairs == 0) return "";
   char text[64];
-  std::snprintf(text, sizeof text, ", outline %.4e over %d pairs", snap.silhouette_term, snap.silhouette_pairs);
+  std::snprintf(text, sizeof text, ", outline %.4e over %d pairs", snap.outline_term, snap.outline_pairs);
   return text;
 }
 
@@ -31,22 +33,15 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   std::vector<std::string> inputs = scene.input_files();
   inputs.push_back(options.scene);
   io::check_result_folder(options.out, inputs);
+  // The scene's settings over the defaults, the command line's over both.
   core::SolverParams params = options.params;
-  // Scene params under command-line flags.
-  core::SolverParams from_scene = params;
-  io::apply_scene_params(scene.params, from_scene);
-  if (!options.alpha_set) params.alpha = from_scene.alpha;
-  if (!options.beta_set) params.beta = from_scene.beta;
-  if (!options.epsilon_set) params.epsilon = from_scene.epsilon;
-  if (!options.iterations_set) params.iterations = from_scene.iterations;
-  if (!options.tolerance_set) params.tolerance = from_scene.tolerance;
-  if (!options.silhouette_set) params.silhouette = from_scene.silhouette;
-  if (!options.silhouette_max_pairs_set) params.silhouette_max_pairs = from_scene.silhouette_max_pairs;
-  if (!options.deform_set) params.deform_mode = from_scene.deform_mode;
-  if (!options.global_camera_set) params.known_camera = from_scene.known_camera;
-  io::apply_photo_cameras(scene, params); // photos 1, 2, ... as photo 0, each with its own camera
-  if (options.global_camera_set)
-    for (auto& photo : params.more_photos) photo.known_camera.reset(); // --global-camera fits every photo's
+  io::apply_scene_params(scene, params);
+  if (options.deform_set) params.deform_mode = options.params.deform_mode;
+  if (options.global_camera_set) { // --global-camera fits every photo's
+    params.known_camera.reset();
+    for (auto& photo : params.more_photos) photo.known_camera.reset();
+  }
+  for (const auto& flag : options.flags) core::find_param(flag.key)->set_everywhere(params, flag.value);
 
   try {
     core::check_params(params);
@@ -64,8 +59,10 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
                             "this scene (" + std::to_string(scene.mesh.vertex_count()) + " vertices)");
   core::Solver solver(io::to_problem(scene), params);
   std::vector<std::string> warnings = solver.warnings();
-  if (options.silhouette_set && params.silhouette > 0 && !scene.image.has_alpha)
-    warnings.push_back("--silhouette: the photo has no subject (no alpha channel, and the scene has no \"mask\"), "
+  const auto outline_flag = std::find_if(options.flags.begin(), options.flags.end(),
+                                         [](const SolveOptions::Flag& flag) { return flag.key == "silhouette"; });
+  if (outline_flag != options.flags.end() && params.outline > 0 && !scene.image.has_alpha)
+    warnings.push_back(outline_flag->name + ": the photo has no subject (no alpha channel, and the scene has no \"mask\"), "
                        "so the outline term is off; outline the subject in the viewer or give a mask");
   for (const auto& warning : warnings) print("warning: " + warning);
 

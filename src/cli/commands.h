@@ -4,16 +4,25 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace morphotex::cli {
 
 struct SolveOptions {
   std::string scene;
   std::string out;
+  /// The choices the command line made (deformation, cameras, linear solver);
+  /// its numeric settings are in `flags`.
   core::SolverParams params;
-  // Which params the command line set (they override the scene's).
-  bool alpha_set = false, beta_set = false, epsilon_set = false, iterations_set = false, tolerance_set = false;
-  bool silhouette_set = false, silhouette_max_pairs_set = false, deform_set = false;
+  /// A setting of core::param_table() given on the command line: it
+  /// overrides the scene's, for every photo.
+  struct Flag {
+    std::string key;  ///< the table's key ("silhouette")
+    std::string name; ///< as typed ("--outline" or its alias "--silhouette"), for messages
+    double value = 0;
+  };
+  std::vector<Flag> flags;
+  bool deform_set = false;        ///< --deform given: over the scene's "deform"
   bool global_camera_set = false; ///< --global-camera given: fit even where the scene has a camera
   int threads = 0;
   bool preview = true;

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -49,6 +50,31 @@ CLI::Validator finite_in(double low, double high) {
         return {};
       },
       description.str());
+}
+
+std::string number_text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+CLI::Validator param_value(const core::ParamInfo& info) {
+  // What the setting is, from its help up to the first ':' or ';', for a refused value.
+  std::string what(info.help.substr(0, info.help.find_first_of(":;(")));
+  while (!what.empty() && what.back() == ' ') what.pop_back();
+  if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
+  return CLI::Validator(
+      [&info, what](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = text.empty() ? NAN : std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(x))
+          return "expected a finite number, got '" + text + "'";
+        if (info.check(x).empty()) return {};
+        if (info.rule) return info.check(x);
+        return std::string("expected a ") + (info.integer() ? "whole " : "") + "number in " + info.range_text(false) +
+               ", got " + text + " (" + what + ")";
+      },
+      "NUMBER in " + info.range_text(false));
 }
 
 } // namespace morphotex::cli

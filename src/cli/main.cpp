@@ -4,6 +4,7 @@
 #include "cli/flag_values.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/param_table.h"
 
 #include <CLI/CLI.hpp>
 
@@ -12,7 +13,9 @@
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <new>
+#include <sstream>
 #include <tuple>
 
 #ifdef MORPHOTEX_HAS_VIEWER
@@ -64,15 +67,6 @@ int main(int argc, char** argv) {
   auto* solve_cmd = app.add_subcommand("solve", "Solve a scene and write DIR/result.obj and DIR/report.json");
   solve_cmd->add_option("scene", solve.scene, "SCENE.json")->required();
   solve_cmd->add_option("--out", solve.out, "Output folder (written atomically)")->required();
-  auto* alpha = solve_cmd->add_option("--alpha", solve.params.alpha, "Photo term weight in [0, 1]; 0 keeps the shape")
-      ->check(cli::finite_in(0, 1));
-  auto* beta = solve_cmd->add_option("--beta", solve.params.beta, "Exponent of the geodesic distance in the camera weights")
-      ->check(cli::finite_in(-kHuge, kHuge));
-  auto* epsilon = solve_cmd->add_option("--epsilon", solve.params.epsilon, "Regulariser of the camera weights")
-      ->check(cli::finite_in(-kHuge, kHuge));
-  auto* iterations = solve_cmd->add_option("--iterations", solve.params.iterations, "Maximum alternation steps");
-  auto* tolerance = solve_cmd->add_option("--tolerance", solve.params.tolerance, "Relative energy change to stop at")
-      ->check(cli::finite_in(0, kHuge));
   std::string deform_mode = "asap", deform_camera = "global", global_camera = "robust";
   auto* deform = solve_cmd->add_option("--deform", deform_mode, "asap (default: as-similar-as-possible, parts may grow and shrink), arap (as-rigid-as-possible), laplacian, or sr-arap (both arap and asap with bending stiffness)")
       ->check(CLI::IsMember({"arap", "asap", "laplacian", "sr-arap"}));
@@ -86,27 +80,28 @@ int main(int argc, char** argv) {
       "robust (default: IRLS scaled-orthographic fit to all features) or paper (the local camera of the vertex "
       "nearest all features); either replaces a camera the scene gives");
   global_camera_option->check(CLI::IsMember({"robust", "paper"}));
-  solve_cmd->add_option("--bending", solve.params.bending,
-                        "Bending stiffness, times the surface area (arap: turned curvature normals; sr-arap: rotation "
-                        "smoothness)")
-      ->check(cli::finite_in(0, kHuge));
-  solve_cmd->add_option("--grazing-angle", solve.params.grazing_angle_degrees,
-                        "Faces seen more obliquely than this many degrees stay untextured")
-      ->check(cli::finite_in(0, 90));
-  solve_cmd->add_option("--silhouette-margin", solve.params.silhouette_margin,
-                        "Pixels around the photo's alpha silhouette that still give texture (default: 5% of the "
-                        "photo's diagonal)")
-      ->check(cli::finite_in(0, core::kMaxSilhouette));
-  auto* silhouette = solve_cmd->add_option(
-      "--silhouette", solve.params.silhouette,
-      "Weight of the outline term: the mesh's contour pulled onto the photo subject's outline (its alpha), "
-      "relative to all features together (default 1; used when the photo has an alpha channel or a mask); 0 turns it "
-      "off")
-      ->check(cli::finite_in(0, core::kMaxSilhouette));
-  auto* max_pairs = solve_cmd->add_option("--silhouette-max-pairs", solve.params.silhouette_max_pairs,
-                        "The most contour vertices the outline term pulls per step (default 64; more fit the outline "
-                        "closer, each costs the deformation a column; also \"silhouette_max_pairs\" in the "
-                        "scene's params)");
+  // Every numeric setting from the one table (core/param_table.cpp), an older name as a hidden alias.
+  std::map<std::string, double> flag_values;
+  std::vector<std::pair<const core::ParamInfo*, std::vector<CLI::Option*>>> table_options;
+  for (const core::ParamInfo& info : core::param_table()) {
+    double& value = flag_values[std::string(info.key)];
+    std::ostringstream help;
+    help << info.help << " (default " << (info.automatic && info.fallback() == *info.automatic ? "automatic" : cli::number_text(info.fallback()))
+         << ")";
+    auto* option = solve_cmd->add_option(std::string(info.flag), value, help.str())
+                       ->check(cli::param_value(info))
+                       ->type_name(info.integer() ? "INT" : "FLOAT");
+    std::vector<CLI::Option*> names{option};
+    if (!info.alias.empty()) {
+      auto* alias = solve_cmd->add_option(std::string(info.alias), value, "As " + std::string(info.flag))
+                        ->group("Older names, still accepted")
+                        ->check(cli::param_value(info))
+                        ->type_name(info.integer() ? "INT" : "FLOAT");
+      alias->excludes(option);
+      names.push_back(alias);
+    }
+    table_options.emplace_back(&info, names);
+  }
   std::string linear_solver = "cholmod";
   solve_cmd->add_option("--linear-solver", linear_solver,
                         "Sparse solver: cholmod (default, SuiteSparse) or ldlt (Eigen's simplicial LDLT, slower)")
@@ -146,13 +141,10 @@ int main(int argc, char** argv) {
       if (!preview_size.empty())
         std::tie(solve.preview_width, solve.preview_height) =
             cli::parse_size("--preview-size", preview_size, 64, 32, 16384, 16384);
-      solve.alpha_set = alpha->count() > 0;
-      solve.beta_set = beta->count() > 0;
-      solve.epsilon_set = epsilon->count() > 0;
-      solve.iterations_set = iterations->count() > 0;
-      solve.tolerance_set = tolerance->count() > 0;
-      solve.silhouette_set = silhouette->count() > 0;
-      solve.silhouette_max_pairs_set = max_pairs->count() > 0;
+      for (const auto& [info, names] : table_options)
+        for (const CLI::Option* name : names)
+          if (name->count() > 0)
+            solve.flags.push_back({std::string(info->key), name->get_name(), flag_values[std::string(info->key)]});
       solve.deform_set = deform->count() > 0;
       solve.global_camera_set = global_camera_option->count() > 0;
       return cli::run_solve(solve, [](const std::string& line) { std::cout << line << std::endl; });

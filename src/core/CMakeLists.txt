@@ -14,6 +14,7 @@ add_library(morphotex_core
   operators.cpp
   outline_term.cpp
   parallel.cpp
+  param_table.cpp
   photo_term.cpp
   quality.cpp
   raster.cpp

@@ -31,7 +31,7 @@ OutlinePairs known_outline_pairs(const Photo& photo, const std::vector<std::uint
 } // namespace
 
 bool OutlineTerm::active(const Photo& photo, const PhotoParams& params, DeformCamera deform_camera) {
-  return deform_camera == DeformCamera::Global && params.silhouette > 0 &&
+  return deform_camera == DeformCamera::Global && params.outline > 0 &&
          (!photo.alpha.empty() || !photo.known_outline.empty());
 }
 
@@ -50,7 +50,7 @@ OutlinePairs OutlineTerm::pairs(const ShapeFrame& frame, const Eigen::MatrixXd& 
     outline_ = std::make_shared<const SubjectOutline>(
         SubjectOutline::build(photo.alpha, photo.image_width, photo.image_height));
   const int W = photo.image_width, H = photo.image_height;
-  const double reach = params.silhouette_reach * std::hypot(W, H);
+  const double reach = params.outline_reach * std::hypot(W, H);
   OutlinePairs pairs;
   const Eigen::MatrixXd normals = vertex_normals(V, frame.F);
   // Hidden contour vertices are never pulled.
@@ -64,19 +64,19 @@ OutlinePairs OutlineTerm::pairs(const ShapeFrame& frame, const Eigen::MatrixXd& 
     pairs.target.push_back(target->pixel);
     pairs.normal.push_back(target->normal);
   }
-  // At most silhouette_max_pairs, spread along the contour (farthest points in
+  // At most outline_max_pairs, spread along the contour (farthest points in
   // the photo): each new contour vertex costs the deformation one
   // back-substitution and one row of its capacitance matrix.
   std::vector<int> rim = pairs.vertex;
   std::sort(rim.begin(), rim.end());
-  const auto max_pairs = static_cast<std::size_t>(params.silhouette_max_pairs);
+  const auto max_pairs = static_cast<std::size_t>(params.outline_max_pairs);
   if (pairs.vertex.size() > max_pairs) {
     Eigen::MatrixXd at(static_cast<Eigen::Index>(pairs.vertex.size()), 3);
     for (std::size_t k = 0; k < pairs.vertex.size(); ++k) at.row(k) << pairs.target[k].transpose(), 0.0;
     std::vector<int> all(pairs.vertex.size());
     for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
     OutlinePairs kept;
-    for (int k : farthest_point_samples(at, all, params.silhouette_max_pairs)) {
+    for (int k : farthest_point_samples(at, all, params.outline_max_pairs)) {
       kept.vertex.push_back(pairs.vertex[k]);
       kept.target.push_back(pairs.target[k]);
       kept.normal.push_back(pairs.normal[k]);
@@ -93,7 +93,7 @@ OutlinePairs OutlineTerm::weighted(OutlinePairs pairs, const AffineCamera& globa
   const double scale = std::max(global.scale(), 1e-300);
   const double each = pairs.vertex.empty()
                           ? 0.0
-                          : params.silhouette * omega_sum / (static_cast<double>(pairs.vertex.size()) * scale * scale);
+                          : params.outline * omega_sum / (static_cast<double>(pairs.vertex.size()) * scale * scale);
   pairs.weight.assign(pairs.vertex.size(), each);
   return pairs;
 }

@@ -107,8 +107,8 @@ PhotoView PhotoTerm::evaluate(PhotoStep& step, const Eigen::MatrixXd& V, const E
   PhotoView view;
   view.photo_term = features_.energy(*step.weights, V, step.cameras, params_, frame);
   // The outline pairs are re-found every step (an ICP-style correspondence): the term is measured on this step's.
-  view.silhouette_term = OutlineTerm::energy(step.pairs, step.global, V);
-  view.silhouette_pairs = static_cast<int>(step.pairs.vertex.size());
+  view.outline_term = OutlineTerm::energy(step.pairs, step.global, V);
+  view.outline_pairs = static_cast<int>(step.pairs.vertex.size());
   view.cameras = frame.cameras_to_mesh_units(step.cameras);
   view.global_camera = frame.camera_to_mesh_units(step.global);
   view.uv = project_with_cameras(view.cameras, V_mesh);

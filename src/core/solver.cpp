@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/operators.h"
 #include "core/parallel.h"
+#include "core/param_table.h"
 #include "core/photo_term.h"
 #include "core/shape_frame.h"
 
@@ -66,41 +67,25 @@ void check_weight_params(double beta, double epsilon) {
 
 namespace {
 
-void check_photo_params(const PhotoParams& params, const std::string& name) {
-  try {
-    check_weight_params(params.beta, params.epsilon);
-    if (!(params.grazing_angle_degrees > 0 && params.grazing_angle_degrees <= 90))
-      throw InputError("the grazing angle must be in (0, 90] degrees");
-    if (!(params.silhouette >= 0 && params.silhouette <= kMaxSilhouette))
-      throw InputError("silhouette must be a number in [0, 1e6] (0 turns the outline term off)");
-    if (!(params.silhouette_margin == -1 ||
-          (params.silhouette_margin >= 0 && params.silhouette_margin <= kMaxSilhouette)))
-      throw InputError("the silhouette margin must be a number of pixels in [0, 1e6]");
-    if (!(params.silhouette_reach > 0 && params.silhouette_reach <= 1))
-      throw InputError("the silhouette reach must be in (0, 1] (a fraction of the photo's diagonal)");
-    if (params.silhouette_max_pairs < 1 || params.silhouette_max_pairs > kMaxOutlinePairs)
-      throw InputError("the outline term's most pairs per step must be in [1, " + std::to_string(kMaxOutlinePairs) +
-                       "], not " + std::to_string(params.silhouette_max_pairs));
-  } catch (const InputError& e) {
-    if (name.empty()) throw;
-    throw InputError(name + e.what());
+/// Every setting of the table in its range (core/param_table.cpp), photo
+/// by photo; beta and epsilon first, in their own words.
+void check_table_values(const SolverParams& params, int photo, const std::string& name) {
+  for (const ParamInfo& info : param_table()) {
+    if (photo > 0 && info.scope() == ParamScope::Solve) continue;
+    if (const std::string why = info.check(info.get(params, photo)); !why.empty()) throw InputError(name + why);
   }
 }
 
 } // namespace
 
 void check_params(const SolverParams& params) {
-  if (!(params.alpha >= 0 && params.alpha <= 1)) throw InputError("alpha must be in [0, 1]");
-  check_photo_params(params, "");
-  if (params.iterations < 1) throw InputError("iterations must be at least 1");
-  if (!(params.tolerance >= 0) || !std::isfinite(params.tolerance)) throw InputError("tolerance must be a number >= 0");
-  if (!(params.bending >= 0) || !std::isfinite(params.bending)) throw InputError("bending must be a number >= 0");
-  if (!(params.geodesic_tolerance >= 0)) throw InputError("the geodesic tolerance must be >= 0");
+  check_weight_params(params.beta, params.epsilon);
+  check_table_values(params, 0, "");
   if (params.more_photos.size() + 1 > static_cast<std::size_t>(kMaxPhotos))
     throw InputError("settings for " + std::to_string(params.more_photos.size() + 1) + " photos: at most " +
                      std::to_string(kMaxPhotos) + " are supported");
   for (std::size_t k = 0; k < params.more_photos.size(); ++k)
-    check_photo_params(params.more_photos[k], "photo " + std::to_string(k + 1) + ": ");
+    check_table_values(params, static_cast<int>(k + 1), "photo " + std::to_string(k + 1) + ": ");
 }
 
 namespace {
@@ -210,8 +195,8 @@ PhotoView Snapshot::photo(int k) const {
   view.textured = textured;
   view.global_camera = global_camera;
   view.photo_term = first_photo_term;
-  view.silhouette_term = first_silhouette_term;
-  view.silhouette_pairs = first_silhouette_pairs;
+  view.outline_term = first_outline_term;
+  view.outline_pairs = first_outline_pairs;
   return view;
 }
 
@@ -221,8 +206,8 @@ StepStats StepStats::of(const Snapshot& snap) {
   r.energy = snap.energy;
   r.detail_term = snap.detail_term;
   r.photo_term = snap.photo_term;
-  r.silhouette_term = snap.silhouette_term;
-  r.silhouette_pairs = snap.silhouette_pairs;
+  r.outline_term = snap.outline_term;
+  r.outline_pairs = snap.outline_pairs;
   r.ms = snap.ms;
   r.geodesics_recomputed = snap.geodesics_recomputed;
   r.edge_length_change = snap.edge_length_change;
@@ -461,19 +446,19 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     for (int k = 0; k < n_photos; ++k) {
       views.push_back(s.photos[k].evaluate(steps[k], deformed.V, snap.V, s.frame, stop));
       photo_terms += views.back().photo_term;
-      outline_terms += views.back().silhouette_term;
-      snap.silhouette_pairs += views.back().silhouette_pairs;
+      outline_terms += views.back().outline_term;
+      snap.outline_pairs += views.back().outline_pairs;
     }
     snap.detail_term = deformed.detail;
     snap.photo_term = photo_terms;
-    snap.silhouette_term = outline_terms;
+    snap.outline_term = outline_terms;
     snap.energy = (1 - s.params.alpha) * deformed.detail + s.params.alpha * (photo_terms + outline_terms);
     snap.normals = vertex_normals(snap.V, s.frame.F);
     snap.face_photo = State::face_photos(views);
     PhotoView& first = views.front();
     snap.first_photo_term = first.photo_term;
-    snap.first_silhouette_term = first.silhouette_term;
-    snap.first_silhouette_pairs = first.silhouette_pairs;
+    snap.first_outline_term = first.outline_term;
+    snap.first_outline_pairs = first.outline_pairs;
     snap.cameras = std::move(first.cameras);
     snap.uv = std::move(first.uv);
     snap.stretch = std::move(first.stretch);

@@ -45,7 +45,7 @@ struct Photo {
   bool alpha_from_mask = false;
   /// Optional: the outline term's pairs known in advance (another tool's
   /// contour matching, a benchmark's ground truth), used every step instead
-  /// of the term's own search on the alpha. Weighted by params.silhouette;
+  /// of the term's own search on the alpha. Weighted by params.outline;
   /// dropped by Solver::set_photo with another photo (its pixels are the old one's).
   std::vector<OutlinePair> known_outline;
 };
@@ -97,15 +97,15 @@ struct PhotoParams {
   /// (or a mask) and by `deform_camera = Local`. On by default: with a photo
   /// whose subject is cut out, the outline is the cheapest strong evidence of
   /// the shape (docs/accuracy.md).
-  double silhouette = 1;
+  double outline = 1;
   /// Outline pairs farther apart than this fraction of the photo's diagonal are ignored (outliers).
-  double silhouette_reach = 0.05;
+  double outline_reach = 0.05;
   /// The most contour vertices the outline term pulls per step, spread along
   /// the contour. Each new one costs the deformation one back-substitution
   /// and a row of its capacitance matrix: on the ground-truth table 256 fit
   /// closer than 64 with many features (docs/accuracy.md), at about +40 % per
   /// step on a 7.5k-vertex mesh. A problem's known outline is never capped.
-  int silhouette_max_pairs = 64;
+  int outline_max_pairs = 64;
 };
 
 /// The solve-wide settings, with photo 0's as the base; photo k > 0 takes
@@ -139,7 +139,7 @@ inline constexpr double kMinEpsilon = 1e-12;
 /// The largest beta: beyond it every weight is 1 / epsilon or 0.
 inline constexpr double kMaxBeta = 16;
 
-/// The most outline pairs a step may pull (silhouette_max_pairs).
+/// The most outline pairs a step may pull (outline_max_pairs).
 inline constexpr int kMaxOutlinePairs = 4096;
 /// The largest outline weight (and margin in pixels) taken: far past any that
 /// changes a result, short of the overflow that bigger ones cause.
@@ -167,8 +167,8 @@ struct PhotoView {
   std::vector<std::uint8_t> textured; ///< #F: 1 where the face gets this photo
   AffineCamera global_camera;  ///< mesh units to pixels
   double photo_term = 0;       ///< this photo's features at the new shape
-  double silhouette_term = 0;  ///< its outline term at the new shape (0 when off)
-  int silhouette_pairs = 0;    ///< contour vertices pulled onto its outline
+  double outline_term = 0;  ///< its outline term at the new shape (0 when off)
+  int outline_pairs = 0;    ///< contour vertices pulled onto its outline
 };
 
 /// Everything one alternation step produced, by value: safe to hand to another thread.
@@ -190,19 +190,19 @@ struct Snapshot {
   /// made by its worker thread, empty from Solver::step.
   DrawArrays draw;
   AffineCamera global_camera;  ///< mesh units to pixels
-  /// Eq. 1 and its terms; photo_term and silhouette_term sum over all photos.
+  /// Eq. 1 and its terms; photo_term and outline_term sum over all photos.
   double energy = 0, detail_term = 0, photo_term = 0;
-  double silhouette_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units
-  int silhouette_pairs = 0;      ///< contour vertices pulled onto the outline (all photos)
+  double outline_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units
+  int outline_pairs = 0;      ///< contour vertices pulled onto the outline (all photos)
   PhaseTimes ms;
   bool converged = false;
   bool geodesics_recomputed = false;
   double edge_length_change = 0; ///< mean relative edge-length change since distances were computed
   double distance_error = -1;    ///< when recomputed: max change of a distance, in diagonals (-1: not measured)
   std::vector<PhotoView> more_photos; ///< photos 1, 2, ...
-  /// Photo 0's share of photo_term, silhouette_term and silhouette_pairs.
-  double first_photo_term = 0, first_silhouette_term = 0;
-  int first_silhouette_pairs = 0;
+  /// Photo 0's share of photo_term, outline_term and outline_pairs.
+  double first_photo_term = 0, first_outline_term = 0;
+  int first_outline_pairs = 0;
   /// #F: the photo that textures each face (-1: none), the best-seen of those that texture it.
   std::vector<std::int8_t> face_photo;
 
@@ -214,8 +214,8 @@ struct Snapshot {
 /// The numbers of one step without its arrays: what a report lists per iteration.
 struct StepStats {
   int iteration = 0;
-  double energy = 0, detail_term = 0, photo_term = 0, silhouette_term = 0;
-  int silhouette_pairs = 0;
+  double energy = 0, detail_term = 0, photo_term = 0, outline_term = 0;
+  int outline_pairs = 0;
   PhaseTimes ms;
   bool geodesics_recomputed = false;
   double edge_length_change = 0;

@@ -1,6 +1,7 @@
 #include "io/result_writer.h"
 #include "io/gltf_writer.h"
 
+#include "core/param_table.h"
 #include "core/operators.h"
 #include "core/raster.h"
 
@@ -71,6 +72,19 @@ namespace {
 
 /// One photo's part of the report: how well its global camera explains it,
 /// how closely its texture passes through its features, whether it folds.
+/// The table's settings (core/param_table.cpp) for photo k: whole numbers as integers.
+/// \param photo_only only the per-photo ones
+json param_values(const core::SolverParams& params, int k, bool photo_only) {
+  json out = json::object();
+  for (const core::ParamInfo& info : core::param_table()) {
+    if (photo_only && info.scope() != core::ParamScope::Photo) continue;
+    const double value = info.get(params, k);
+    if (info.integer()) out[std::string(info.key)] = static_cast<std::int64_t>(value);
+    else out[std::string(info.key)] = value;
+  }
+  return out;
+}
+
 json photo_summary(const PhotoRecord& r, const Eigen::MatrixXi& faces, const Eigen::MatrixXd& V,
                    const core::PhotoView& view) {
   json report = json::object();
@@ -128,27 +142,14 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   json report;
   report["format"] = kReportFormat;
   report["scene"] = r.scene_path;
+  // Every setting a run used, numbers from the one table: the report can be run again.
   report["params"] = {
-      {"alpha", r.params.alpha},
-      {"beta", r.params.beta},
-      {"epsilon", r.params.epsilon},
-      {"iterations", r.params.iterations},
-      {"tolerance", r.params.tolerance},
       {"deform", r.params.deform ? deform_mode_name(r.params.deform_mode) : "none"},
       {"deform_camera", r.params.deform_camera == core::DeformCamera::Local ? "local" : "global"},
       {"global_camera", r.params.global_camera == core::GlobalCameraChoice::Paper ? "paper" : "robust"},
-      {"bending", r.params.bending},
-      {"grazing_angle", r.params.grazing_angle_degrees},
-      {"silhouette_margin", r.params.silhouette_margin},
-      {"silhouette", r.params.silhouette},
-      {"silhouette_max_pairs", r.params.silhouette_max_pairs},
-      // With these, the report holds every setting a run used: it can be run again.
-      {"silhouette_reach", r.params.silhouette_reach},
-      {"arap_iterations", r.params.arap_iterations},
-      {"tikhonov", r.params.tikhonov},
-      {"geodesic_tolerance", r.params.geodesic_tolerance},
       {"linear_solver", core::to_string(r.params.linear_solver)},
   };
+  report["params"].update(param_values(r.params, 0, false));
   if (const auto& cam = r.params.known_camera)
     report["params"]["known_camera"] = {
         {"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
@@ -170,9 +171,9 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
                  {"geodesics_recomputed", s.geodesics_recomputed},
                  {"edge_length_change", s.edge_length_change}};
     if (s.distance_error >= 0) step["distance_error"] = s.distance_error;
-    if (r.params.silhouette > 0) {
-      step["silhouette_term"] = s.silhouette_term;
-      step["silhouette_pairs"] = s.silhouette_pairs;
+    if (r.params.outline > 0) {
+      step["silhouette_term"] = s.outline_term;
+      step["silhouette_pairs"] = s.outline_pairs;
     }
     steps.push_back(step);
   }
@@ -203,6 +204,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       photo["textured_faces"] = faces;
       photo["seen_faces"] = std::count(view.textured.begin(), view.textured.end(), 1);
       photo["P"] = record.features.size();
+      photo["params"] = param_values(r.params, k, true);
       photos.push_back(photo);
     }
     report["photos"] = photos;

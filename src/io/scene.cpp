@@ -1,6 +1,7 @@
 #include "io/scene.h"
 
 #include "core/error.h"
+#include "core/param_table.h"
 #include "io/atomic_output.h"
 #include "io/mesh_io.h"
 #include "io/read_file.h"
@@ -63,6 +64,23 @@ Eigen::Matrix<double, N, 1> vector_of(const json& value, const std::string& wher
   Eigen::Matrix<double, N, 1> v;
   for (int k = 0; k < N; ++k) v(k) = finite_number(value[k], where + "[" + std::to_string(k) + "]");
   return v;
+}
+
+/// A "params" object: each setting of core::param_table() it names, as a
+/// number (a whole-number setting also as 12.0, as some tools write it);
+/// other keys ("deform", another tool's own) are left to the caller.
+/// \param photo_only a photo's own "params": only per-photo settings
+void read_param_values(const json& p, const std::string& where, ParamValues& into, bool photo_only) {
+  if (!p.is_object()) throw InputError(where + " must be an object");
+  for (const auto& [key, value] : p.items()) {
+    if (photo_only && key == "deform")
+      throw InputError(where + ".deform is a setting of the whole solve: give it in the scene's \"params\"");
+    const core::ParamInfo* info = core::find_param(key);
+    if (!info) continue;
+    if (photo_only && info->scope() == core::ParamScope::Solve)
+      throw InputError(where + "." + key + " is a setting of the whole solve: give it in the scene's \"params\"");
+    into[key] = info->integer() ? integer(value, where + "." + key) : finite_number(value, where + "." + key);
+  }
 }
 
 /// A value that came from a float (a slider) written as the float's shortest
@@ -178,6 +196,7 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       if (!photos[k].is_object()) throw InputError(name + "photo " + std::to_string(k) + " must be an object");
       ScenePhoto& photo = k == 0 ? static_cast<ScenePhoto&>(scene) : scene.more_photos.emplace_back();
       parse_photo(photos[k], path, where, photo);
+      if (photos[k].contains("params")) read_param_values(photos[k]["params"], where + "params", photo.params, true);
     }
   } else {
     parse_photo(doc, path, name, scene);
@@ -188,14 +207,7 @@ Scene parse_scene(const std::string& path, std::string_view text) {
   if (doc.contains("params")) {
     const json& p = doc["params"];
     if (!p.is_object()) throw InputError(name + "\"params\" must be an object");
-    if (p.contains("alpha")) scene.params.alpha = finite_number(p["alpha"], name + "params.alpha");
-    if (p.contains("beta")) scene.params.beta = finite_number(p["beta"], name + "params.beta");
-    if (p.contains("epsilon")) scene.params.epsilon = finite_number(p["epsilon"], name + "params.epsilon");
-    if (p.contains("tolerance")) scene.params.tolerance = finite_number(p["tolerance"], name + "params.tolerance");
-    if (p.contains("silhouette")) scene.params.silhouette = finite_number(p["silhouette"], name + "params.silhouette");
-    if (p.contains("iterations")) scene.params.iterations = integer(p["iterations"], name + "params.iterations");
-    if (p.contains("silhouette_max_pairs"))
-      scene.params.silhouette_max_pairs = integer(p["silhouette_max_pairs"], name + "params.silhouette_max_pairs");
+    read_param_values(p, name + "params", scene.params.values, false);
     if (p.contains("deform")) {
       const json& mode = p["deform"];
       const auto parsed = mode.is_string() ? parse_deform_mode(mode.get<std::string>()) : std::nullopt;
@@ -331,6 +343,18 @@ void apply_photo_cameras(const Scene& scene, core::SolverParams& params) {
 
 namespace {
 
+/// A "params" object: whole-number settings as integers, the rest as the
+/// shortest decimal of what a slider set.
+json params_to_json(const ParamValues& values) {
+  json out = json::object();
+  for (const auto& [key, value] : values) {
+    const core::ParamInfo* info = core::find_param(key);
+    if (info && info->integer()) out[key] = static_cast<std::int64_t>(std::llround(value));
+    else out[key] = tidy(value);
+  }
+  return out;
+}
+
 /// A photo's entries: "image", "features" and, where set, "mask" and "camera".
 void photo_to_json(const ScenePhoto& photo, const std::optional<core::AffineCamera>& camera, json& doc) {
   doc["image"] = photo.image_entry;
@@ -355,14 +379,11 @@ void photo_to_json(const ScenePhoto& photo, const std::optional<core::AffineCame
 json scene_to_json(const Scene& scene) {
   json doc;
   doc["mesh"] = scene.mesh_entry;
-  json params = json::object();
-  if (scene.params.alpha) params["alpha"] = tidy(*scene.params.alpha);
-  if (scene.params.beta) params["beta"] = tidy(*scene.params.beta);
-  if (scene.params.epsilon) params["epsilon"] = tidy(*scene.params.epsilon);
-  if (scene.params.tolerance) params["tolerance"] = tidy(*scene.params.tolerance);
-  if (scene.params.silhouette) params["silhouette"] = tidy(*scene.params.silhouette);
-  if (scene.params.iterations) params["iterations"] = *scene.params.iterations;
-  if (scene.params.silhouette_max_pairs) params["silhouette_max_pairs"] = *scene.params.silhouette_max_pairs;
+  ParamValues values = scene.params.values;
+  // With one photo, its own settings are the scene's: written in the single-photo form's "params".
+  if (scene.more_photos.empty())
+    for (const auto& [key, value] : static_cast<const ScenePhoto&>(scene).params) values[key] = value;
+  json params = params_to_json(values);
   if (scene.params.deform) params["deform"] = deform_mode_name(*scene.params.deform);
   if (scene.more_photos.empty()) {
     // The single-photo form, key for key as scenes were always written.
@@ -379,6 +400,7 @@ json scene_to_json(const Scene& scene) {
   for (int k = 0; k < scene.photo_count(); ++k) {
     json photo;
     photo_to_json(scene.photo_at(k), k == 0 ? scene.params.camera : scene.photo_at(k).camera, photo);
+    if (!scene.photo_at(k).params.empty()) photo["params"] = params_to_json(scene.photo_at(k).params);
     doc["photos"].push_back(photo);
   }
   if (!params.empty()) doc["params"] = params;
@@ -391,32 +413,32 @@ void save_scene(const std::string& path, const Scene& scene) {
   write_file_atomically(path, text);
 }
 
-SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene) {
-  SceneParams out;
-  out.alpha = params.alpha;
-  out.beta = params.beta;
-  out.epsilon = params.epsilon;
-  out.tolerance = params.tolerance;
-  out.iterations = params.iterations;
-  out.silhouette = params.silhouette;
-  // Only when changed from the default: scenes saved before the setting existed and after stay alike.
-  if (params.silhouette_max_pairs != core::SolverParams{}.silhouette_max_pairs)
-    out.silhouette_max_pairs = params.silhouette_max_pairs;
-  out.deform = params.deform_mode;
-  out.camera = scene.camera;
-  return out;
+void keep_params(const core::SolverParams& params, Scene& scene) {
+  scene.params.values.clear();
+  for (const core::ParamInfo& info : core::param_table()) {
+    const double value = info.get(params, 0);
+    // Only when changed from the default, unless always saved: scenes saved before a setting existed and after stay alike.
+    if (info.saved == core::ParamSaved::Always || value != info.fallback()) scene.params.values[std::string(info.key)] = value;
+  }
+  scene.params.deform = params.deform_mode;
+  for (int k = 0; k < scene.photo_count(); ++k) {
+    ParamValues& own = scene.photo_at(k).params;
+    own.clear(); // photo 0's are the scene's
+    for (const core::ParamInfo& info : core::param_table())
+      if (k > 0 && info.scope() == core::ParamScope::Photo && info.get(params, k) != info.get(params, 0))
+        own[std::string(info.key)] = info.get(params, k);
+  }
 }
 
-void apply_scene_params(const SceneParams& params, core::SolverParams& solver) {
-  if (params.alpha) solver.alpha = *params.alpha;
-  if (params.beta) solver.beta = *params.beta;
-  if (params.epsilon) solver.epsilon = *params.epsilon;
-  if (params.tolerance) solver.tolerance = *params.tolerance;
-  if (params.silhouette) solver.silhouette = *params.silhouette;
-  if (params.iterations) solver.iterations = *params.iterations;
-  if (params.silhouette_max_pairs) solver.silhouette_max_pairs = *params.silhouette_max_pairs;
-  if (params.deform) solver.deform_mode = *params.deform;
-  if (params.camera) solver.known_camera = *params.camera;
+void apply_scene_params(const Scene& scene, core::SolverParams& params) {
+  for (const auto& [key, value] : scene.params.values)
+    if (const core::ParamInfo* info = core::find_param(key)) info->set(params, 0, value);
+  if (scene.params.deform) params.deform_mode = *scene.params.deform;
+  if (scene.params.camera) params.known_camera = *scene.params.camera;
+  apply_photo_cameras(scene, params); // photos 1, 2, ... start from photo 0's
+  for (int k = 0; k < scene.photo_count(); ++k)
+    for (const auto& [key, value] : scene.photo_at(k).params)
+      if (const core::ParamInfo* info = core::find_param(key)) info->set(params, k, value);
 }
 
 const char* deform_mode_name(core::DeformMode mode) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -31,16 +32,22 @@ struct FeatureSpec {
   std::string name; ///< optional landmark name ("left eye"), kept through a save
 };
 
+/// Numeric settings by their key in core::param_table() ("alpha",
+/// "silhouette", ...): only those a file gives.
+using ParamValues = std::map<std::string, double, std::less<>>;
+
 /// The "params" object of a scene; every field optional.
 struct SceneParams {
-  std::optional<double> alpha, beta, epsilon, tolerance;
-  std::optional<double> silhouette; ///< weight of the outline term (core::SolverParams::silhouette)
-  std::optional<int> iterations;
-  std::optional<int> silhouette_max_pairs; ///< core::SolverParams::silhouette_max_pairs
+  ParamValues values; ///< the solve's, and every photo's unless a photo gives its own
   std::optional<core::DeformMode> deform; ///< "deform": "arap", "laplacian" or "sr-arap"
   /// The scene's "camera": the photo's viewpoint where it is known (for
   /// instance measured from a circle in the photo); replaces the fitted global camera.
   std::optional<core::AffineCamera> camera;
+
+  [[nodiscard]] std::optional<double> value(std::string_view key) const {
+    const auto it = values.find(key);
+    return it == values.end() ? std::nullopt : std::optional<double>(it->second);
+  }
 };
 
 /// One photo of a scene: its file, what it shows (the subject, through an
@@ -54,6 +61,9 @@ struct ScenePhoto {
   std::vector<FeatureSpec> features;
   /// Photos 1, 2, ... only: the photo's known camera (photo 0's is params.camera).
   std::optional<core::AffineCamera> camera;
+  /// In the "photos" form, the photo's own "params": settings of a photo
+  /// (core::ParamScope::Photo) that differ from the scene's.
+  ParamValues params;
 };
 
 /// SCENE.json, with one photo: {"mesh": ..., "image": ..., "features": [...],
@@ -125,13 +135,17 @@ void apply_photo_cameras(const Scene& scene, core::SolverParams& params);
 /// Writes the scene file atomically.
 void save_scene(const std::string& path, const Scene& scene);
 
-/// The scene params that keep what a user tuned (alpha, beta, epsilon,
-/// tolerance, iterations, silhouette, the deformation mode; the outline's
-/// pairs per step where not the default), for saving; `camera` is the scene's own.
-[[nodiscard]] SceneParams scene_params_of(const core::SolverParams& params, const SceneParams& scene);
+/// Keeps what a user tuned with the scene, for saving: every setting of
+/// core::param_table() saved always or changed from its default (the
+/// scene's "params", photo 0's included), the deformation mode, and each
+/// further photo's settings where they differ from photo 0's (its own
+/// "params"). The scene's cameras are left as they are.
+void keep_params(const core::SolverParams& params, Scene& scene);
 
-/// Applies the scene's params over the defaults.
-void apply_scene_params(const SceneParams& params, core::SolverParams& solver);
+/// Applies the scene's settings over `params`: the scene's "params" (the
+/// solve's and photo 0's), its deformation mode and camera, then each further
+/// photo's camera and own "params" (apply_photo_cameras first).
+void apply_scene_params(const Scene& scene, core::SolverParams& params);
 
 /// The deformation mode as scenes, flags and reports spell it: "arap", "laplacian", "sr-arap".
 [[nodiscard]] const char* deform_mode_name(core::DeformMode mode);

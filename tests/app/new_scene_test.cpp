@@ -92,7 +92,7 @@ TEST(NewScene, ANewSceneHasTheFilesAndNoFeatures) {
   EXPECT_EQ(scene.mesh.vertex_count(), synthetic.problem.mesh.vertex_count());
   EXPECT_EQ(scene.image.width, 64);
   EXPECT_TRUE(scene.features.empty());
-  EXPECT_EQ(scene.params.iterations, kNewSceneIterations);
+  EXPECT_EQ(scene.params.value("iterations"), kNewSceneIterations);
   EXPECT_FALSE(fs::exists(scene.path)) << "nothing is written until the user saves";
   EXPECT_THROW((void)new_scene((dir / "missing.off").string(), (dir / "photos" / "tube.png").string()), std::exception);
   fs::remove_all(dir);

@@ -225,7 +225,7 @@ TEST(SolverWorker, AFeatureEditGoesToTheLivingSolverAndSolvesAsAFreshOne) {
   app::SolverWorker worker;
   const core::Problem problem = small_problem();
   core::SolverParams params;
-  params.silhouette = 0; // exact to rounding without the outline term (tests/core/solver_edit_test.cpp says why)
+  params.outline = 0; // exact to rounding without the outline term (tests/core/solver_edit_test.cpp says why)
   worker.set_problem(problem, params, true);
   worker.step();
   ASSERT_TRUE(wait_for([&] { return worker.latest() && worker.latest()->iteration == 1; }));
@@ -257,7 +257,7 @@ TEST(SolverWorker, ParametersSetFromTheOriginalGiveTheResultOfAFreshSolve) {
   const core::Problem problem = small_problem();
   core::SolverParams params;
   params.iterations = 6;
-  params.silhouette = 0; // exact to rounding without the outline term (tests/core/solver_edit_test.cpp says why)
+  params.outline = 0; // exact to rounding without the outline term (tests/core/solver_edit_test.cpp says why)
   worker.set_problem(problem, params, true);
   worker.run();
   ASSERT_TRUE(wait_for([&] { return worker.latest() && worker.latest()->iteration == 6 && !worker.status().busy; }));

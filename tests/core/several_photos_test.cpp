@@ -128,7 +128,7 @@ TEST(SeveralPhotos, EachPhotoHasItsOwnTermsCamerasAndFaces) {
   EXPECT_NEAR(first->photo_term, front.photo_term + side.photo_term, 1e-12 * first->photo_term);
   EXPECT_GT(side.photo_term, 0);
   EXPECT_NEAR(first->energy,
-              0.5 * first->detail_term + 0.5 * (first->photo_term + first->silhouette_term), 1e-12 * first->energy);
+              0.5 * first->detail_term + 0.5 * (first->photo_term + first->outline_term), 1e-12 * first->energy);
   // The two global cameras look about 90 degrees apart.
   const Eigen::Vector3d a = front.global_camera.view_direction(), b = side.global_camera.view_direction();
   EXPECT_LT(std::abs(a.dot(b)), 0.2);

@@ -96,16 +96,16 @@ TEST(Silhouette, TheOutlinePullsAPartWithoutFeaturesIntoThePhotosSilhouette) {
   const BentEnd scene = bent_end_scene();
   SolverParams params;
   params.iterations = 40;
-  params.silhouette = 0;
+  params.outline = 0;
   const Snapshot without = solve(scene.problem, params);
-  params.silhouette = 1.0;
+  params.outline = 1.0;
   const Snapshot with = solve(scene.problem, params);
   const double before = iou(scene, without), after = iou(scene, with);
   EXPECT_LT(before, 0.93) << "the features alone should leave the end straight";
   EXPECT_GT(after, 0.96) << "IoU " << before << " without the outline term, " << after << " with it";
-  EXPECT_GT(with.silhouette_pairs, 20);
-  EXPECT_GT(with.silhouette_term, 0.0);
-  EXPECT_EQ(without.silhouette_pairs, 0);
+  EXPECT_GT(with.outline_pairs, 20);
+  EXPECT_GT(with.outline_term, 0.0);
+  EXPECT_EQ(without.outline_pairs, 0);
   // The bent end's tip follows: the vertex farthest along +x lands where the pose put it.
   Eigen::Index tip = 0;
   scene.problem.mesh.V.col(0).maxCoeff(&tip);
@@ -115,20 +115,20 @@ TEST(Silhouette, TheOutlinePullsAPartWithoutFeaturesIntoThePhotosSilhouette) {
   const double error_without = (without.global_camera.project(without.V.row(tip).transpose()) - want).norm();
   EXPECT_LT(error_with, 0.35 * error_without) << error_with << " px with, " << error_without << " px without";
   std::printf("IoU %.3f -> %.3f with the outline; tip %.1f -> %.1f px; %d pairs\n", before, after, error_without,
-              error_with, with.silhouette_pairs);
+              error_with, with.outline_pairs);
 }
 
 TEST(Silhouette, IsOnByDefaultWithAnAlphaChannelAndOffWithout) {
   BentEnd scene = bent_end_scene();
   SolverParams params;
   params.iterations = 2;
-  EXPECT_GT(solve(scene.problem, params).silhouette_pairs, 20);
-  params.silhouette = 0;
-  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
-  params.silhouette = 1.0;
+  EXPECT_GT(solve(scene.problem, params).outline_pairs, 20);
+  params.outline = 0;
+  EXPECT_EQ(solve(scene.problem, params).outline_pairs, 0);
+  params.outline = 1.0;
   scene.problem.alpha.clear();
-  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 0);
-  params.silhouette = -1;
+  EXPECT_EQ(solve(scene.problem, params).outline_pairs, 0);
+  params.outline = -1;
   EXPECT_THROW(Solver(scene.problem, params), std::exception);
 }
 
@@ -136,13 +136,13 @@ TEST(Silhouette, SilhouetteMaxPairsCapsThePairsOfAStep) {
   const BentEnd scene = bent_end_scene();
   SolverParams params;
   params.iterations = 2;
-  const int all = solve(scene.problem, params).silhouette_pairs;
+  const int all = solve(scene.problem, params).outline_pairs;
   ASSERT_GT(all, 12);
-  params.silhouette_max_pairs = 12;
-  EXPECT_EQ(solve(scene.problem, params).silhouette_pairs, 12);
-  params.silhouette_max_pairs = 0;
+  params.outline_max_pairs = 12;
+  EXPECT_EQ(solve(scene.problem, params).outline_pairs, 12);
+  params.outline_max_pairs = 0;
   EXPECT_THROW(check_params(params), std::exception);
-  params.silhouette_max_pairs = kMaxOutlinePairs + 1;
+  params.outline_max_pairs = kMaxOutlinePairs + 1;
   EXPECT_THROW(check_params(params), std::exception);
 }
 
@@ -153,7 +153,7 @@ TEST(Silhouette, SuggestedOutlinePairsSitOnTheOutlineWhereTheContourMissesIt) {
   const Problem& p = scene.problem;
   SolverParams params;
   params.iterations = 40;
-  params.silhouette = 0; // the suggestions are for the user who leaves the term off
+  params.outline = 0; // the suggestions are for the user who leaves the term off
   const Snapshot features_only = solve(p, params);
   std::vector<Eigen::Vector2d> taken;
   for (const auto& f : p.features) taken.push_back(f.pixel);
@@ -218,9 +218,9 @@ TEST(Silhouette, ARimIsNeverPulledOntoAnOutlineFacingTheOtherWay) {
                     [&](Eigen::Index v) { return bar.V(v, 2) > 0.2 && std::abs(bar.V(v, 1)) < 0.1; });
   SolverParams params;
   params.iterations = 30;
-  params.silhouette = 1.0;
+  params.outline = 1.0;
   const Snapshot result = solve(problem, params);
-  EXPECT_GT(result.silhouette_pairs, 10) << "the lower rim still has its pairs";
+  EXPECT_GT(result.outline_pairs, 10) << "the lower rim still has its pairs";
   double top = -1e9, bottom = 1e9; // of the result seen by its camera, in the bar's units
   for (Eigen::Index v = 0; v < result.V.rows(); ++v) {
     const double y = (camera.c.y() - result.global_camera.project(result.V.row(v).transpose()).y()) / 120.0;
@@ -254,9 +254,9 @@ TEST(Silhouette, TheOutlineRecoversTheLengthOfABarThePhotoShowsShorter) {
   const double truth = 0.7 * 2.5; // the capsule's length, caps included, shortened
   SolverParams params;
   params.iterations = 40;
-  params.silhouette = 0;
+  params.outline = 0;
   const Snapshot without = solve(problem, params);
-  params.silhouette = 1.0;
+  params.outline = 1.0;
   const Snapshot with = solve(problem, params);
   BentEnd scene{problem, subject};
   const double length_without = seen_length(without), length_with = seen_length(with);
@@ -289,9 +289,9 @@ TEST(Silhouette, AContourInsideTheMeshsOwnOutlineIsNotPulled) {
   add_true_features(problem, mesh.V, camera, 6, [&](Eigen::Index v) { return v >= body_end && mesh.V(v, 2) > 0.2; });
   SolverParams params;
   params.iterations = 20;
-  params.silhouette = 1.0;
+  params.outline = 1.0;
   const Snapshot result = solve(problem, params);
-  EXPECT_GT(result.silhouette_pairs, 10) << "the body's outline has its pairs";
+  EXPECT_GT(result.outline_pairs, 10) << "the body's outline has its pairs";
   double leg_top = -1e9; // the thin bar's upper rim seen by the camera, in the bar's units (rest: 0.3)
   for (Eigen::Index v = body.V.rows(); v < mesh.V.rows(); ++v)
     leg_top = std::max(leg_top, (camera.c.y() - result.global_camera.project(result.V.row(v).transpose()).y()) / 120.0);
@@ -314,11 +314,11 @@ TEST(Silhouette, AnOpaquePhotoHasNoOutlineAtItsFrame) {
   add_true_features(problem, bar.V, camera, 8, [&](Eigen::Index v) { return bar.V(v, 2) > 0.1; });
   SolverParams params;
   params.iterations = 10;
-  params.silhouette = 0;
+  params.outline = 0;
   const Snapshot without = solve(problem, params);
-  params.silhouette = 1;
+  params.outline = 1;
   const Snapshot with = solve(problem, params);
-  EXPECT_EQ(with.silhouette_pairs, 0) << "contour vertices were paired with the photo's frame";
+  EXPECT_EQ(with.outline_pairs, 0) << "contour vertices were paired with the photo's frame";
   EXPECT_LT((with.V - without.V).cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -349,7 +349,7 @@ TEST(Silhouette, WithPairsThatCannotAllBeMetShapeAndCameraDoNotSlideApart) {
     if (!first) first = last;
   }
   EXPECT_TRUE(last->converged) << "after " << last->iteration << " iterations";
-  EXPECT_GT(last->silhouette_pairs, 20);
+  EXPECT_GT(last->outline_pairs, 20);
   EXPECT_NEAR(last->global_camera.scale(), first->global_camera.scale(), 1e-6 * first->global_camera.scale());
   const double bar_length = (last->V.colwise().maxCoeff() - last->V.colwise().minCoeff())(0);
   EXPECT_GT(bar_length, 2.3) << "the bar (2.5 long) shrank";
@@ -376,19 +376,19 @@ TEST(Silhouette, KnownOutlinePairsPullWithoutAnAlphaChannel) {
   SolverParams params;
   params.iterations = 40;
   const Snapshot with = solve(problem, params);
-  EXPECT_EQ(with.silhouette_pairs, static_cast<int>(problem.known_outline.size()));
-  params.silhouette = 0;
+  EXPECT_EQ(with.outline_pairs, static_cast<int>(problem.known_outline.size()));
+  params.outline = 0;
   const Snapshot without = solve(problem, params);
-  EXPECT_EQ(without.silhouette_pairs, 0);
+  EXPECT_EQ(without.outline_pairs, 0);
   EXPECT_LT(iou(scene, without), 0.93);
   EXPECT_GT(iou(scene, with), 0.96) << "IoU " << iou(scene, without) << " without the pairs";
   std::printf("%zu known pairs, no alpha: IoU %.3f -> %.3f\n", problem.known_outline.size(), iou(scene, without),
               iou(scene, with));
 
   // A new photo drops them: their pixels are the old photo's.
-  params.silhouette = 1;
+  params.outline = 1;
   Solver solver(problem, params);
-  EXPECT_GT(solver.step()->silhouette_pairs, 40);
+  EXPECT_GT(solver.step()->outline_pairs, 40);
   std::vector<Feature> halved = problem.features;
   for (Feature& f : halved) f.pixel *= 0.5;
   solver.set_photo(kWidth / 2, kHeight / 2, {}, halved);

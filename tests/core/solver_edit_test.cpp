@@ -35,7 +35,7 @@ const double kRounding = 1e-8;
 /// checks the term's own agreement.
 SolverParams exact_params() {
   SolverParams params;
-  params.silhouette = 0;
+  params.outline = 0;
   return params;
 }
 
@@ -268,10 +268,10 @@ TEST(SolverEdits, OutlinedEditsAgreeAsFarAsTheTermAllows) {
   fresh_problem.features = edited_features();
   Solver fresh(fresh_problem, SolverParams{});
   const auto want = steps(fresh, 3);
-  ASSERT_GT(want[0].silhouette_pairs, 20);
+  ASSERT_GT(want[0].outline_pairs, 20);
   double worst = 0;
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(edited[k].silhouette_pairs, want[k].silhouette_pairs) << "step " << k + 1;
+    EXPECT_EQ(edited[k].outline_pairs, want[k].outline_pairs) << "step " << k + 1;
     worst = std::max(worst, (edited[k].V - want[k].V).cwiseAbs().maxCoeff() / tube_size());
     EXPECT_LT((edited[k].uv - want[k].uv).cwiseAbs().maxCoeff(), 0.05) << "pixels, step " << k + 1;
   }

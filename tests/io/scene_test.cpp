@@ -70,10 +70,10 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   tuned.beta = 1.5;
   tuned.epsilon = 0.003;
   tuned.iterations = 33;
-  tuned.silhouette = 0.8;
-  tuned.silhouette_max_pairs = 200;
+  tuned.outline = 0.8;
+  tuned.outline_max_pairs = 200;
   tuned.deform_mode = core::DeformMode::SrArap;
-  scene.params = io::scene_params_of(tuned, scene.params); // what the viewer's save keeps
+  io::keep_params(tuned, scene); // what the viewer's save keeps
   io::save_scene((dir / "s.json").string(), scene);
   const io::Scene back = io::load_scene((dir / "s.json").string());
   ASSERT_EQ(back.features.size(), scene.features.size());
@@ -83,14 +83,14 @@ TEST(SceneIo, SaveAndLoadRoundTrip) {
   EXPECT_EQ(back.features[1].pixel, scene.features[1].pixel);
   EXPECT_EQ(back.features[1].name, "left eye");
   EXPECT_EQ(back.features[0].name, "");
-  EXPECT_DOUBLE_EQ(*back.params.alpha, 0.7);
+  EXPECT_DOUBLE_EQ(*back.params.value("alpha"), 0.7);
   core::SolverParams restored;
-  io::apply_scene_params(back.params, restored);
+  io::apply_scene_params(back, restored);
   EXPECT_DOUBLE_EQ(restored.beta, 1.5);
   EXPECT_DOUBLE_EQ(restored.epsilon, 0.003);
   EXPECT_EQ(restored.iterations, 33);
-  EXPECT_DOUBLE_EQ(restored.silhouette, 0.8);
-  EXPECT_EQ(restored.silhouette_max_pairs, 200);
+  EXPECT_DOUBLE_EQ(restored.outline, 0.8);
+  EXPECT_EQ(restored.outline_max_pairs, 200);
   EXPECT_EQ(restored.deform_mode, core::DeformMode::SrArap) << "the mode is kept with the scene";
   EXPECT_TRUE(back.image.has_alpha);
   // Spelled as the command line's --deform; anything else is refused by name.
@@ -141,7 +141,7 @@ TEST(SceneIo, KnownCameraRoundTripsAndReachesTheSolver) {
   EXPECT_DOUBLE_EQ(scene.params.camera->M(1, 1), -100);
   EXPECT_DOUBLE_EQ(scene.params.camera->c(0), 100);
   core::SolverParams params;
-  io::apply_scene_params(scene.params, params);
+  io::apply_scene_params(scene, params);
   ASSERT_TRUE(params.known_camera.has_value());
   EXPECT_DOUBLE_EQ(params.known_camera->M(0, 0), 100);
   io::save_scene((dir / "again.json").string(), scene);
@@ -312,9 +312,9 @@ TEST(SceneIo, ParametersFromFloatSlidersAreSavedAsTheirShortestDecimal) {
   io::Scene scene;
   scene.mesh_entry = "mesh.off";
   scene.image_entry = "photo.png";
-  scene.params.alpha = static_cast<double>(0.6f);
-  scene.params.beta = static_cast<double>(1.7f);
-  scene.params.epsilon = 0.01; // a double typed by hand stays as it is
+  scene.params.values["alpha"] = static_cast<double>(0.6f);
+  scene.params.values["beta"] = static_cast<double>(1.7f);
+  scene.params.values["epsilon"] = 0.01; // a double typed by hand stays as it is
   const std::string text = io::scene_to_json(scene).dump();
   EXPECT_NE(text.find("\"alpha\":0.6,"), std::string::npos) << text;
   EXPECT_NE(text.find("\"beta\":1.7,"), std::string::npos) << text;
@@ -357,8 +357,7 @@ TEST(SceneIo, SeveralPhotosRoundTripAndOnePhotoIsWrittenAsAlways) {
   EXPECT_EQ(problem.photo(1).image_height, 160);
   EXPECT_EQ(problem.photo(1).alpha.size(), 200u * 160u);
   core::SolverParams params;
-  io::apply_scene_params(scene.params, params);
-  io::apply_photo_cameras(scene, params);
+  io::apply_scene_params(scene, params);
   ASSERT_EQ(params.more_photos.size(), 1u);
   EXPECT_EQ(params.photo(1).known_camera->c, Eigen::Vector2d(100, 80));
   EXPECT_DOUBLE_EQ(params.photo(1).beta, params.beta);
