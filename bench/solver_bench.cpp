@@ -64,31 +64,67 @@ const core::Problem& lion_problem(int levels) {
   return cache[levels] = std::move(problem);
 }
 
+/// The displaced lion (as lion_problem's features see it) as `cam` sees it:
+/// 86 farthest-point features over the vertices facing it and its silhouette
+/// as the photo's alpha, which the outline term pulls the contour onto.
+core::Photo lion_photo(const core::Mesh& mesh, const core::AffineCamera& cam) {
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const double diag = (hi - lo).norm();
+  const auto displaced = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p + 0.03 * diag * Eigen::Vector3d(std::sin(6 * p.y() / diag), std::cos(5 * p.x() / diag), 0));
+  };
+  core::Photo photo;
+  photo.image_width = photo.image_height = 1024;
+  const Eigen::Vector3d towards = -Eigen::Vector3d(cam.M.row(0)).cross(Eigen::Vector3d(cam.M.row(1))).normalized();
+  const Eigen::MatrixXd N = core::vertex_normals(mesh.V, mesh.F);
+  std::vector<int> seen;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (N.row(v).dot(towards) > 0.2) seen.push_back(static_cast<int>(v));
+  for (int v : core::farthest_point_samples(mesh.V, seen, 86))
+    photo.features.push_back({core::SurfacePoint::at_vertex(v), cam.project(displaced(mesh.V.row(v).transpose()))});
+  photo.alpha.assign(static_cast<std::size_t>(photo.image_width) * photo.image_height, 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    Eigen::Vector2d corner[3];
+    for (int k = 0; k < 3; ++k) corner[k] = cam.project(displaced(mesh.V.row(mesh.F(f, k)).transpose()));
+    core::rasterize_triangle(corner[0], corner[1], corner[2], photo.image_width, photo.image_height,
+                             [&](int x, int y, const Eigen::Vector3d&) {
+                               photo.alpha[static_cast<std::size_t>(y) * photo.image_width + x] = 255;
+                             });
+  }
+  return photo;
+}
+
+/// lion_problem's camera (the front), or one turned 90 degrees about the vertical (the side).
+core::AffineCamera lion_camera(const core::Mesh& mesh, bool side) {
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const double s = 0.8 * 1024 / (hi - lo).maxCoeff();
+  core::AffineCamera cam;
+  if (side) cam.M << 0, 0, -s, 0, -s, 0;
+  else cam.M << s, 0, 0, 0, -s, 0;
+  cam.c = Eigen::Vector2d(512, 512) - cam.M * (0.5 * (lo + hi)).transpose();
+  return cam;
+}
+
 /// The same with a photo subject: the displaced lion's silhouette, which the
 /// outline term pulls the contour onto.
 const core::Problem& lion_problem_with_subject(int levels) {
   static std::map<int, core::Problem> cache;
   if (auto it = cache.find(levels); it != cache.end()) return it->second;
   core::Problem problem = lion_problem(levels);
-  const core::Mesh& mesh = problem.mesh;
-  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-  const double s = 0.8 * 1024 / (hi - lo).maxCoeff(), diag = (hi - lo).norm();
-  core::AffineCamera cam;
-  cam.M << s, 0, 0, 0, -s, 0;
-  cam.c = Eigen::Vector2d(512, 512) - cam.M * (0.5 * (lo + hi)).transpose();
-  problem.alpha.assign(static_cast<std::size_t>(problem.image_width) * problem.image_height, 0);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    Eigen::Vector2d corner[3];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d p = mesh.V.row(mesh.F(f, k));
-      corner[k] = cam.project(p + 0.03 * diag * Eigen::Vector3d(std::sin(6 * p.y() / diag), std::cos(5 * p.x() / diag), 0));
-    }
-    core::rasterize_triangle(corner[0], corner[1], corner[2], problem.image_width, problem.image_height,
-                             [&](int x, int y, const Eigen::Vector3d&) {
-                               problem.alpha[static_cast<std::size_t>(y) * problem.image_width + x] = 255;
-                             });
-  }
+  problem.alpha = lion_photo(problem.mesh, lion_camera(problem.mesh, false)).alpha;
   return cache[levels] = std::move(problem);
+}
+
+/// The lion with a front photo (which = 0), a side photo (1), or both (2),
+/// each with 86 features and its subject.
+core::Problem lion_problem_from(int levels, int which) {
+  core::Problem problem;
+  problem.mesh = lion_problem(levels).mesh;
+  const core::Photo front = lion_photo(problem.mesh, lion_camera(problem.mesh, false));
+  const core::Photo side = lion_photo(problem.mesh, lion_camera(problem.mesh, true));
+  static_cast<core::Photo&>(problem) = which == 1 ? side : front;
+  if (which == 2) problem.more_photos.push_back(side);
+  return problem;
 }
 
 double peak_mib() {
@@ -112,6 +148,9 @@ void report(benchmark::State& state, const std::vector<core::Snapshot>& steps) {
   state.counters["visibility_ms"] = mean.visibility;
   state.counters["step_ms"] = mean.total;
   state.counters["alternation_ms"] = mean.geodesic + mean.cameras + mean.deform;
+  double constraints = 0;
+  for (const auto& s : steps) constraints += s.ms.constraints / static_cast<double>(steps.size());
+  state.counters["constraints_ms"] = constraints;
   state.counters["N"] = static_cast<double>(lion_problem(static_cast<int>(state.range(0))).mesh.vertex_count());
   state.counters["peak_MiB"] = peak_mib();
 }
@@ -125,6 +164,19 @@ void BM_FirstStep(benchmark::State& state) {
     core::Solver solver(problem, core::SolverParams{});
     steps.push_back(*solver.step());
   }
+  report(state, steps);
+}
+
+/// A later step with the front photo (range 1 = 0), the side photo (1) or
+/// both (2), each with its subject and the outline term on: what a second
+/// photo adds to a step, against the sum of the two alone.
+void BM_PhotosStep(benchmark::State& state) {
+  core::set_thread_count(1);
+  const core::Problem problem = lion_problem_from(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  core::Solver solver(problem, core::SolverParams{});
+  (void)solver.step();
+  std::vector<core::Snapshot> steps;
+  for (auto _ : state) steps.push_back(*solver.step());
   report(state, steps);
 }
 
@@ -313,6 +365,7 @@ BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5
 BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {0, 1}, {0}})->Unit(benchmark::kMillisecond)->Iterations(8);
 BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {1}, {256}})->Unit(benchmark::kMillisecond)->Iterations(8);
 // {mesh size, threads}: one thread as every row here, and two as the viewer's worker on this machine.
+BENCHMARK(BM_PhotosStep)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(8);
 BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_CancelLatency)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);

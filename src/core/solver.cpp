@@ -429,8 +429,10 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     Deformer::Result deformed{s.V, s.rotations, 0.0};
     if (s.deformer) {
       ConstraintSet constraints;
+      const auto building = Clock::now();
       for (int k = 0; k < n_photos; ++k)
         s.photos[k].add_constraints(steps[k], s.V, s.frame, s.movable, s.params.deform_camera, constraints);
+      snap.ms.constraints = ms_since(building);
       throw_if_cancelled(stop);
       deformed = s.deformer->deform(s.V, s.rotations, constraints, stop);
       if (!deformed.V.allFinite())

@@ -157,6 +157,9 @@ enum class Phase { Geodesics, Cameras, GlobalCamera, Deformation, Visibility };
 
 struct PhaseTimes {
   double geodesic = 0, cameras = 0, deform = 0, visibility = 0, total = 0; ///< milliseconds
+  /// Part of `deform`: building every photo's constraints, which is the
+  /// outline term's search (its contour, depth buffer and matching) and next to nothing for the features.
+  double constraints = 0;
 };
 
 /// What one photo's term made of a step: its cameras and what it textures.
