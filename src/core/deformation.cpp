@@ -539,9 +539,16 @@ struct Deformer::Impl {
       }
     }
     S = selection_matrix(terms, n());
-    const Eigen::MatrixXd SZ = S * Z; // P by slots
+    // G = S Z for the terms' own columns, read at each point's three vertices:
+    // P x P x 3, where the sparse product would sweep all of Z (every slot, every vertex).
     G.resize(P, P);
-    for (Eigen::Index l = 0; l < P; ++l) G.col(l) = SZ.col(term_slot[l]);
+    for (Eigen::Index l = 0; l < P; ++l) {
+      const auto column = Z.col(term_slot[static_cast<std::size_t>(l)]);
+      for (Eigen::Index j = 0; j < P; ++j) {
+        const SurfacePoint& p = terms[static_cast<std::size_t>(j)].point;
+        G(j, l) = p.bary(0) * column(p.vertices(0)) + p.bary(1) * column(p.vertices(1)) + p.bary(2) * column(p.vertices(2));
+      }
+    }
   }
 
   /// Z times per-term coefficients (#terms rows): Z's columns are in slot order.
