@@ -1,13 +1,37 @@
 #include "app/feature_editor.h"
 
+#include <algorithm>
+
 namespace morphotex::app {
 
+namespace {
+
+bool same_feature(const io::FeatureSpec& a, const io::FeatureSpec& b) {
+  return a.vertex == b.vertex && a.face == b.face && a.bary == b.bary && a.pixel == b.pixel && a.name == b.name;
+}
+
+} // namespace
+
 void FeatureEditor::reset(Features features, Mask mask) {
-  features_ = std::move(features);
-  mask_ = std::move(mask);
+  std::vector<Features> all{std::move(features)};
+  std::vector<Mask> masks{std::move(mask)};
+  reset_photos(std::move(all), std::move(masks));
+}
+
+void FeatureEditor::reset_photos(std::vector<Features> features, std::vector<Mask> masks) {
+  photos_.assign(std::max<std::size_t>(1, features.size()), {});
+  for (std::size_t k = 0; k < features.size(); ++k) photos_[k].features = std::move(features[k]);
+  for (std::size_t k = 0; k < masks.size() && k < photos_.size(); ++k) photos_[k].mask = std::move(masks[k]);
+  active_ = 0;
   undo_.clear();
   redo_.clear();
   dirty_ = false;
+  ++revision_;
+}
+
+void FeatureEditor::set_active(int photo) {
+  if (photo < 0 || photo >= photo_count() || photo == active_) return;
+  active_ = photo;
   ++revision_;
 }
 
@@ -18,90 +42,112 @@ void FeatureEditor::push_undo(State before) {
   ++revision_;
 }
 
-void FeatureEditor::record() { push_undo({features_, mask_, params_}); }
+void FeatureEditor::record() { push_undo(state()); }
 
 void FeatureEditor::change_params(const core::SolverParams& before, const core::SolverParams& after) {
-  push_undo({features_, mask_, before});
+  State was = state();
+  was.params = before;
+  push_undo(std::move(was));
   params_ = after;
 }
 
 void FeatureEditor::add(const io::FeatureSpec& feature) {
   record();
-  features_.push_back(feature);
+  edited().push_back(feature);
 }
 
 void FeatureEditor::remove(int index) {
-  if (index < 0 || index >= static_cast<int>(features_.size())) return;
+  if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
-  features_.erase(features_.begin() + index);
+  edited().erase(edited().begin() + index);
 }
 
 void FeatureEditor::move_pixel(int index, const Eigen::Vector2d& pixel) {
-  if (index < 0 || index >= static_cast<int>(features_.size())) return;
+  if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
-  features_[index].pixel = pixel;
+  edited()[index].pixel = pixel;
 }
 
 void FeatureEditor::rename(int index, const std::string& name) {
-  if (index < 0 || index >= static_cast<int>(features_.size()) || features_[index].name == name) return;
+  if (index < 0 || index >= static_cast<int>(features().size()) || features()[index].name == name) return;
   record();
-  features_[index].name = name;
+  edited()[index].name = name;
 }
 
 void FeatureEditor::move_point(int index, int face, const Eigen::Vector3d& bary) {
-  if (index < 0 || index >= static_cast<int>(features_.size())) return;
+  if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
-  features_[index].vertex.reset();
-  features_[index].face = face;
-  features_[index].bary = bary;
+  edited()[index].vertex.reset();
+  edited()[index].face = face;
+  edited()[index].bary = bary;
 }
 
 void FeatureEditor::preview(Features features) {
-  features_ = std::move(features);
+  edited() = std::move(features);
   ++revision_;
 }
 
-void FeatureEditor::commit_drag(const Features& before) { push_undo({before, mask_, params_}); }
+void FeatureEditor::commit_drag(const Features& before) {
+  State was = state();
+  was.photos[static_cast<std::size_t>(active_)].features = before;
+  push_undo(std::move(was));
+}
 
 void FeatureEditor::add_mask_polygon(io::MaskPolygon polygon) {
   if (polygon.size() < 3) return;
   record();
-  mask_.push_back(std::move(polygon));
+  photos_[static_cast<std::size_t>(active_)].mask.push_back(std::move(polygon));
 }
 
 void FeatureEditor::clear_mask() {
-  if (mask_.empty()) return;
+  if (mask().empty()) return;
   record();
-  mask_.clear();
+  photos_[static_cast<std::size_t>(active_)].mask.clear();
 }
 
 void FeatureEditor::replace_all(Features features, Mask mask) {
   record();
-  features_ = std::move(features);
-  mask_ = std::move(mask);
+  photos_[static_cast<std::size_t>(active_)] = {std::move(features), std::move(mask)};
+}
+
+void FeatureEditor::replace_photos(std::vector<Features> features, std::vector<Mask> masks) {
+  record();
+  for (std::size_t k = 0; k < photos_.size(); ++k) {
+    photos_[k].features = k < features.size() ? std::move(features[k]) : Features{};
+    photos_[k].mask = k < masks.size() ? std::move(masks[k]) : Mask{};
+  }
+}
+
+void FeatureEditor::swap_in(State to, std::vector<State>& keep) {
+  keep.push_back(state());
+  // The photo the step changes is the one to look at.
+  for (std::size_t k = 0; k < to.photos.size() && k < photos_.size(); ++k)
+    if (to.photos[k].mask != photos_[k].mask ||
+        !std::equal(to.photos[k].features.begin(), to.photos[k].features.end(), photos_[k].features.begin(),
+                    photos_[k].features.end(), same_feature)) {
+      to.active = static_cast<int>(k);
+      break;
+    }
+  photos_ = std::move(to.photos);
+  params_ = std::move(to.params);
+  active_ = std::clamp(to.active, 0, photo_count() - 1);
+  dirty_ = true;
+  ++revision_;
 }
 
 bool FeatureEditor::undo() {
   if (undo_.empty()) return false;
-  redo_.push_back({features_, mask_, params_});
-  features_ = std::move(undo_.back().features);
-  mask_ = std::move(undo_.back().mask);
-  params_ = std::move(undo_.back().params);
+  State to = std::move(undo_.back());
   undo_.pop_back();
-  dirty_ = true;
-  ++revision_;
+  swap_in(std::move(to), redo_);
   return true;
 }
 
 bool FeatureEditor::redo() {
   if (redo_.empty()) return false;
-  undo_.push_back({features_, mask_, params_});
-  features_ = std::move(redo_.back().features);
-  mask_ = std::move(redo_.back().mask);
-  params_ = std::move(redo_.back().params);
+  State to = std::move(redo_.back());
   redo_.pop_back();
-  dirty_ = true;
-  ++revision_;
+  swap_in(std::move(to), undo_);
   return true;
 }
 

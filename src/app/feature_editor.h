@@ -10,19 +10,31 @@
 
 namespace morphotex::app {
 
-/// The scene's feature pairs, the subject outlines drawn on its photo and the
-/// solver's parameters (the sliders), with undo and redo of every edit. Each
-/// edit stores the whole state before it, so undo restores it exactly.
+/// The scene's feature pairs and the subject outlines drawn on its photos,
+/// photo by photo, and the solver's parameters (the sliders), with undo and
+/// redo of every edit. Edits go to the active photo (the photo panel's tab in
+/// front); each stores the whole state before it, every photo's, so undo
+/// restores it exactly and makes the photo it changed the active one.
 class FeatureEditor {
 public:
   using Features = std::vector<io::FeatureSpec>;
   using Mask = std::vector<io::MaskPolygon>;
 
-  /// A newly loaded scene: no history, not dirty.
+  /// A newly loaded scene of one photo: no history, not dirty.
   void reset(Features features, Mask mask = {});
-  [[nodiscard]] const Features& features() const { return features_; }
-  /// The polygons drawn around the photo's subject (io::SubjectMask::polygons).
-  [[nodiscard]] const Mask& mask() const { return mask_; }
+  /// A newly loaded scene of several photos (features[k], masks[k]); photo 0 active.
+  void reset_photos(std::vector<Features> features, std::vector<Mask> masks);
+  [[nodiscard]] int photo_count() const { return static_cast<int>(photos_.size()); }
+  /// The photo that edits go to; choosing it is not an edit.
+  [[nodiscard]] int active() const { return active_; }
+  void set_active(int photo);
+
+  /// The active photo's pairs, or photo k's.
+  [[nodiscard]] const Features& features() const { return photos_[static_cast<std::size_t>(active_)].features; }
+  [[nodiscard]] const Features& features(int photo) const { return photos_[static_cast<std::size_t>(photo)].features; }
+  /// The polygons drawn around the active photo's subject (io::SubjectMask::polygons), or photo k's.
+  [[nodiscard]] const Mask& mask() const { return photos_[static_cast<std::size_t>(active_)].mask; }
+  [[nodiscard]] const Mask& mask(int photo) const { return photos_[static_cast<std::size_t>(photo)].mask; }
 
   void add(const io::FeatureSpec& feature);
   void remove(int index);
@@ -35,8 +47,10 @@ public:
 
   void add_mask_polygon(io::MaskPolygon polygon);
   void clear_mask();
-  /// Replaces the features and the polygons as one undoable step (an autosave restored).
+  /// Replaces the active photo's features and polygons as one undoable step.
   void replace_all(Features features, Mask mask);
+  /// Replaces every photo's features and polygons as one undoable step (an autosave restored).
+  void replace_photos(std::vector<Features> features, std::vector<Mask> masks);
 
   /// The parameters as the history knows them: set when a scene is loaded
   /// (not an edit), then changed by change_params (one undoable step).
@@ -54,15 +68,24 @@ public:
   [[nodiscard]] int revision() const { return revision_; }
 
 private:
-  struct State {
+  struct PhotoEdits {
     Features features;
     Mask mask;
-    std::optional<core::SolverParams> params;
   };
+  struct State {
+    std::vector<PhotoEdits> photos;
+    std::optional<core::SolverParams> params;
+    int active = 0;
+  };
+  [[nodiscard]] State state() const { return {photos_, params_, active_}; }
+  /// Puts `to` in place and keeps the current state in `keep`; the photo
+  /// that differs between the two becomes the active one.
+  void swap_in(State to, std::vector<State>& keep);
   void record();
   void push_undo(State before);
-  Features features_;
-  Mask mask_;
+  [[nodiscard]] Features& edited() { return photos_[static_cast<std::size_t>(active_)].features; }
+  std::vector<PhotoEdits> photos_{1};
+  int active_ = 0;
   std::optional<core::SolverParams> params_;
   std::vector<State> undo_, redo_;
   bool dirty_ = false;

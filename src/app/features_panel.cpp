@@ -48,7 +48,7 @@ double FeaturesPanel::build(SceneModel& model, const Frame& frame, int& selected
   ImGui::EndDisabled();
   hint("Remove every feature pair (one undoable step: Ctrl+Z)");
   ImGui::SameLine();
-  ImGui::BeginDisabled(!model.snapshot() || !model.scene().image.has_alpha);
+  ImGui::BeginDisabled(!model.snapshot() || !model.active_photo().image.has_alpha);
   if (ImGui::Button("Suggest")) model.suggest_features();
   ImGui::EndDisabled();
   hint("Proposes pairs along the photo subject's outline where the model's contour, seen from the\n"

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace morphotex::app {
@@ -95,7 +96,7 @@ void PhotoPanel::draw_magnifier(const SceneModel& model, const Frame& frame, con
   // cursor shows the pixels about it enlarged, the one under the cursor marked.
   constexpr float kScreenPixelsPerPhotoPixel = 10, kSize = 150;
   if (zoom * 2 >= kScreenPixelsPerPhotoPixel) return;
-  const io::Image& image = model.scene().image;
+  const io::Image& image = model.active_photo().image;
   const float half = kSize / kScreenPixelsPerPhotoPixel / 2; // photo pixels each side
   const ImVec2 uv0(float((pixel.x() - half) / image.width), float((pixel.y() - half) / image.height));
   const ImVec2 uv1(float((pixel.x() + half) / image.width), float((pixel.y() + half) / image.height));
@@ -121,9 +122,41 @@ void PhotoPanel::draw_magnifier(const SceneModel& model, const Frame& frame, con
   draw->AddText(ImVec2(corner.x + 4, far.y - 16), IM_COL32(255, 255, 255, 230), text);
 }
 
+void PhotoPanel::build_tabs(SceneModel& model, int& selected) {
+  const io::Scene& scene = model.scene();
+  if (scene.photo_count() < 2) return;
+  // A tab per photo; an undo that changes another photo brings its tab to the front.
+  const int active = model.active_photo_index();
+  const bool forced = active != shown_photo_;
+  int clicked = -1;
+  if (ImGui::BeginTabBar("photos")) {
+    for (int k = 0; k < scene.photo_count(); ++k) {
+      const std::string label = "photo " + std::to_string(k) + ": " +
+                                std::filesystem::path(scene.photo_at(k).image_path).filename().string() + " (" +
+                                std::to_string(model.editor().features(k).size()) + " pairs)###photo" +
+                                std::to_string(k);
+      if (ImGui::BeginTabItem(label.c_str(), nullptr, forced && k == active ? ImGuiTabItemFlags_SetSelected : 0)) {
+        if (!forced && k != active) clicked = k;
+        ImGui::EndTabItem();
+      }
+      hint("The photo in front: new pairs, outlines and suggestions are its own, and the model wears its texture");
+    }
+    ImGui::EndTabBar();
+  }
+  shown_photo_ = active;
+  if (clicked >= 0) {
+    stop_drawing();
+    dragged_ = -1;
+    selected = -1; // a row of the other photo's list
+    model.set_active_photo(clicked);
+    shown_photo_ = clicked;
+  }
+}
+
 void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
+  build_tabs(model, selected);
   build_tools(model, frame);
-  const io::Image& image = model.scene().image;
+  const io::Image& image = model.active_photo().image;
   const auto& snapshot = model.snapshot();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -140,7 +173,7 @@ void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
   const ImVec2 end(photo_origin.x + image.width * zoom, photo_origin.y + image.height * zoom);
   const auto texture = [](unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id)); };
   // A scene's mask: the whole photo dimmed behind its subject, so that what is left out still shows.
-  if (!model.scene().mask.empty() && frame.dimmed_texture)
+  if (!model.active_photo().mask.empty() && frame.dimmed_texture)
     draw->AddImage(texture(frame.dimmed_texture), photo_origin, end, ImVec2(0, 0), ImVec2(1, 1),
                    IM_COL32(255, 255, 255, 90));
   draw->AddImage(texture(frame.photo_texture), photo_origin, end);
@@ -160,7 +193,7 @@ void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
       draw->AddLine(to_panel(lasso_.back()), ImGui::GetIO().MousePos, IM_COL32(255, 230, 60, 150), 1.0f);
   }
   // Made with the snapshot on the worker's thread.
-  if (frame.show_outline && snapshot)
+  if (frame.show_outline && snapshot && model.active_photo_index() == 0) // photo 0's
     for (const auto& [a, b] : snapshot->textured_outline)
       draw->AddLine(to_panel(a), to_panel(b), IM_COL32(120, 255, 120, 220), 1.0f);
   const auto& features = model.editor().features();
@@ -178,7 +211,7 @@ void PhotoPanel::build(SceneModel& model, const Frame& frame, int& selected) {
     for (const auto& s : model.suggestions()) {
       // A ghost: where the outline is, and where the model's contour is now.
       const ImVec2 p = to_panel(s.pixel);
-      const ImVec2 from = to_panel(snapshot->global_camera.project(snapshot->V.row(s.vertex).transpose()));
+      const ImVec2 from = to_panel(snapshot->global_camera_of(model.active_photo_index()).project(snapshot->V.row(s.vertex).transpose()));
       draw->AddLine(from, p, IM_COL32(255, 90, 220, 160), 1.0f);
       draw->AddCircle(p, 5.5f, IM_COL32(255, 90, 220, 255), 12, 2.0f);
     }

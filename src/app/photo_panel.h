@@ -47,6 +47,8 @@ public:
   [[nodiscard]] bool drawing() const { return drawing_; }
 
 private:
+  /// With several photos, a tab per photo; the one in front is the model's active photo.
+  void build_tabs(SceneModel& model, int& selected);
   void build_tools(SceneModel& model, const Frame& frame);
   /// Clicks and drags while the outline tool is on; true when it took the mouse.
   bool handle_drawing(SceneModel& model, bool hovered, const Eigen::Vector2d& mouse_pixel, float zoom);
@@ -64,6 +66,7 @@ private:
   bool drawing_ = false;       ///< clicks draw the subject's outline
   io::MaskPolygon lasso_;      ///< the outline being drawn, photo pixels
   int dragged_ = -1;           ///< the feature whose pixel is being moved
+  int shown_photo_ = 0;        ///< the photo whose tab was in front last frame
   FeatureEditor::Features drag_before_;
 };
 

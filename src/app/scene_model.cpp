@@ -21,7 +21,13 @@ namespace morphotex::app {
 
 void SceneModel::adopt_scene(io::Scene scene) {
   scene_ = std::move(scene);
-  editor_.reset(scene_.features, scene_.mask.polygons);
+  std::vector<FeatureEditor::Features> features;
+  std::vector<FeatureEditor::Mask> masks;
+  for (int k = 0; k < scene_.photo_count(); ++k) {
+    features.push_back(scene_.photo_at(k).features);
+    masks.push_back(scene_.photo_at(k).mask.polygons);
+  }
+  editor_.reset_photos(std::move(features), std::move(masks));
   // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
@@ -35,6 +41,12 @@ void SceneModel::adopt_scene(io::Scene scene) {
 }
 
 namespace {
+
+bool same_features(const FeatureEditor::Features& a, const FeatureEditor::Features& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const io::FeatureSpec& x, const io::FeatureSpec& y) {
+    return x.pixel == y.pixel && x.vertex == y.vertex && x.face == y.face && x.bary == y.bary && x.name == y.name;
+  });
+}
 
 /// What the file holds of a photo: its entries, paths, features, outlines and camera; no pixels.
 void copy_photo_entries(const io::ScenePhoto& from, io::ScenePhoto& to) {
@@ -57,18 +69,44 @@ io::Scene SceneModel::scene_file() const {
   file.mesh_path = scene_.mesh_path;
   file.params = scene_.params;
   copy_photo_entries(scene_, file);
-  // Further photos as the file holds them (the viewer edits photo 0's features).
   for (const io::ScenePhoto& photo : scene_.more_photos) copy_photo_entries(photo, file.more_photos.emplace_back());
+  // The edits as they stand, every photo's.
+  for (int k = 0; k < file.photo_count() && k < editor_.photo_count(); ++k) {
+    file.photo_at(k).features = editor_.features(k);
+    file.photo_at(k).mask.polygons = editor_.mask(k);
+  }
   return file;
 }
 
 bool SceneModel::sync_mask() {
-  if (editor_.mask() == scene_.mask.polygons) return false;
-  scene_.mask.polygons = editor_.mask();
-  io::update_subject(scene_);
+  bool changed = false;
+  for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k) {
+    io::ScenePhoto& photo = scene_.photo_at(k);
+    if (editor_.mask(k) == photo.mask.polygons) continue;
+    photo.mask.polygons = editor_.mask(k);
+    io::update_subject(photo);
+    changed = true;
+  }
+  if (!changed) return false;
   on_photo_changed();
   restart(false, true);
   return true;
+}
+
+const io::ScenePhoto& SceneModel::active_photo() const { return scene_.photo_at(active_photo_index()); }
+
+int SceneModel::active_photo_index() const { return std::clamp(editor_.active(), 0, scene_.photo_count() - 1); }
+
+void SceneModel::set_active_photo(int photo) {
+  if (photo == editor_.active() || photo < 0 || photo >= scene_.photo_count()) return;
+  editor_.set_active(photo);
+  suggestions_.clear(); // made on the other photo
+  on_photo_changed();
+}
+
+void SceneModel::take_editor_features() {
+  for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
+    scene_.photo_at(k).features = editor_.features(k);
 }
 
 std::vector<std::string> SceneModel::input_files(bool with_scene) const {
@@ -101,8 +139,6 @@ void SceneModel::write_autosave() {
   if (!editor_.dirty()) return;
   try {
     io::Scene copy = scene_file();
-    copy.features = editor_.features();
-    copy.mask.polygons = editor_.mask();
     std::error_code ec;
     if (is_demo()) {
       // Kept in the user's state folder: entries that open from there too.
@@ -128,10 +164,19 @@ bool SceneModel::restore_autosave() {
   try {
     // Only its features and outlines are taken, checked against the open scene's mesh and photo.
     io::Scene saved = io::parse_scene(path, io::read_file(path, "autosave", io::kMaxJsonBytes));
+    if (saved.photo_count() != scene_.photo_count())
+      throw InputError("it has " + std::to_string(saved.photo_count()) + " photos, the scene " +
+                       std::to_string(scene_.photo_count()));
     saved.mesh = scene_.mesh;
-    saved.image = scene_.image;
+    std::vector<FeatureEditor::Features> features;
+    std::vector<FeatureEditor::Mask> masks;
+    for (int k = 0; k < saved.photo_count(); ++k) {
+      saved.photo_at(k).image = scene_.photo_at(k).image;
+      features.push_back(saved.photo_at(k).features);
+      masks.push_back(saved.photo_at(k).mask.polygons);
+    }
     io::check_scene_features(saved, false);
-    editor_.replace_all(saved.features, saved.mask.polygons); // one undoable step, and unsaved
+    editor_.replace_photos(std::move(features), std::move(masks)); // one undoable step, and unsaved
     sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
@@ -142,15 +187,22 @@ bool SceneModel::restore_autosave() {
 }
 
 void SceneModel::restart(bool from_original, bool photo_changed) {
-  scene_.features = editor_.features();
+  // The photos whose pairs changed since the worker was last told.
+  std::vector<int> edited;
+  for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
+    if (!same_features(scene_.photo_at(k).features, editor_.features(k))) edited.push_back(k);
+  take_editor_features();
   write_autosave();
   try {
     // An edit goes to the worker's living solver as features only; a scene,
     // a new subject (the mesh the same: the solver lives on) or a reset to
     // the original shape as a whole problem.
-    requested_generation_ = from_original || photo_changed
-                                ? worker_.set_problem(io::to_problem(scene_), params_, from_original)
-                                : worker_.set_features(io::to_features(scene_));
+    if (from_original || photo_changed) {
+      requested_generation_ = worker_.set_problem(io::to_problem(scene_), params_, from_original);
+    } else {
+      if (edited.empty()) edited.push_back(active_photo_index()); // a restart asked for: the photo in front
+      for (const int k : edited) requested_generation_ = worker_.set_features(io::to_features(scene_, scene_.photo_at(k)), k);
+    }
     if (auto_run_) worker_.run();
   } catch (const std::exception& e) {
     say(describe(e));
@@ -215,20 +267,22 @@ void SceneModel::record_params_edit(const core::SolverParams& before) {
 }
 
 bool SceneModel::undo_edit(bool redo) {
-  const FeatureEditor::Features earlier = editor_.features();
-  const std::size_t before = earlier.size();
+  const int photo_before = editor_.active();
+  std::vector<FeatureEditor::Features> every_earlier;
+  for (int k = 0; k < editor_.photo_count(); ++k) every_earlier.push_back(editor_.features(k));
   if (!(redo ? editor_.redo() : editor_.undo())) {
     say(redo ? "nothing to redo" : "nothing to undo");
     return false;
   }
+  // The photo the step changed is in front now.
+  const FeatureEditor::Features earlier = every_earlier[static_cast<std::size_t>(editor_.active())];
+  const std::size_t before = earlier.size();
+  if (editor_.active() != photo_before) on_photo_changed();
   suggestions_.clear(); // made for the features that were
-  const std::size_t outlines = scene_.mask.polygons.size();
-  const bool features_changed = editor_.features().size() != before || scene_.features.size() != before ||
-                                !std::equal(scene_.features.begin(), scene_.features.end(), editor_.features().begin(),
-                                            [](const io::FeatureSpec& a, const io::FeatureSpec& b) {
-                                              return a.pixel == b.pixel && a.vertex == b.vertex && a.face == b.face &&
-                                                     a.bary == b.bary && a.name == b.name;
-                                            });
+  const std::size_t outlines = active_photo().mask.polygons.size();
+  bool features_changed = false;
+  for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
+    features_changed |= !same_features(scene_.photo_at(k).features, editor_.features(k));
   // The sliders' parameters of the state undone to, where they differ: taken
   // first, so that the restart below solves with them.
   std::string params_what;
@@ -265,7 +319,8 @@ bool SceneModel::undo_edit(bool redo) {
     what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
             std::to_string(outlines) + ")";
   if (!params_what.empty()) what += (what.empty() ? "" : ", ") + params_what;
-  say(std::string(redo ? "redone" : "undone") + ": " + what);
+  const std::string photo = scene_.photo_count() > 1 ? "photo " + std::to_string(editor_.active()) + ", " : "";
+  say(std::string(redo ? "redone" : "undone") + ": " + photo + what);
   return true;
 }
 
@@ -281,7 +336,7 @@ void SceneModel::clear_all_features() {
 void SceneModel::rename_feature(int index, const std::string& name) {
   if (index < 0 || index >= static_cast<int>(editor_.features().size())) return;
   editor_.rename(index, name);
-  scene_.features = editor_.features();
+  take_editor_features();
   write_autosave();
 }
 
@@ -306,13 +361,15 @@ void SceneModel::clear_subject_outlines() {
 }
 
 void SceneModel::suggest_features() {
-  if (!snapshot_ || !scene_.image.has_alpha) return;
-  const int W = scene_.image.width, H = scene_.image.height;
+  const io::Image& image = active_photo().image;
+  if (!snapshot_ || !image.has_alpha) return;
+  const int W = image.width, H = image.height;
   const double diagonal = std::hypot(W, H);
   std::vector<Eigen::Vector2d> taken;
   for (const auto& f : editor_.features()) taken.push_back(f.pixel);
   // Gaps over 2 px and within 8 % of the photo; 4 % apart: a handful along the outline, not a fringe.
-  suggestions_ = core::suggest_outline_pairs(scene_.mesh.F, snapshot_->V, snapshot_->global_camera, scene_.image.alpha(),
+  suggestions_ = core::suggest_outline_pairs(scene_.mesh.F, snapshot_->V,
+                                             snapshot_->photo(active_photo_index()).global_camera, image.alpha(),
                                              W, H, taken, 8, 2.0, 0.08 * diagonal, 0.04 * diagonal);
   say(suggestions_.empty()
           ? std::string("no suggestions: the model's contour follows the subject's outline (or is too far from it)")
@@ -395,7 +452,7 @@ void SceneModel::apply_params(bool from_original) {
 
 bool SceneModel::write_scene() {
   sync_mask(); // the outlines drawn are part of the file
-  scene_.features = editor_.features();
+  take_editor_features();
   io::keep_params(params_, scene_); // what the sliders say is kept with the scene
   try {
     io::save_scene(scene_.path, scene_);
@@ -421,8 +478,6 @@ bool SceneModel::write_scene_as(const std::string& path) {
   };
   io::Scene copy = scene_file();
   copy.path = target.string();
-  copy.features = editor_.features();
-  copy.mask.polygons = editor_.mask();
   io::keep_params(params_, copy);
   try {
     io::check_output_file(target.string(), input_files(false)); // over the scene itself is Save
@@ -452,7 +507,7 @@ bool SceneModel::write_scene_as(const std::string& path) {
     scene_.more_photos[k].image_entry = copy.more_photos[k].image_entry;
     scene_.more_photos[k].mask.file_entry = copy.more_photos[k].mask.file_entry;
   }
-  scene_.features = copy.features;
+  take_editor_features();
   scene_.params = copy.params;
   autosave_writer_.remove(autosave_path());
   editor_.mark_saved();

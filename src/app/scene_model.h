@@ -106,6 +106,12 @@ public:
   void say(const std::string& message);
 
   [[nodiscard]] const io::Scene& scene() const { return scene_; }
+  /// The photo in front (the photo panel's tab): new pairs, outlines and
+  /// suggestions are its own, and the 3D view wears its texture.
+  [[nodiscard]] const io::ScenePhoto& active_photo() const;
+  [[nodiscard]] int active_photo_index() const;
+  /// Brings photo k to the front (not an edit: nothing is solved again).
+  void set_active_photo(int photo);
   [[nodiscard]] const FeatureEditor& editor() const { return editor_; }
   FeatureEditor& editor() { return editor_; }
   [[nodiscard]] const std::shared_ptr<const core::Snapshot>& snapshot() const { return snapshot_; }
@@ -126,6 +132,9 @@ protected:
 
   /// The scene as its file holds it: entries, features, params, mask; no mesh or pixels.
   [[nodiscard]] io::Scene scene_file() const;
+  io::ScenePhoto& edited_photo() { return scene_.photo_at(active_photo_index()); }
+  /// Every photo's pairs from the editor into the scene.
+  void take_editor_features();
 
   io::Scene scene_;
   FeatureEditor editor_;

@@ -30,17 +30,17 @@ std::uint64_t SolverWorker::set_problem(core::Problem problem, const core::Solve
   params_ = params;
   rebuild_ = true;
   from_original_ = from_original;
-  pending_features_.reset();
+  pending_features_.clear();
   latest_.reset(); // of another problem: never to be shown again
   cancel_step_locked();
   wake_.notify_all();
   return ++generation_;
 }
 
-std::uint64_t SolverWorker::set_features(std::vector<core::Feature> features) {
+std::uint64_t SolverWorker::set_features(std::vector<core::Feature> features, int photo) {
   std::lock_guard lock(mutex_);
-  if (pending_problem_) pending_problem_->features = std::move(features);
-  else pending_features_ = std::move(features);
+  if (pending_problem_ && photo < pending_problem_->photo_count()) pending_problem_->photo(photo).features = std::move(features);
+  else pending_features_[photo] = std::move(features);
   rebuild_ = true;
   cancel_step_locked();
   wake_.notify_all();
@@ -126,7 +126,7 @@ bool same_mesh(const core::Mesh& a, const core::Mesh& b) {
 } // namespace
 
 std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem,
-                                bool& usable, bool& photo_pending) {
+                                bool& usable, bool& photo_pending, std::set<int>& features_pending) {
   try {
     // `problem` is always the latest asked for; what the solver has not taken
     // of it yet (a photo it refused) stays pending and goes with the next edit.
@@ -138,17 +138,20 @@ std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver
         photo_pending = false;
         solver.reset(); // free its memory before the next one takes as much
         solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
+        features_pending.clear();
         usable = true;
         return {};
       }
       photo_pending = true; // the same mesh: a photo or feature edit of the scene, kept in the living solver
-    } else if (edit.features) {
-      problem.features = *edit.features;
+    } else {
+      for (auto& [k, features] : edit.features)
+        if (k < problem.photo_count()) problem.photo(k).features = features;
     }
     if (!solver) {
       // The last problem was refused: try again with the edit applied.
       solver = std::make_unique<core::Solver>(problem, edit.params, edit.generation);
       photo_pending = false;
+      features_pending.clear();
       usable = true;
       return {};
     }
@@ -157,8 +160,16 @@ std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver
       solver->set_photo(problem.image_width, problem.image_height, problem.alpha, problem.features,
                         problem.alpha_from_mask);
       photo_pending = false;
-    } else if (edit.features) {
-      solver->set_features(*edit.features);
+      for (int k = 1; k < problem.photo_count(); ++k) features_pending.insert(k);
+    } else {
+      for (const auto& [k, features] : edit.features) features_pending.insert(k);
+    }
+    // Every photo whose features the solver has not taken yet, this edit's
+    // and any it refused before: never a step on another photo's stale pairs.
+    while (!features_pending.empty()) {
+      const int k = *features_pending.begin();
+      if (k < problem.photo_count()) solver->set_photo_features(k, problem.photo(k).features);
+      features_pending.erase(features_pending.begin());
     }
     solver->set_params(edit.params);
     if (edit.from_original) solver->restart_from(problem.mesh.V);
@@ -177,6 +188,7 @@ void SolverWorker::loop(std::stop_token stop) {
   core::Problem problem; // the last problem asked for, with its latest features
   bool usable = false;   // the solver holds the latest edit and may step
   bool photo_pending = false; // `problem`'s photo is not yet the solver's (it refused it)
+  std::set<int> features_pending; // photos whose features are not yet the solver's (it refused them)
   core::DrawArrays previous_draw; // what the last step's snapshot drew: unchanged arrays are shared
   while (!stop.stop_requested()) {
     std::stop_token step_token;
@@ -193,7 +205,7 @@ void SolverWorker::loop(std::stop_token stop) {
         edit.problem = std::move(pending_problem_);
         edit.features = std::move(pending_features_);
         pending_problem_.reset();
-        pending_features_.reset();
+        pending_features_.clear();
         edit.params = params_;
         edit.from_original = from_original_;
         edit.generation = generation_; // bumped by the command that asked for this rebuild
@@ -203,7 +215,7 @@ void SolverWorker::loop(std::stop_token stop) {
         if (steps_generation_ != edit.generation) steps_requested_ = 0;
         lock.unlock();
         // Outside the lock: a new mesh builds its solver here (the factorisations wait for the first step).
-        const std::string error = apply(std::move(edit), solver, problem, usable, photo_pending);
+        const std::string error = apply(std::move(edit), solver, problem, usable, photo_pending, features_pending);
         lock.lock();
         status_.error = error;
         status_.generation = generation_;

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stop_token>
 #include <string>
 #include <thread>
@@ -35,8 +37,9 @@ public:
   /// snapshots will carry: nothing of an earlier generation is published
   /// after it, and a new problem or a reset also withdraws the latest snapshot.
   std::uint64_t set_problem(core::Problem problem, const core::SolverParams& params, bool from_original = false);
-  /// New features on the current problem's mesh and photo: restart from the current shape.
-  std::uint64_t set_features(std::vector<core::Feature> features);
+  /// New features of photo `photo` (0: the problem's own) on the current
+  /// problem's mesh and photos: restart from the current shape.
+  std::uint64_t set_features(std::vector<core::Feature> features, int photo = 0);
   /// New parameters: restart from the current shape, or from the original
   /// when `from_original` (then the same parameters always give the same result).
   std::uint64_t set_params(const core::SolverParams& params, bool from_original = false);
@@ -74,20 +77,21 @@ private:
   /// What the loop applies before its next step, taken from the inbox at once.
   struct Edit {
     std::optional<core::Problem> problem;
-    std::optional<std::vector<core::Feature>> features;
+    std::map<int, std::vector<core::Feature>> features; ///< by photo
     core::SolverParams params;
     bool from_original = false;
     std::uint64_t generation = 0;
   };
   /// Applies an edit to the solver (or builds one); returns the error, empty if none.
+  /// \param features_pending the photos whose features the solver has not taken yet (it refused them)
   std::string apply(Edit edit, std::unique_ptr<core::Solver>& solver, core::Problem& problem, bool& usable,
-                    bool& photo_pending);
+                    bool& photo_pending, std::set<int>& features_pending);
 
   mutable std::mutex mutex_;
   std::condition_variable_any wake_;
   // Inbox, under mutex_.
   std::optional<core::Problem> pending_problem_;
-  std::optional<std::vector<core::Feature>> pending_features_;
+  std::map<int, std::vector<core::Feature>> pending_features_; ///< by photo
   core::SolverParams params_;
   bool rebuild_ = false, from_original_ = false;
   bool running_ = false;

@@ -81,9 +81,10 @@ void Viewer::on_scene_adopted() {
 
 
 void Viewer::upload_photo() {
-  const io::Image& image = scene_.image;
+  const io::ScenePhoto& photo = active_photo();
+  const io::Image& image = photo.image;
   view_->set_photo(image.width, image.height, image.rgba);
-  if (!scene_.mask.empty()) view_->set_photo_as_loaded(scene_.photo.width, scene_.photo.height, scene_.photo.rgba);
+  if (!photo.mask.empty()) view_->set_photo_as_loaded(photo.photo.width, photo.photo.height, photo.photo.rgba);
   if (!image.has_alpha) {
     view_->set_subject_distance(0, 0, {});
     return;
@@ -129,10 +130,15 @@ void Viewer::upload() {
   const auto start = std::chrono::steady_clock::now();
   // The float copies come with the snapshot, made on the solver's thread; a
   // snapshot from elsewhere (the scripted capture's solve) gets them here.
+  // The photo in front is the one the model wears: photo 0's arrays come
+  // with the snapshot, another photo's are made here from its view.
+  const int k = active_photo_index();
+  const core::PhotoView view = k == 0 ? core::PhotoView{} : snapshot_->photo(k);
   const core::DrawArrays draw =
-      snapshot_->draw.empty() ? core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->cameras,
-                                                       snapshot_->textured, snapshot_->stretch, nullptr)
-                              : snapshot_->draw;
+      k != 0 ? core::DrawArrays::make(snapshot_->V, snapshot_->normals, view.cameras, view.textured, view.stretch, nullptr)
+      : snapshot_->draw.empty() ? core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->cameras,
+                                                         snapshot_->textured, snapshot_->stretch, nullptr)
+                                : snapshot_->draw;
   const bool original = display_.show_original && !original_draw_.empty();
   view_->set_shape(original ? original_draw_.positions : draw.positions,
                    original ? original_draw_.normals : draw.normals, draw.cameras, draw.textured, draw.stretch);
@@ -160,7 +166,7 @@ void Viewer::export_obj(const std::string& dir) {
   try {
     io::check_result_folder(dir, input_files(true));
     io::Scene edited = scene_;
-    edited.features = editor_.features();
+    for (int k = 0; k < edited.photo_count(); ++k) edited.photo_at(k).features = editor_.features(k);
     io::SolveRecord record = io::start_record(edited, params_);
     record.converged = snapshot_->converged;
     // Every step of the solve shown, up to the one shown (the worker may be a step ahead).

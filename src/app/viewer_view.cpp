@@ -36,7 +36,7 @@ const Eigen::MatrixXd& Viewer::shape() const {
 Viewer::PhotoFrame Viewer::photo_frame(double width, double height, bool model_only) const {
   // The photo and the model as the global camera sees it, whichever reaches
   // farther, with a margin: nothing of either is cut off.
-  PhotoFrame f{0, 0, double(scene_.image.width), double(scene_.image.height)};
+  PhotoFrame f{0, 0, double(active_photo().image.width), double(active_photo().image.height)};
   if (model_only && global_bounds_) {
     f = *global_bounds_;
   } else if (global_bounds_) {
@@ -62,7 +62,7 @@ void Viewer::update_global_bounds() {
   if (!snapshot_) return;
   const Eigen::MatrixXd& V = shape();
   if (V.rows() == 0) return;
-  const core::AffineCamera& cam = snapshot_->global_camera;
+  const core::AffineCamera& cam = snapshot_->global_camera_of(active_photo_index());
   const Eigen::MatrixXd xy = (V * cam.M.transpose()).rowwise() + cam.c.transpose();
   global_bounds_ = PhotoFrame{xy.col(0).minCoeff(), xy.col(1).minCoeff(), xy.col(0).maxCoeff(), xy.col(1).maxCoeff()};
 }
@@ -77,14 +77,14 @@ void Viewer::leave_global_view() {
   if (!display_.global_view) return;
   display_.global_view = false;
   if (!snapshot_) return;
-  camera_.look_along(snapshot_->global_camera.view_direction());
+  camera_.look_along(snapshot_->global_camera_of(active_photo_index()).view_direction());
   camera_.frame(shape(), view_rect_.z / std::max(1.0f, view_rect_.w));
 }
 
 void Viewer::matrices(int width, int height, glm::mat4& mv, glm::mat4& proj) const {
   if (display_.global_view && snapshot_) {
     const PhotoFrame f = photo_frame(width, height, framing_model_);
-    core::AffineCamera cam = snapshot_->global_camera;
+    core::AffineCamera cam = snapshot_->global_camera_of(active_photo_index());
     cam.c -= Eigen::Vector2d(f.x0, f.y0);
     CameraController::photo_matrices(cam, f.x1 - f.x0, f.y1 - f.y0, shape(), mv, proj);
   } else {
@@ -123,12 +123,12 @@ Eigen::Vector3d Viewer::feature_position(const io::FeatureSpec& f) const {
 }
 
 std::optional<Eigen::Vector2d> Viewer::feature_uv(const io::FeatureSpec& f) const {
-  if (!snapshot_ || snapshot_->uv.rows() != scene_.mesh.V.rows()) return std::nullopt;
-  if (f.vertex) return Eigen::Vector2d(snapshot_->uv.row(*f.vertex).transpose());
+  if (!snapshot_ || snapshot_->uv_of(active_photo_index()).rows() != scene_.mesh.V.rows()) return std::nullopt;
+  if (f.vertex) return Eigen::Vector2d(snapshot_->uv_of(active_photo_index()).row(*f.vertex).transpose());
   const auto face = scene_.mesh.F.row(*f.face);
-  return Eigen::Vector2d(f.bary(0) * snapshot_->uv.row(face(0)).transpose() +
-                         f.bary(1) * snapshot_->uv.row(face(1)).transpose() +
-                         f.bary(2) * snapshot_->uv.row(face(2)).transpose());
+  return Eigen::Vector2d(f.bary(0) * snapshot_->uv_of(active_photo_index()).row(face(0)).transpose() +
+                         f.bary(1) * snapshot_->uv_of(active_photo_index()).row(face(1)).transpose() +
+                         f.bary(2) * snapshot_->uv_of(active_photo_index()).row(face(2)).transpose());
 }
 
 void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) {
@@ -152,7 +152,7 @@ void Viewer::probe_marker_depths(int fb_height, float scale_x, float scale_y) {
   for (std::size_t j = 0; j < features.size(); ++j) {
     const Eigen::Vector3d p = feature_position(features[j]);
     const Eigen::Vector3d toward = display_.global_view && snapshot_
-                                       ? Eigen::Vector3d(-snapshot_->global_camera.view_direction())
+                                       ? Eigen::Vector3d(-snapshot_->global_camera_of(active_photo_index()).view_direction())
                                        : (Eigen::Vector3d(eye.x, eye.y, eye.z) - p).normalized();
     const Eigen::Vector3d q = p + nudge * toward;
     const glm::vec4 clip = frame_view_projection_ * glm::vec4(q.x(), q.y(), q.z(), 1.0);
@@ -355,7 +355,7 @@ void Viewer::draw_overlays() {
     const PhotoFrame f = photo_frame(view_rect_.z, view_rect_.w);
     const float sx = view_rect_.z / float(f.x1 - f.x0), sy = view_rect_.w / float(f.y1 - f.y0);
     const ImVec2 a(view_rect_.x + float(-f.x0) * sx, view_rect_.y + float(-f.y0) * sy);
-    const float w = scene_.image.width * sx, h = scene_.image.height * sy;
+    const float w = active_photo().image.width * sx, h = active_photo().image.height * sy;
     draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(view_->photo_texture())), a,
                    ImVec2(a.x + w, a.y + h), ImVec2(0, 0), ImVec2(1, 1),
                    IM_COL32(255, 255, 255, int(display_.onion_opacity * 255)));
@@ -417,7 +417,7 @@ void Viewer::draw_stretch_legend(ImDrawList* draw) {
 
 void Viewer::draw_frustum(ImDrawList* draw) {
   // An affine camera's frustum is a box: the photo's rectangle swept along the viewing direction.
-  const core::AffineCamera& cam = snapshot_->global_camera;
+  const core::AffineCamera& cam = snapshot_->global_camera_of(active_photo_index());
   const Eigen::Vector3d d = cam.view_direction();
   const Eigen::MatrixXd& V = shape();
   const Eigen::VectorXd depth = V * d;
@@ -432,7 +432,7 @@ void Viewer::draw_frustum(ImDrawList* draw) {
   };
   const double lo = depth.minCoeff() - 0.2 * (depth.maxCoeff() - depth.minCoeff()), hi = depth.maxCoeff();
   (void)centre;
-  const double W = scene_.image.width, H = scene_.image.height;
+  const double W = active_photo().image.width, H = active_photo().image.height;
   const Eigen::Vector3d c[8] = {corner(0, 0, lo), corner(W, 0, lo), corner(W, H, lo), corner(0, H, lo),
                                 corner(0, 0, hi), corner(W, 0, hi), corner(W, H, hi), corner(0, H, hi)};
   const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
@@ -450,7 +450,7 @@ void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, st
   if (view == "back") camera_.set_yaw_pitch(float(std::numbers::pi), 0.0f);
   if (orbit_degrees != 0 || elevation_degrees) {
     // Leave the photo's view for the orbit camera looking the same way, then turn.
-    if (display_.global_view) camera_.look_along(snapshot_->global_camera.view_direction());
+    if (display_.global_view) camera_.look_along(snapshot_->global_camera_of(active_photo_index()).view_direction());
     display_.global_view = false;
     camera_.turn(static_cast<float>(orbit_degrees * std::numbers::pi / 180.0));
     if (elevation_degrees) camera_.set_pitch(static_cast<float>(*elevation_degrees * std::numbers::pi / 180.0));
@@ -460,7 +460,7 @@ void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, st
 
 void Viewer::start_turntable(int frames, float aspect) {
   // The first frame is the view asked for; from the photo's view, the orbit camera looking the same way.
-  if (display_.global_view && snapshot_) camera_.look_along(snapshot_->global_camera.view_direction());
+  if (display_.global_view && snapshot_) camera_.look_along(snapshot_->global_camera_of(active_photo_index()).view_direction());
   display_.global_view = false;
   camera_.frame_turntable(shape(), aspect, frames);
 }

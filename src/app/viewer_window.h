@@ -123,7 +123,10 @@ private:
   void upload();
   // The model's hooks: GPU copies of the scene and of its photo.
   void on_scene_adopted() override;
-  void on_photo_changed() override { upload_photo(); }
+  void on_photo_changed() override {
+    upload_photo();
+    upload(); // the model wears the photo in front
+  }
   void on_shape_reset() override { upload_original(); }
   /// Ctrl+S: in place, or through Save As for a demo (never overwritten).
   void save_scene();

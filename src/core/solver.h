@@ -212,6 +212,13 @@ struct Snapshot {
   [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
   /// Photo k's view (k = 0: a copy of the snapshot's own fields).
   [[nodiscard]] PhotoView photo(int k) const;
+  /// Photo k's global camera and photo coordinates, without copying its view.
+  [[nodiscard]] const AffineCamera& global_camera_of(int k) const {
+    return k == 0 ? global_camera : more_photos[static_cast<std::size_t>(k - 1)].global_camera;
+  }
+  [[nodiscard]] const Eigen::MatrixXd& uv_of(int k) const {
+    return k == 0 ? uv : more_photos[static_cast<std::size_t>(k - 1)].uv;
+  }
 };
 
 /// The numbers of one step without its arrays: what a report lists per iteration.

@@ -422,3 +422,70 @@ TEST(SceneModel, SaveAsElsewhereKeepsEveryPhotoReachable) {
   EXPECT_EQ(back.more_photos[0].features.size(), made.features.size());
   fs::remove_all(dir);
 }
+
+// With several photos, the photo panel's tab in front takes the edits: a pair
+// added there is that photo's, reaches the solve (its photo term), is saved
+// with it, and an undo made while another photo is in front brings back the
+// photo it changes.
+TEST(SceneModel, EditsGoToThePhotoInFrontAndUndoBringsBackThePhotoItChanges) {
+  const fs::path dir = fresh("photo_in_front");
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  io::save_png((dir / "side.png").string(), made.photo);
+  made.more_photos.emplace_back();
+  made.more_photos[0].image_entry = "side.png";
+  made.more_photos[0].features.assign(made.features.begin(), made.features.begin() + 6);
+  io::save_scene((dir / "a.json").string(), made);
+
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  ASSERT_EQ(model.active_photo_index(), 0);
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  const std::size_t front_pairs = model.editor().features().size();
+
+  const int changes = model.photos_changed;
+  model.set_active_photo(1);
+  EXPECT_EQ(model.active_photo_index(), 1);
+  EXPECT_EQ(model.photos_changed, changes + 1) << "the window shows the other photo";
+  EXPECT_EQ(model.editor().features().size(), 6u);
+  // A new pair, on photo 1 only.
+  io::FeatureSpec added = made.features[10];
+  model.editor().add(added);
+  model.restart(false);
+  EXPECT_EQ(model.scene().photo_at(1).features.size(), 7u);
+  EXPECT_EQ(model.scene().photo_at(0).features.size(), front_pairs) << "photo 0's pairs are as they were";
+  // The solve takes it: photo 1's term has 7 features.
+  ASSERT_TRUE(wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  }));
+  EXPECT_EQ(model.worker().status().error, "");
+
+  // Saved with its photo.
+  ASSERT_TRUE(model.write_scene());
+  const io::Scene saved = io::load_scene((dir / "a.json").string());
+  ASSERT_EQ(saved.photo_count(), 2);
+  EXPECT_EQ(saved.photo_at(1).features.size(), 7u);
+  EXPECT_EQ(saved.photo_at(0).features.size(), front_pairs);
+
+  // Back to photo 0; an undo changes photo 1 and brings it to the front.
+  model.set_active_photo(0);
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.active_photo_index(), 1);
+  EXPECT_EQ(model.editor().features().size(), 6u);
+  EXPECT_EQ(model.scene().photo_at(1).features.size(), 6u) << "the scene follows the undo";
+  EXPECT_NE(model.message().find("photo 1"), std::string::npos) << model.message();
+  ASSERT_TRUE(model.undo_edit(true));
+  EXPECT_EQ(model.scene().photo_at(1).features.size(), 7u);
+  // The worker solves photo 1's pairs as edited: three are too few, and it says so for photo 1.
+  for (int j = 0; j < 4; ++j) model.editor().remove(0);
+  model.restart(false);
+  ASSERT_TRUE(wait_for([&] { return !model.worker().status().error.empty(); })) << "photo 1's edit reached the solver";
+  EXPECT_NE(model.worker().status().error.find("photo 1, need at least 4 features"), std::string::npos)
+      << model.worker().status().error;
+  EXPECT_EQ(model.scene().photo_at(0).features.size(), front_pairs);
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
