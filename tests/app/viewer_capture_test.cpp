@@ -313,6 +313,62 @@ TEST(ViewerInput, ClickMeshThenPhotoAddsAFeatureAndUndoRemovesIt) {
   fs::remove_all(dir);
 }
 
+// With two photos, a click on photo 1's tab brings it to the front: a pair
+// made then (mesh, then photo) is photo 1's, saved with it; an undo made with
+// photo 0 in front takes it back from photo 1.
+TEST(ViewerInput, APairMadeWithTheSecondPhotoInFrontIsThatPhotosAndUndoTakesItBack) {
+  const fs::path dir = fresh("photo_tabs");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path scene = dir / "scene" / "scene.json";
+  {
+    auto doc = nlohmann::json::parse(slurp(scene));
+    nlohmann::json front{{"image", doc["image"]}, {"features", doc["features"]}};
+    nlohmann::json second{{"image", doc["image"]}, {"features", nlohmann::json::array()}};
+    for (int j = 0; j < 8; ++j) second["features"].push_back(doc["features"][j]);
+    doc.erase("image");
+    doc.erase("features");
+    doc["photos"] = {front, second};
+    std::ofstream(scene) << doc.dump(1);
+  }
+  // The window opens at 1600x900 at the origin; the tabs are at the photo panel's top.
+  const std::string script = R"(
+    DISPLAY=:$D $BIN view $SCENE >$LOG 2>&1 & VPID=$!
+    sleep 8
+    export DISPLAY=:$D
+    xdotool mousemove 1390 55 click 1     # photo 1's tab
+    sleep 1
+    xdotool mousemove 698 447 key r       # the front view: the tube crosses the middle
+    sleep 1
+    xdotool click 1                       # the mesh
+    sleep 1
+    xdotool mousemove 1333 447 click 1    # the photo panel: photo 1
+    sleep 1
+    xdotool key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/after_add.json
+    xdotool mousemove 1150 55 click 1     # photo 0's tab
+    sleep 1
+    xdotool key ctrl+z
+    sleep 1
+    xdotool key ctrl+s
+    sleep 1
+    cp $SCENE $OUT/after_undo.json
+  )";
+  ASSERT_EQ(run_under_xvfb("BIN=" + binary() + " SCENE=" + scene.string() + " LOG=" + (dir / "viewer.log").string() +
+                               " OUT=" + dir.string(),
+                           script),
+            0);
+  const auto a = nlohmann::json::parse(slurp(dir / "after_add.json"));
+  const auto u = nlohmann::json::parse(slurp(dir / "after_undo.json"));
+  ASSERT_TRUE(a.contains("photos")) << a.dump();
+  EXPECT_EQ(a["photos"][0]["features"].size(), 12u) << "photo 0 keeps its pairs; viewer log: " << slurp(dir / "viewer.log");
+  EXPECT_EQ(a["photos"][1]["features"].size(), 9u) << "the new pair is photo 1's";
+  EXPECT_EQ(u["photos"][0]["features"].size(), 12u);
+  EXPECT_EQ(u["photos"][1]["features"].size(), 8u) << "the undo took it back from photo 1";
+  EXPECT_NE(slurp(dir / "viewer.log").find("undone: photo 1"), std::string::npos) << slurp(dir / "viewer.log");
+  fs::remove_all(dir);
+}
+
 // What the status bar says also goes to stderr: a click that misses the mesh,
 // a photo click with no mesh point picked, a solve stopped by its iteration
 // limit. A slider typed into (Ctrl+click) is saved with the scene by Ctrl+S
