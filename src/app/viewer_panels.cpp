@@ -154,9 +154,11 @@ void Viewer::build_ui() {
   if (loading())
     std::snprintf(loading_text, sizeof loading_text, "loading %s, %.0f s | ", loading_what_.c_str(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - loading_since_).count());
-  std::snprintf(text, sizeof text, "%s%s%s | E %.4e | step %.1f ms%s | %s%s", loading_text,
+  // Why the shape does not follow the pairs yet, while it does not.
+  const std::string held = snapshot_ && !snapshot_->shape_held.empty() ? snapshot_->shape_held + " | " : "";
+  std::snprintf(text, sizeof text, "%s%s%s | E %.4e | step %.1f ms%s | %s%s%s", loading_text,
                 pending_ ? "making a pair, solver paused | " : "", progress.c_str(), snapshot_ ? snapshot_->energy : 0.0,
-                snapshot_ ? snapshot_->ms.total : 0.0, fps, editor_.dirty() ? "unsaved edits | " : "",
+                snapshot_ ? snapshot_->ms.total : 0.0, fps, held.c_str(), editor_.dirty() ? "unsaved edits | " : "",
                 message_.c_str());
   ImGui::TextUnformatted(text);
   ImGui::End();

@@ -39,6 +39,15 @@ SpMat selection_matrix(const std::vector<ConstraintSet::Term>& terms, Eigen::Ind
 
 // ---------------------------------------------------------------- constraints
 
+void ConstraintSet::add_scaled(const ConstraintSet& other, double factor) {
+  for (const Term& t : other.terms_) {
+    Term& mine = term_at(t.point);
+    mine.Q += factor * t.Q;
+    mine.r += factor * t.r;
+  }
+  constant_ += factor * other.constant_;
+}
+
 ConstraintSet::Term& ConstraintSet::term_at(const SurfacePoint& point) {
   // Features are few and distinct: a linear search from the back finds the
   // usual case (constraints of one point added one after another) at once.

@@ -72,6 +72,9 @@ public:
   void add_quadratic(const SurfacePoint& point, const Eigen::Matrix3d& Q, const Eigen::Vector3d& r,
                      double constant = 0);
 
+  /// Adds `other`'s terms times `factor` (a photo's share of the deformation).
+  void add_scaled(const ConstraintSet& other, double factor);
+
   [[nodiscard]] const std::vector<Term>& terms() const { return terms_; }
   [[nodiscard]] bool empty() const { return terms_.empty(); }
   /// The term's value on the shape V (#V by 3).

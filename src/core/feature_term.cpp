@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -48,7 +49,24 @@ void derive(CameraWeights& w, const std::vector<Eigen::Index>& columns, const st
   w.epsilon = eps;
 }
 
+/// The second principal spread of the rows of X over the first (0 for
+/// fewer than two distinct rows): how far the points are from one line.
+double second_spread(const Eigen::MatrixXd& X) {
+  if (X.rows() < 2) return 0;
+  const Eigen::MatrixXd centred = X.rowwise() - X.colwise().mean();
+  // The covariance's eigenvalues are the squared spreads: O(rows), whatever the mesh's size.
+  const Eigen::MatrixXd covariance = centred.transpose() * centred;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance, Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd lambda = eigen.eigenvalues().reverse(); // largest first
+  return lambda(0) > 0 && lambda.size() > 1 ? std::sqrt(std::max(lambda(1), 0.0) / lambda(0)) : 0.0;
+}
+
 } // namespace
+
+double deformation_share(double spread) {
+  const double t = std::clamp((spread - kHeldSpread) / (kFreeSpread - kHeldSpread), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
 
 void FeatureTerm::adopt(const ShapeFrame& frame, std::vector<Feature> features) {
   const auto P = features.size();
@@ -95,6 +113,12 @@ void FeatureTerm::adopt(const ShapeFrame& frame, std::vector<Feature> features) 
   warnings_ = std::move(warnings);
   prior_scale_ = new_prior.scale();
   prior_ = std::move(new_prior);
+  // Against the shape's own proportions, on the mesh and in the photo (the
+  // subject's, much as the mesh's): pairs as far from a line as a long, thin
+  // shape's own vertices are spread enough on it.
+  const double shape_spread = second_spread(frame.V0);
+  const auto relative = [&](double spread) { return shape_spread > 0 ? std::min(1.0, spread / shape_spread) : 0.0; };
+  spread_ = std::min(relative(second_spread(selection_ * frame.V0)), relative(second_spread(pixels_)));
 }
 
 std::shared_ptr<const CameraWeights> FeatureTerm::weights(const std::shared_ptr<const DistanceTable>& table,

@@ -18,6 +18,16 @@ namespace morphotex::core {
 
 /// One photo's camera weights w_ij = 1 / (epsilon + D_ij^beta) of vertex i
 /// for feature j, derived from the shared distance table.
+/// Pairs that lie nearly on one line (in the photo or on the mesh) cannot
+/// pin a shape: deformed towards them, it is squashed onto what they
+/// happen to fit. Up to kHeldSpread of FeatureTerm::spread() the photo's
+/// pull on the shape is off (the shape is held, the cameras are fitted);
+/// from kFreeSpread it is whole; smoothly between.
+inline constexpr double kHeldSpread = 0.05, kFreeSpread = 0.15;
+
+/// The share of a photo's pull on the shape for pairs of this spread, in [0, 1].
+[[nodiscard]] double deformation_share(double spread);
+
 struct CameraWeights {
   std::shared_ptr<const DistanceTable> table; ///< what W was derived from
   Eigen::MatrixXd W;                          ///< #V by #P
@@ -35,6 +45,11 @@ public:
   /// Takes new features; everything is computed before anything changes, so
   /// that refused features leave the term as it was. \throw InputError
   void adopt(const ShapeFrame& frame, std::vector<Feature> features);
+  /// How far apart the pairs lie: the ratio of the second to the first
+  /// principal spread of their pixels and of their points on the rest shape
+  /// (the smaller), over that of the shape's own vertices, at most 1 (1: as
+  /// far from a line as the shape itself; 0: on one line, which pins no shape).
+  [[nodiscard]] double spread() const { return spread_; }
 
   [[nodiscard]] const std::vector<SurfacePoint>& points() const { return points_; }
   [[nodiscard]] const Eigen::MatrixXd& pixels() const { return pixels_; }
@@ -78,6 +93,7 @@ private:
   std::vector<std::string> warnings_;
   AffineCamera prior_; // all features, equal weights, on the rest shape (normalised units)
   double prior_scale_ = 1;
+  double spread_ = 0;
   std::shared_ptr<const CameraWeights> weights_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace morphotex::core {
 
@@ -36,6 +37,7 @@ PhotoTerm::PhotoTerm(const ShapeFrame& frame, Photo photo, const PhotoParams& pa
 
 std::vector<std::string> PhotoTerm::warnings() const {
   std::vector<std::string> out = features_.warnings();
+  if (const std::string why = held(); !why.empty()) out.push_back(why);
   if (!photo_.alpha.empty() &&
       std::all_of(photo_.alpha.begin(), photo_.alpha.end(), [](std::uint8_t a) { return a < 128; }))
     out.push_back(photo_.alpha_from_mask
@@ -92,14 +94,35 @@ void PhotoTerm::fit_global_camera(PhotoStep& step, const Eigen::MatrixXd& V, con
 void PhotoTerm::add_constraints(PhotoStep& step, const Eigen::MatrixXd& V, const ShapeFrame& frame,
                                 const std::vector<std::uint8_t>& movable, DeformCamera deform_camera,
                                 ConstraintSet& set) {
+  // Pairs that cannot pin the shape pull less or not at all (deformation_share).
+  const double share = deformation_share(features_.spread());
+  if (share <= 0) return;
+  ConstraintSet own;
   if (deform_camera == DeformCamera::Local) {
-    features_.add_local_constraints(*step.weights, step.cameras, frame, set);
+    features_.add_local_constraints(*step.weights, step.cameras, frame, own);
+  } else {
+    features_.add_global_constraints(step.global, *step.weights, own);
+    if (OutlineTerm::active(photo_, params_, deform_camera)) {
+      step.pairs = outline_.pairs(frame, V, step.global, step.weights->omega.sum(), movable, photo_, params_);
+      OutlineTerm::add_constraints(step.pairs, step.global, own);
+    }
+  }
+  if (share >= 1) {
+    set.add_scaled(own, 1.0);
     return;
   }
-  features_.add_global_constraints(step.global, *step.weights, set);
-  if (!OutlineTerm::active(photo_, params_, deform_camera)) return;
-  step.pairs = outline_.pairs(frame, V, step.global, step.weights->omega.sum(), movable, photo_, params_);
-  OutlineTerm::add_constraints(step.pairs, step.global, set);
+  set.add_scaled(own, share);
+}
+
+std::string PhotoTerm::held() const {
+  const double spread = features_.spread();
+  if (deformation_share(spread) >= 1) return {};
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "the shape is %s: the pairs lie nearly on one line (spread %.2f; the shape follows them from %.2f): "
+                "add a pair away from that line",
+                spread <= kHeldSpread ? "held" : "partly held", spread, kFreeSpread);
+  return text;
 }
 
 PhotoView PhotoTerm::evaluate(PhotoStep& step, const Eigen::MatrixXd& V, const Eigen::MatrixXd& V_mesh,

@@ -35,6 +35,9 @@ public:
   [[nodiscard]] const FeatureTerm& features() const { return features_; }
   /// What survived: components without this photo's features, an empty subject.
   [[nodiscard]] std::vector<std::string> warnings() const;
+  /// Why the photo's pull on the shape is held (its pairs nearly on one
+  /// line, core::deformation_share), or empty when it is whole.
+  [[nodiscard]] std::string held() const;
 
   /// New settings (a margin or outline change drops what depends on it).
   void set_params(const PhotoParams& params);

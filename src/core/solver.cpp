@@ -457,6 +457,10 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     snap.energy = (1 - s.params.alpha) * deformed.detail + s.params.alpha * (photo_terms + outline_terms);
     snap.normals = vertex_normals(snap.V, s.frame.F);
     snap.face_photo = State::face_photos(views);
+    if (s.params.deform && s.params.alpha > 0)
+      for (int k = 0; k < n_photos; ++k)
+        if (const std::string why = s.photos[k].held(); !why.empty())
+          snap.shape_held += (snap.shape_held.empty() ? "" : "; ") + (n_photos > 1 ? "photo " + std::to_string(k) + ": " : std::string()) + why;
     PhotoView& first = views.front();
     snap.first_photo_term = first.photo_term;
     snap.first_outline_term = first.outline_term;

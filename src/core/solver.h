@@ -206,6 +206,9 @@ struct Snapshot {
   /// Photo 0's share of photo_term, outline_term and outline_pairs.
   double first_photo_term = 0, first_outline_term = 0;
   int first_outline_pairs = 0;
+  /// Why the shape does not follow the photos fully (their pairs nearly on
+  /// one line: PhotoTerm::held), or empty; the status bar says it.
+  std::string shape_held;
   /// #F: the photo that textures each face (-1: none), the best-seen of those that texture it.
   std::vector<std::int8_t> face_photo;
 
