@@ -78,6 +78,40 @@ void check_table_values(const SolverParams& params, int photo, const std::string
 
 } // namespace
 
+namespace {
+
+/// The rotation R and shift t that put `from` best onto `to` over the rows
+/// with w > 0: the least sum of w_i |R from_i + t - to_i|^2 (Kabsch, weighted).
+std::pair<Eigen::Matrix3d, Eigen::Vector3d> best_rigid_fit(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to,
+                                                           const Eigen::VectorXd& w) {
+  const double total = w.sum();
+  if (!(total > 0)) return {Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  const Eigen::Vector3d a = (from.transpose() * w) / total, b = (to.transpose() * w) / total;
+  const Eigen::MatrixXd A = from.rowwise() - a.transpose(), B = to.rowwise() - b.transpose();
+  const Eigen::Matrix3d C = B.transpose() * w.asDiagonal() * A; // sum w (to - b)(from - a)^T
+  const Eigen::Matrix3d R = closest_rotation(C);
+  return {R, b - R * a};
+}
+
+/// A photo's cameras for the moving vertices moved by (R, t): M R^T and
+/// c - M R^T t, so that every vertex keeps its photo coordinates.
+void fold_motion(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const std::vector<std::uint8_t>& moving,
+                 PhotoView& view) {
+  const auto fold = [&](AffineCamera& cam) {
+    cam.M = cam.M * R.transpose();
+    cam.c -= cam.M * t;
+  };
+  for (Eigen::Index i = 0; i < view.cameras.rows(); ++i) {
+    if (!moving[static_cast<std::size_t>(i)]) continue;
+    AffineCamera cam = AffineCamera::unpack(view.cameras.row(i));
+    fold(cam);
+    view.cameras.row(i) = cam.packed();
+  }
+  fold(view.global_camera);
+}
+
+} // namespace
+
 void check_params(const SolverParams& params) {
   check_weight_params(params.beta, params.epsilon);
   check_table_values(params, 0, "");
@@ -450,6 +484,23 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
       photo_terms += views.back().photo_term;
       outline_terms += views.back().outline_term;
       snap.outline_pairs += views.back().outline_pairs;
+    }
+    // The rigid motion the moving part shares with fitted cameras goes into
+    // the cameras: the result sits where the input sat (the solve's own
+    // shape goes on as it is; only what is shown and written moves). Parts
+    // without features stay exactly where they were.
+    bool known_camera = false;
+    for (int k = 0; k < n_photos; ++k) known_camera |= s.params.photo(k).known_camera.has_value();
+    if (s.params.deform && !known_camera) {
+      Eigen::VectorXd w = s.frame.mass_fraction;
+      for (Eigen::Index v = 0; v < w.size(); ++v)
+        if (!s.movable[static_cast<std::size_t>(v)]) w(v) = 0;
+      const auto [R, t] = best_rigid_fit(snap.V, s.problem.mesh.V, w);
+      for (Eigen::Index v = 0; v < snap.V.rows(); ++v)
+        if (s.movable[static_cast<std::size_t>(v)]) snap.V.row(v) = (R * snap.V.row(v).transpose() + t).transpose();
+      for (PhotoView& view : views) fold_motion(R, t, s.movable, view);
+      snap.frame_rotation = R;
+      snap.frame_shift = t;
     }
     snap.detail_term = deformed.detail;
     snap.photo_term = photo_terms;

@@ -206,6 +206,15 @@ struct Snapshot {
   /// Photo 0's share of photo_term, outline_term and outline_pairs.
   double first_photo_term = 0, first_outline_term = 0;
   int first_outline_pairs = 0;
+  /// The rigid motion taken out of the shape and into every camera: the
+  /// shape and fitted global cameras share it (a turned shape under a turned
+  /// camera looks the same), so the result is put where the input sat, the
+  /// best mass-weighted rigid fit of the vertices that move to their input
+  /// positions. V = R V_solved + t there; photo coordinates, terms and errors
+  /// are as they were. The identity where a photo's camera is known (it fixes
+  /// the frame) and without deformation.
+  Eigen::Matrix3d frame_rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d frame_shift = Eigen::Vector3d::Zero();
   /// Why the shape does not follow the photos fully (their pairs nearly on
   /// one line: PhotoTerm::held), or empty; the status bar says it.
   std::string shape_held;

@@ -10,9 +10,12 @@
 #include "io/atomic_output.h"
 #include "io/read_file.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -154,6 +157,14 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
     report["params"]["known_camera"] = {
         {"M", {{cam->M(0, 0), cam->M(0, 1), cam->M(0, 2)}, {cam->M(1, 0), cam->M(1, 1), cam->M(1, 2)}}},
         {"c", {cam->c(0), cam->c(1)}}};
+  // The rigid motion taken out of the shape into the cameras (Snapshot::frame_rotation).
+  {
+    const Eigen::Matrix3d& R = last.frame_rotation;
+    const Eigen::Vector3d& t = last.frame_shift;
+    report["frame"] = {{"rotation_taken_out_degrees", Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi},
+                       {"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+                       {"shift", {t(0), t(1), t(2)}}};
+  }
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;
   report["converged"] = r.converged;

@@ -2,7 +2,11 @@
 // the real `morphotex` executable: each converges, the deformation brings the
 // features closer to their pixels than texturing alone, and the texture does
 // not fold over itself.
+#include "io/mesh_io.h"
+
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
@@ -80,6 +84,46 @@ TEST_P(DemoScene, ConvergesAndDeformationBeatsTexturingAlone) {
   EXPECT_EQ(deformed["flipped_textured_faces"].get<int>(), 0);
   const double textured = deformed["textured_faces"].get<double>() / deformed["faces"].get<double>();
   EXPECT_GT(textured, 0.2) << "share of faces that get the photo";
+}
+
+// The result sits where the input sat: the rigid motion its shape shared with
+// the fitted global camera went into the camera (the elephant came out turned
+// by 21 degrees, the bull by 24), and what the photo sees is as it was.
+TEST_P(DemoScene, TheResultSitsWhereTheInputSat) {
+  const fs::path out = fs::temp_directory_path() / ("morphotex_demo_frame_" + GetParam());
+  fs::remove_all(out);
+  const std::string command = binary() + " solve " + (examples / (GetParam() + ".json")).string() + " --out " +
+                              out.string() + " --no-preview > " + out.string() + ".log 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const json scene = json::parse(std::ifstream(examples / (GetParam() + ".json")));
+  const morphotex::core::Mesh mesh = morphotex::io::load_mesh((examples / scene["mesh"].get<std::string>()).string());
+  const Eigen::MatrixXd& input = mesh.V;
+  const Eigen::MatrixXd result = morphotex::io::load_mesh((out / "result.obj").string()).V;
+  ASSERT_EQ(input.rows(), result.rows());
+  // The best rigid fit of the result onto the input, each vertex weighted by
+  // its area (a third of its faces'; Kabsch): what turn is left.
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(input.rows());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = input.row(mesh.F(f, 0)), b = input.row(mesh.F(f, 1)), c = input.row(mesh.F(f, 2));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k) w(mesh.F(f, k)) += area / 3;
+  }
+  const Eigen::RowVector3d ca = (w.transpose() * result) / w.sum(), cb = (w.transpose() * input) / w.sum();
+  const Eigen::MatrixXd A = result.rowwise() - ca, B = input.rowwise() - cb;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(B.transpose() * w.asDiagonal() * A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+  if (R.determinant() < 0) {
+    Eigen::Matrix3d U = svd.matrixU();
+    U.col(2) *= -1;
+    R = U * svd.matrixV().transpose();
+  }
+  const double left = Eigen::AngleAxisd(R).angle() * 180 / 3.14159265358979323846;
+  EXPECT_LT(left, 2.0) << "degrees of turn left between the input and the result";
+  const json report = json::parse(std::ifstream(out / "report.json"));
+  ASSERT_TRUE(report.contains("frame")) << "report.json says what was taken out";
+  EXPECT_GE(report["frame"]["rotation_taken_out_degrees"].get<double>(), 0.0);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, DemoScene, ::testing::Values("elephant", "bull", "camel", "bottle"),
