@@ -120,7 +120,8 @@ void FeatureEditor::replace_photos(std::vector<Features> features, std::vector<M
 
 void FeatureEditor::swap_in(State to, std::vector<State>& keep) {
   keep.push_back(state());
-  // The photo the step changes is the one to look at.
+  // The photo the step changes is the one to look at; a step of the settings alone keeps the one in front.
+  to.active = active_;
   for (std::size_t k = 0; k < to.photos.size() && k < photos_.size(); ++k)
     if (to.photos[k].mask != photos_[k].mask ||
         !std::equal(to.photos[k].features.begin(), to.photos[k].features.end(), photos_[k].features.begin(),

@@ -57,6 +57,7 @@ void copy_photo_entries(const io::ScenePhoto& from, io::ScenePhoto& to) {
   to.mask.file_path = from.mask.file_path;
   to.mask.polygons = from.mask.polygons;
   to.camera = from.camera;
+  to.params = from.params;
 }
 
 } // namespace
@@ -288,6 +289,7 @@ bool SceneModel::undo_edit(bool redo) {
   std::string params_what;
   if (const auto& recorded = editor_.params(); recorded && !same_sliders(*recorded, params_)) {
     params_what = describe_slider_change(params_, *recorded);
+    if (params_what.empty()) params_what = "the further photos' settings"; // only a photo k > 0's differ
     params_ = *recorded;
   }
   const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
@@ -509,6 +511,7 @@ bool SceneModel::write_scene_as(const std::string& path) {
   }
   take_editor_features();
   scene_.params = copy.params;
+  for (int k = 0; k < scene_.photo_count(); ++k) scene_.photo_at(k).params = copy.photo_at(k).params;
   autosave_writer_.remove(autosave_path());
   editor_.mark_saved();
   say("saved " + scene_.path);

@@ -131,7 +131,16 @@ std::string SolverWorker::apply(Edit edit, std::unique_ptr<core::Solver>& solver
     // `problem` is always the latest asked for; what the solver has not taken
     // of it yet (a photo it refused) stays pending and goes with the next edit.
     if (edit.problem) {
-      const bool keep = solver && same_mesh(solver->problem().mesh, edit.problem->mesh);
+      // The living solver takes photo 0's new subject (set_photo); another
+      // photo's new subject, or another count of photos, needs a new solver.
+      bool keep = solver && same_mesh(solver->problem().mesh, edit.problem->mesh) &&
+                  solver->problem().photo_count() == edit.problem->photo_count();
+      for (int k = 1; keep && k < edit.problem->photo_count(); ++k) {
+        const core::Photo& now = edit.problem->photo(k);
+        const core::Photo& was = solver->problem().photo(k);
+        keep = now.image_width == was.image_width && now.image_height == was.image_height && now.alpha == was.alpha &&
+               now.alpha_from_mask == was.alpha_from_mask;
+      }
       problem = std::move(*edit.problem);
       if (!keep) {
         usable = false;

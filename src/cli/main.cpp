@@ -62,7 +62,6 @@ int main(int argc, char** argv) {
     return "morphotex: " + std::string(e.what()) + " (see --help)\n";
   });
 
-  constexpr double kHuge = 1e300; // finite: the solver checks each parameter's own range
   cli::SolveOptions solve;
   auto* solve_cmd = app.add_subcommand("solve", "Solve a scene and write DIR/result.obj and DIR/report.json");
   solve_cmd->add_option("scene", solve.scene, "SCENE.json")->required();

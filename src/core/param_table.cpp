@@ -123,7 +123,10 @@ void ParamInfo::set(SolverParams& params, int photo, double value) const {
             return;
           }
           const auto k = static_cast<std::size_t>(photo);
-          while (params.more_photos.size() < k) params.more_photos.push_back(params); // photo 0's as they are
+          while (params.more_photos.size() < k) { // photo 0's settings, but not its camera
+            params.more_photos.push_back(params);
+            params.more_photos.back().known_camera.reset();
+          }
           params.more_photos[k - 1].*member = v;
         } else {
           params.*member = v;

@@ -37,7 +37,6 @@ PhotoTerm::PhotoTerm(const ShapeFrame& frame, Photo photo, const PhotoParams& pa
 
 std::vector<std::string> PhotoTerm::warnings() const {
   std::vector<std::string> out = features_.warnings();
-  if (const std::string why = held(); !why.empty()) out.push_back(why);
   if (!photo_.alpha.empty() &&
       std::all_of(photo_.alpha.begin(), photo_.alpha.end(), [](std::uint8_t a) { return a < 128; }))
     out.push_back(photo_.alpha_from_mask

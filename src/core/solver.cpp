@@ -567,9 +567,13 @@ const std::vector<std::string>& Solver::warnings() const {
   auto& s = *state_;
   s.all_warnings = s.frame.warnings;
   const bool several = s.photos.size() > 1;
-  for (std::size_t k = 0; k < s.photos.size(); ++k)
-    for (const auto& w : s.photos[k].warnings())
-      s.all_warnings.push_back(several ? "photo " + std::to_string(k) + ": " + w : w);
+  for (std::size_t k = 0; k < s.photos.size(); ++k) {
+    std::vector<std::string> photo = s.photos[k].warnings();
+    // Held only where the shape may deform at all.
+    if (const std::string why = s.photos[k].held(); !why.empty() && s.params.deform && s.params.alpha > 0)
+      photo.push_back(why);
+    for (const auto& w : photo) s.all_warnings.push_back(several ? "photo " + std::to_string(k) + ": " + w : w);
+  }
   return s.all_warnings;
 }
 

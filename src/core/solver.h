@@ -291,7 +291,8 @@ public:
   [[nodiscard]] const Problem& problem() const;
   /// Problems that were survived (clamped sliver faces, components without features).
   [[nodiscard]] const std::vector<std::string>& warnings() const;
-  /// Current shape in mesh units.
+  /// Current shape in mesh units, as the solve holds it: before the rigid
+  /// motion that a snapshot takes out into its cameras (Snapshot::frame_rotation).
   [[nodiscard]] Eigen::MatrixXd positions() const;
   /// Restarts from `V` (mesh units, same vertex count), keeping the features and parameters.
   void restart_from(const Eigen::MatrixXd& V);

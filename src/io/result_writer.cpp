@@ -168,6 +168,9 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
   report["N"] = r.vertex_count;
   report["P"] = r.feature_count;
   report["converged"] = r.converged;
+  // The outline's entries where any photo's outline term is on (a photo's own settings may turn it on).
+  bool outline_on = r.params.outline > 0;
+  for (const auto& photo : r.params.more_photos) outline_on |= photo.outline > 0;
   json steps = json::array();
   for (const auto& s : r.steps) {
     json step = {{"energy", s.energy},
@@ -182,7 +185,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
                  {"geodesics_recomputed", s.geodesics_recomputed},
                  {"edge_length_change", s.edge_length_change}};
     if (s.distance_error >= 0) step["distance_error"] = s.distance_error;
-    if (r.params.outline > 0) {
+    if (outline_on) {
       step["silhouette_term"] = s.outline_term;
       step["silhouette_pairs"] = s.outline_pairs;
     }

@@ -489,3 +489,39 @@ TEST(SceneModel, EditsGoToThePhotoInFrontAndUndoBringsBackThePhotoItChanges) {
   model.flush_autosave();
   fs::remove_all(dir);
 }
+
+// A subject outline drawn on photo 1 reaches the solve that is already
+// running: photo 1 then textures only what the outline holds (the living
+// solver once took photo 0's subject alone, and photo 1 kept its old one).
+TEST(SceneModel, ASubjectOutlineDrawnOnTheSecondPhotoReachesTheRunningSolve) {
+  const fs::path dir = fresh("outline_photo_1");
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  io::save_png((dir / "side.png").string(), made.photo);
+  made.more_photos.emplace_back();
+  made.more_photos[0].image_entry = "side.png";
+  made.more_photos[0].features = made.features;
+  io::save_scene((dir / "a.json").string(), made);
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  model.restart(true);
+  const auto textured = [&](int k) {
+    const auto& t = model.snapshot()->photo(k).textured;
+    return std::count(t.begin(), t.end(), 1);
+  };
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot() && model.snapshot()->generation == model.requested(); }));
+  const auto before = textured(1);
+  ASSERT_GT(before, 100);
+  // A small square in the photo's corner: next to nothing of the model is inside it.
+  model.set_active_photo(1);
+  ASSERT_TRUE(model.add_subject_outline({{1, 1}, {20, 1}, {20, 20}, {1, 20}}));
+  ASSERT_TRUE(wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  }));
+  EXPECT_LT(textured(1), before / 4) << "photo 1 textures only its new subject";
+  EXPECT_GT(textured(0), before / 2) << "photo 0 keeps its own";
+  model.flush_autosave();
+  fs::remove_all(dir);
+}

@@ -84,7 +84,9 @@ TEST_F(ParamTable, EverySettingReachesTheSceneFileTheCommandLineAndTheReport) {
     const json saved = io::scene_to_json(loaded);
     ASSERT_TRUE(saved["params"].contains(key)) << saved["params"].dump();
     EXPECT_DOUBLE_EQ(saved["params"][key].get<double>(), value);
-    if (info.integer()) EXPECT_TRUE(saved["params"][key].is_number_integer()) << saved["params"][key];
+    if (info.integer()) {
+      EXPECT_TRUE(saved["params"][key].is_number_integer()) << saved["params"][key];
+    }
   }
 }
 
