@@ -60,6 +60,20 @@ io::Scene scene_of(int segments, const fs::path& path) {
   return scene;
 }
 
+/// dir/a.json: the generated scene with a second photo (side.png, the same
+/// picture) whose pairs are the first `side_pairs` of photo 0's (all: -1).
+void write_two_photo_scene(const fs::path& dir, int side_pairs = -1) {
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  io::save_png((dir / "side.png").string(), made.photo);
+  made.more_photos.emplace_back();
+  made.more_photos[0].image_entry = "side.png";
+  made.more_photos[0].features.assign(made.features.begin(),
+                                      side_pairs < 0 ? made.features.end() : made.features.begin() + side_pairs);
+  io::save_scene((dir / "a.json").string(), made);
+}
+
 fs::path fresh(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("morphotex_model_" + name);
   fs::remove_all(dir);
@@ -429,14 +443,8 @@ TEST(SceneModel, SaveAsElsewhereKeepsEveryPhotoReachable) {
 // photo it changes.
 TEST(SceneModel, EditsGoToThePhotoInFrontAndUndoBringsBackThePhotoItChanges) {
   const fs::path dir = fresh("photo_in_front");
-  io::Scene made = scene_of(24, dir / "a.json");
-  io::save_mesh((dir / "mesh.off").string(), made.mesh);
-  io::save_png((dir / "photo.png").string(), made.photo);
-  io::save_png((dir / "side.png").string(), made.photo);
-  made.more_photos.emplace_back();
-  made.more_photos[0].image_entry = "side.png";
-  made.more_photos[0].features.assign(made.features.begin(), made.features.begin() + 6);
-  io::save_scene((dir / "a.json").string(), made);
+  write_two_photo_scene(dir, 6);
+  const io::Scene made = io::load_scene((dir / "a.json").string());
 
   TestModel model;
   model.adopt_scene(io::load_scene((dir / "a.json").string()));
@@ -495,14 +503,7 @@ TEST(SceneModel, EditsGoToThePhotoInFrontAndUndoBringsBackThePhotoItChanges) {
 // solver once took photo 0's subject alone, and photo 1 kept its old one).
 TEST(SceneModel, ASubjectOutlineDrawnOnTheSecondPhotoReachesTheRunningSolve) {
   const fs::path dir = fresh("outline_photo_1");
-  io::Scene made = scene_of(24, dir / "a.json");
-  io::save_mesh((dir / "mesh.off").string(), made.mesh);
-  io::save_png((dir / "photo.png").string(), made.photo);
-  io::save_png((dir / "side.png").string(), made.photo);
-  made.more_photos.emplace_back();
-  made.more_photos[0].image_entry = "side.png";
-  made.more_photos[0].features = made.features;
-  io::save_scene((dir / "a.json").string(), made);
+  write_two_photo_scene(dir);
   TestModel model;
   model.adopt_scene(io::load_scene((dir / "a.json").string()));
   model.restart(true);
