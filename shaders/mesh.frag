@@ -7,7 +7,8 @@ in vec2 v_uv;
 uniform sampler2D u_photo;
 uniform usamplerBuffer u_face_textured; // 1 per face: gets the photo
 uniform samplerBuffer u_face_stretch;   // log2 area stretch per face
-uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass)
+uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass),
+                                        // 3 a further photo: only the faces it textures
 uniform vec3 u_untextured_colour;
 uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
 uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
@@ -29,6 +30,7 @@ void main() {
   vec3 to_eye = normalize(-v_view_position);
   if (!gl_FrontFacing) n = -n;
   bool textured = texelFetch(u_face_textured, gl_PrimitiveID).r != 0u;
+  if (u_mode == 3 && (!textured || !gl_FrontFacing)) discard;
   vec3 albedo = u_untextured_colour;
   if (u_mode == 1) {
     albedo = heat(texelFetch(u_face_stretch, gl_PrimitiveID).r);

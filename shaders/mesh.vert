@@ -13,6 +13,8 @@ uniform vec2 u_photo_size; // pixels
 out vec3 v_normal;
 out vec3 v_view_position;
 out vec2 v_uv;
+// Equal depths in every pass: further photos are drawn over the first with GL_LEQUAL.
+invariant gl_Position;
 
 void main() {
   vec4 view_position = u_model_view * vec4(a_position, 1.0);

@@ -17,6 +17,8 @@
 //   camera frame       optional: the render frame's camera is the scene's known camera
 //   mask  X,Y X,Y ...  optional: a polygon around the photo's subject (for a photo
 //                      without alpha), written as the scene's "mask"
+//   mirror             optional: a second photo, the first's mirror image ({"mirror_of": 0})
+//   symmetry NX NY NZ D optional with mirror: the mesh's mirror plane (n . x = d), else detected at load
 //   NAME  RX RY  PX PY one landmark: render pixel, photo pixel
 //   NAME  vI    PX PY  one landmark on mesh vertex I (for generated meshes)
 #include "core/mesh.h"
@@ -35,6 +37,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,6 +60,8 @@ struct Spec {
   nlohmann::json params = nlohmann::json::object();
   bool frame_is_camera = false;
   io::SubjectMask mask;
+  bool mirror = false;
+  std::optional<Eigen::Vector4d> symmetry;
   std::vector<Landmark> landmarks;
 };
 
@@ -98,6 +103,12 @@ Spec read_spec(const fs::path& file) {
       }
       if (polygon.size() < 3) fail();
       spec.mask.polygons.push_back(polygon);
+    } else if (key == "mirror") {
+      spec.mirror = true;
+    } else if (key == "symmetry") {
+      Eigen::Vector4d plane;
+      if (!(words >> plane(0) >> plane(1) >> plane(2) >> plane(3))) fail();
+      spec.symmetry = plane;
     } else if (key == "param") {
       std::string name;
       double value = 0;
@@ -293,6 +304,14 @@ int scene(const Spec& spec, const fs::path& out) {
   if (spec.frame_is_camera)
     doc["camera"] = {{"M", {{frame.M(0, 0), frame.M(0, 1), frame.M(0, 2)}, {frame.M(1, 0), frame.M(1, 1), frame.M(1, 2)}}},
                      {"c", {frame.c(0), frame.c(1)}}};
+  if (spec.mirror) {
+    // The photos form: the photo's own entries, then its mirror image.
+    nlohmann::json photo;
+    for (const char* key : {"image", "features", "mask", "camera"})
+      if (doc.contains(key)) photo[key] = doc[key], doc.erase(key);
+    doc["photos"] = {photo, {{"mirror_of", 0}}};
+    if (spec.symmetry) doc["symmetry"] = {{"plane", {(*spec.symmetry)(0), (*spec.symmetry)(1), (*spec.symmetry)(2), (*spec.symmetry)(3)}}};
+  }
   const fs::path tmp = out.string() + ".tmp";
   std::ofstream(tmp) << doc.dump(1) << "\n";
   fs::rename(tmp, out);

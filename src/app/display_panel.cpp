@@ -12,6 +12,9 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("The triangle edges over the surface");
   const bool original_toggled = ImGui::Checkbox("original shape", &display.show_original);
   hint("Show the mesh as loaded, textured by the current cameras");
+  const bool photos_toggled = ImGui::Checkbox("every photo on the model", &display.every_photo);
+  hint("With several photos: each face wears the photo that sees it best.\n"
+       "Off: only the photo in front (its tab), on every face it textures");
   ImGui::Checkbox("feature markers", &display.show_markers);
   hint("Numbered markers on the mesh (faint when behind the surface); drag one to move it");
   ImGui::Checkbox("texture ends at the outline", &display.draw.fragment_outline);
@@ -33,7 +36,7 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &display.screenshot_transparent);
   hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
-  return original_toggled;
+  return original_toggled || photos_toggled;
 }
 
 } // namespace morphotex::app

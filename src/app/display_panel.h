@@ -8,6 +8,9 @@ namespace morphotex::app {
 struct DisplaySettings {
   render::DrawOptions draw;
   bool show_original = false;  ///< the mesh as loaded, textured by the current cameras
+  /// The model wears every photo, each face the one that textures it best
+  /// (Snapshot::face_photo); off: only the photo in front, on every face it textures.
+  bool every_photo = true;
   bool show_markers = true;
   bool show_outline = true;    ///< the textured region's outline on the photo panel
   bool global_view = false;    ///< the 3D view from the global camera
@@ -20,7 +23,7 @@ struct DisplaySettings {
 /// The Display panel over DisplaySettings.
 class DisplayPanel {
 public:
-  /// Returns true when "original shape" was toggled (the window uploads the other shape).
+  /// Returns true when "original shape" or "every photo" was toggled (the window uploads again).
   static bool build(DisplaySettings& display);
 };
 

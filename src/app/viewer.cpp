@@ -151,7 +151,11 @@ int run_view(const ViewerOptions& options) {
     Viewer viewer(window, files, available_demos(), {.deform = !options.no_deform, .auto_run = !scripted});
     if (scripted) {
       std::printf("scene: %s\n", scene_path.c_str());
+      if (options.photo_in_front >= viewer.scene().photo_count())
+        throw InputError("--photo " + std::to_string(options.photo_in_front) + ": the scene has " +
+                         std::to_string(viewer.scene().photo_count()) + " photo(s), numbered from 0");
       if (options.solve) viewer.solve_now(viewer.params().iterations);
+      if (options.photo_in_front > 0) viewer.set_active_photo(options.photo_in_front);
       const float aspect = float(shot_w) / float(shot_h);
       viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees, aspect);
       const int frames = std::max(1, options.turntable);

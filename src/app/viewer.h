@@ -20,6 +20,7 @@ struct ViewerOptions {
   bool no_deform = false;      ///< texture only, the shape kept (as `solve --no-deform`)
   double orbit_degrees = 0;    ///< scripted capture: turn the view this far about the vertical
   std::optional<double> elevation_degrees; ///< scripted capture: look from this far above the horizon
+  int photo_in_front = 0;      ///< scripted capture: the photo in front (its global view with view "global")
 };
 
 /// Opens the viewer, or runs the scripted capture when a screenshot is asked

@@ -80,20 +80,33 @@ void Viewer::on_scene_adopted() {
 }
 
 
+namespace {
+
+/// The subject's outline, per fragment: each pixel's distance to the subject (empty without an alpha).
+std::vector<float> subject_distance(const io::Image& image) {
+  if (!image.has_alpha) return {};
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(image.width) * image.height);
+  for (std::size_t k = 0; k < inside.size(); ++k) inside[k] = image.rgba[4 * k + 3] >= 128;
+  return core::nearest_inside_pixels(inside, image.width, image.height).distance;
+}
+
+} // namespace
+
 void Viewer::upload_photo() {
   const io::ScenePhoto& photo = active_photo();
   const io::Image& image = photo.image;
   view_->set_photo(image.width, image.height, image.rgba);
   if (!photo.mask.empty()) view_->set_photo_as_loaded(photo.photo.width, photo.photo.height, photo.photo.rgba);
-  if (!image.has_alpha) {
-    view_->set_subject_distance(0, 0, {});
-    return;
+  const std::vector<float> distance = subject_distance(image);
+  view_->set_subject_distance(distance.empty() ? 0 : image.width, distance.empty() ? 0 : image.height, distance);
+  // The other photos, in order, drawn over the one in front where they texture.
+  view_->set_other_photo_count(scene_.photo_count() - 1);
+  int i = 0;
+  for (int k = 0; k < scene_.photo_count(); ++k) {
+    if (k == active_photo_index()) continue;
+    const io::Image& other = scene_.photo_at(k).image;
+    view_->set_other_photo(i++, other.width, other.height, other.rgba, subject_distance(other));
   }
-  // The subject's outline, per fragment: each pixel's distance to the subject.
-  std::vector<std::uint8_t> inside(static_cast<std::size_t>(image.width) * image.height);
-  for (std::size_t k = 0; k < inside.size(); ++k) inside[k] = image.rgba[4 * k + 3] >= 128;
-  view_->set_subject_distance(image.width, image.height,
-                              core::nearest_inside_pixels(inside, image.width, image.height).distance);
 }
 
 
@@ -123,6 +136,12 @@ void Viewer::upload_original() {
                                           std::vector<std::uint8_t>(faces, 0), std::vector<float>(faces, 0), nullptr);
   view_->set_shape(original_draw_.positions, original_draw_.normals, original_draw_.cameras, original_draw_.textured,
                    original_draw_.stretch);
+  hide_other_photos();
+}
+
+void Viewer::hide_other_photos() {
+  const auto none = std::make_shared<const std::vector<std::uint8_t>>(scene_.mesh.F.rows(), std::uint8_t{0});
+  for (int i = 0; i < view_->other_photo_count(); ++i) view_->set_other_photo_shape(i, nullptr, none);
 }
 
 void Viewer::upload() {
@@ -140,8 +159,27 @@ void Viewer::upload() {
                                                          snapshot_->textured, snapshot_->stretch, nullptr)
                                 : snapshot_->draw;
   const bool original = display_.show_original && !original_draw_.empty();
+  // Every photo on the model: each face wears the one that textures it best,
+  // the photo in front on its own faces and the others drawn over theirs.
+  const bool every = display_.every_photo && snapshot_->photo_count() > 1 &&
+                     snapshot_->face_photo.size() == static_cast<std::size_t>(scene_.mesh.F.rows()) &&
+                     view_->other_photo_count() == snapshot_->photo_count() - 1;
+  const auto faces_of = [&](int photo) {
+    std::vector<std::uint8_t> flags(snapshot_->face_photo.size());
+    for (std::size_t f = 0; f < flags.size(); ++f) flags[f] = snapshot_->face_photo[f] == photo;
+    return std::make_shared<const std::vector<std::uint8_t>>(std::move(flags));
+  };
   view_->set_shape(original ? original_draw_.positions : draw.positions,
-                   original ? original_draw_.normals : draw.normals, draw.cameras, draw.textured, draw.stretch);
+                   original ? original_draw_.normals : draw.normals, draw.cameras,
+                   every ? faces_of(k) : draw.textured, draw.stretch);
+  if (!every) hide_other_photos();
+  int i = 0;
+  for (int j = 0; every && j < snapshot_->photo_count(); ++j) {
+    if (j == k) continue;
+    const core::DrawArrays other = core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->photo(j).cameras,
+                                                          {}, {}, nullptr);
+    view_->set_other_photo_shape(i++, other.cameras, faces_of(j));
+  }
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();
 }

@@ -121,6 +121,7 @@ private:
   void upload_photo();
   void upload_original();
   void upload();
+  void hide_other_photos(); ///< the model wears the photo in front alone
   // The model's hooks: GPU copies of the scene and of its photo.
   void on_scene_adopted() override;
   void on_photo_changed() override {

@@ -80,6 +80,15 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
                 options.scene.c_str(), record.vertex_count, static_cast<int>(total_features), photos.c_str(), params.alpha,
                 params.beta, params.epsilon);
   print(line);
+  if (const auto& sym = scene.symmetry) {
+    const Eigen::Vector3d& n = sym->symmetry.plane.normal;
+    std::snprintf(line, sizeof line,
+                  "mirror: %s plane (%.3f, %.3f, %.3f) . x = %.4g maps %.1f %% of the surface (RMS gap %.2f %% of the "
+                  "diagonal); %d features mirrored, %d of them by geodesic distances where the pose is not symmetric",
+                  sym->detected ? "detected" : "the scene's", n.x(), n.y(), n.z(), sym->symmetry.plane.offset,
+                  100 * sym->symmetry.matched, 100 * sym->symmetry.rms, sym->mirrored_features, sym->intrinsic_features);
+    print(line);
+  }
   std::optional<core::Snapshot> last_step;
   while (!solver.converged() && solver.iteration() < params.iterations) {
     auto snap = solver.step();

@@ -34,6 +34,9 @@ CLI::App* add_view_command(CLI::App& app, app::ViewerOptions& options) {
   view->add_option("--elevation", options.elevation_degrees,
                    "Screenshot: look from this many degrees above the horizon (leaves the photo's view)")
       ->check(finite_in(-90, 90));
+  view->add_option("--photo", options.photo_in_front,
+                   "Screenshot: photo K in front, seen from its global camera with --view global (0: the first)")
+      ->check(CLI::NonNegativeNumber);
   view->add_option("--benchmark-frames", options.benchmark_frames,
                    "Measure N frames while the solver runs and N idle, print median and 99th percentile");
   return view;

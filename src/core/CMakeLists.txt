@@ -21,6 +21,7 @@ add_library(morphotex_core
   shape_frame.cpp
   shapes.cpp
   solver.cpp
+  symmetry.cpp
   synthetic_scene.cpp
   visibility.cpp
 )

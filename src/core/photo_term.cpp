@@ -94,7 +94,7 @@ void PhotoTerm::add_constraints(PhotoStep& step, const Eigen::MatrixXd& V, const
                                 const std::vector<std::uint8_t>& movable, DeformCamera deform_camera,
                                 ConstraintSet& set) {
   // Pairs that cannot pin the shape pull less or not at all (deformation_share).
-  const double share = deformation_share(features_.spread());
+  const double share = deformation_share(features_.spread()) * std::clamp(params_.shape_weight, 0.0, 1.0);
   if (share <= 0) return;
   ConstraintSet own;
   if (deform_camera == DeformCamera::Local) {
@@ -114,6 +114,7 @@ void PhotoTerm::add_constraints(PhotoStep& step, const Eigen::MatrixXd& V, const
 }
 
 std::string PhotoTerm::held() const {
+  if (params_.shape_weight <= 0) return {}; // it never pulls the shape
   const double spread = features_.spread();
   if (deformation_share(spread) >= 1) return {};
   char text[240];

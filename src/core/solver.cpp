@@ -481,8 +481,11 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     double photo_terms = 0, outline_terms = 0;
     for (int k = 0; k < n_photos; ++k) {
       views.push_back(s.photos[k].evaluate(steps[k], deformed.V, snap.V, s.frame, stop));
-      photo_terms += views.back().photo_term;
-      outline_terms += views.back().outline_term;
+      // Eq. 1 holds the photos as they pull the shape: one that only textures
+      // (a mirror) is fitted, not minimised, and would stall the convergence test.
+      const double pull = std::clamp(s.params.photo(k).shape_weight, 0.0, 1.0);
+      photo_terms += pull * views.back().photo_term;
+      outline_terms += pull * views.back().outline_term;
       snap.outline_pairs += views.back().outline_pairs;
     }
     // The rigid motion the moving part shares with fitted cameras goes into

@@ -106,6 +106,11 @@ struct PhotoParams {
   /// closer than 64 with many features (docs/accuracy.md), at about +40 % per
   /// step on a 7.5k-vertex mesh. A problem's known outline is never capped.
   int outline_max_pairs = 64;
+  /// How much the photo pulls the shape, 0 to 1: 0 fits its cameras and
+  /// textures with it only. A mirrored photo takes 0 (io::update_mirrors):
+  /// it shows the subject's pose mirrored, which contradicts the photo it
+  /// mirrors wherever the subject does not stand symmetrically.
+  double shape_weight = 1;
 };
 
 /// The solve-wide settings, with photo 0's as the base; photo k > 0 takes
@@ -193,7 +198,8 @@ struct Snapshot {
   /// made by its worker thread, empty from Solver::step.
   DrawArrays draw;
   AffineCamera global_camera;  ///< mesh units to pixels
-  /// Eq. 1 and its terms; photo_term and outline_term sum over all photos.
+  /// Eq. 1 and its terms; photo_term and outline_term sum over all photos,
+  /// each weighted by how much it pulls the shape (PhotoParams::shape_weight).
   double energy = 0, detail_term = 0, photo_term = 0;
   double outline_term = 0;    ///< the outline term at the new shape (0 when off), in the photo term's units
   int outline_pairs = 0;      ///< contour vertices pulled onto the outline (all photos)

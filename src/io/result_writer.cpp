@@ -63,10 +63,15 @@ SolveRecord start_record(const Scene& scene, const core::SolverParams& params) {
     for (const auto& f : photo.features) more.feature_names.push_back(f.name);
     more.photo_width = photo.image.width;
     more.photo_height = photo.image.height;
+    more.mirror_of = photo.mirror_of;
     if (photo.image.has_alpha) {
       more.subject = photo.image.alpha();
       for (auto& a : more.subject) a = a >= 128 ? 1 : 0;
     }
+  }
+  if (scene.symmetry) {
+    record.symmetry = *scene.symmetry;
+    record.symmetry->map.reset();
   }
   return record;
 }
@@ -219,6 +224,7 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       photo["seen_faces"] = std::count(view.textured.begin(), view.textured.end(), 1);
       photo["P"] = record.features.size();
       photo["params"] = param_values(r.params, k, true);
+      if (record.mirror_of) photo["mirror_of"] = *record.mirror_of;
       photos.push_back(photo);
     }
     report["photos"] = photos;
@@ -226,6 +232,16 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
     for (std::size_t f = 0; f < last.face_photo.size(); ++f)
       if (last.face_photo[f] >= 0) any += area(static_cast<Eigen::Index>(f));
     report["textured_area"] = any / total;
+  }
+  if (const auto& sym = r.symmetry) {
+    // The mirror plane the mirrored photos' features went through, and how well it maps the mesh.
+    const core::SymmetryPlane& plane = sym->symmetry.plane;
+    report["symmetry"] = {{"plane", {plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset}},
+                          {"detected", sym->detected},
+                          {"rms", sym->symmetry.rms},
+                          {"matched_area", sym->symmetry.matched},
+                          {"mirrored_features", sym->mirrored_features},
+                          {"intrinsic_features", sym->intrinsic_features}};
   }
   return report;
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct PhotoRecord {
   std::vector<std::string> feature_names;
   std::vector<std::uint8_t> subject; ///< alpha >= 128, 0 / 1, row-major; empty without alpha
   int photo_width = 0, photo_height = 0;
+  std::optional<int> mirror_of; ///< the photo this one is the mirror image of
 };
 
 /// What a solve produced, for the report (photo 0's part inline, as with one photo).
@@ -43,6 +45,7 @@ struct SolveRecord {
   std::vector<std::uint8_t> subject;
   int photo_width = 0, photo_height = 0;
   std::vector<PhotoRecord> more_photos; ///< photos 1, 2, ...
+  std::optional<SceneSymmetry> symmetry; ///< with a mirrored photo (its map not kept)
 };
 
 /// A record of what the scene brings: its path, the counts, the features (as

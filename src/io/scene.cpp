@@ -168,7 +168,103 @@ void parse_photo(const json& doc, const std::string& path, const std::string& na
   }
 }
 
+/// An entry {"mirror_of": k, "camera": ..., "params": ...} of "photos":
+/// the mirror image of an earlier photo that is not a mirror itself.
+void parse_mirror(const json& doc, const std::string& name, const Scene& scene, int k, ScenePhoto& photo) {
+  if (k == 0) throw InputError(name + "\"mirror_of\": the first photo must be a photo of its own, not a mirror");
+  const int of = integer(doc["mirror_of"], name + "mirror_of");
+  if (of < 0 || of >= k)
+    throw InputError(name + "\"mirror_of\" must name an earlier photo (0 to " + std::to_string(k - 1) + "), not " +
+                     std::to_string(of));
+  if (scene.photo_at(of).mirror_of)
+    throw InputError(name + "\"mirror_of\": photo " + std::to_string(of) + " is a mirror itself; mirror photo " +
+                     std::to_string(*scene.photo_at(of).mirror_of) + " instead");
+  for (const char* key : {"image", "features", "mask"})
+    if (doc.contains(key))
+      throw InputError(name + "\"" + key + "\" comes from photo " + std::to_string(of) +
+                       " in a mirrored photo: leave it out");
+  photo.mirror_of = of;
+  if (doc.contains("camera")) photo.camera = parse_camera(doc["camera"], name + "camera");
+}
+
+/// The picture flipped left to right.
+Image mirrored(const Image& image) {
+  Image out = image;
+  out.file_bytes.clear(); // not the file's picture any more
+  const std::size_t w = static_cast<std::size_t>(image.width);
+  for (std::size_t y = 0; y < static_cast<std::size_t>(image.height); ++y)
+    for (std::size_t x = 0; x < w; ++x)
+      for (std::size_t c = 0; c < 4; ++c) out.rgba[(y * w + x) * 4 + c] = image.rgba[(y * w + (w - 1 - x)) * 4 + c];
+  return out;
+}
+
+SubjectMask mirrored(const SubjectMask& mask, int width, int height) {
+  SubjectMask out = mask;
+  for (MaskPolygon& polygon : out.polygons)
+    for (Eigen::Vector2d& p : polygon) p.x() = width - p.x();
+  const std::size_t w = static_cast<std::size_t>(width);
+  if (out.file_alpha.size() == w * static_cast<std::size_t>(height))
+    for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y)
+      for (std::size_t x = 0; x < w; ++x) out.file_alpha[y * w + x] = mask.file_alpha[y * w + (w - 1 - x)];
+  return out;
+}
+
+std::string percent(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f %%", 100 * share);
+  return text;
+}
+
 } // namespace
+
+void update_mirrors(Scene& scene) {
+  bool any = false;
+  for (const ScenePhoto& photo : scene.more_photos) any |= photo.mirror_of.has_value();
+  if (!any) {
+    scene.symmetry.reset();
+    return;
+  }
+  if (!scene.symmetry || !scene.symmetry->map) {
+    SceneSymmetry sym;
+    sym.detected = !scene.symmetry_plane;
+    sym.symmetry = scene.symmetry_plane ? core::measure_symmetry(scene.mesh, *scene.symmetry_plane)
+                                        : core::detect_symmetry(scene.mesh);
+    if (!(sym.symmetry.matched >= kMinMirrorMatch)) {
+      int k = 1;
+      while (!scene.photo_at(k).mirror_of) ++k;
+      throw InputError(scene.path + ": photo " + std::to_string(k) + " mirrors photo " +
+                       std::to_string(*scene.photo_at(k).mirror_of) + ", but the mesh is not symmetric enough: " +
+                       (sym.detected ? "its best mirror plane" : "the scene's symmetry plane") + " maps " +
+                       percent(sym.symmetry.matched) + " of the surface onto it (at least " + percent(kMinMirrorMatch) +
+                       " needed; RMS gap " + percent(sym.symmetry.rms) + " of the diagonal)" +
+                       (sym.detected ? "; give the plane as \"symmetry\": {\"plane\": [nx, ny, nz, d]}" : ""));
+    }
+    sym.map = std::make_shared<const core::MirrorMap>(scene.mesh, sym.symmetry.plane);
+    scene.symmetry = std::move(sym);
+  }
+  scene.symmetry->mirrored_features = scene.symmetry->intrinsic_features = 0;
+  for (ScenePhoto& photo : scene.more_photos) {
+    if (!photo.mirror_of) continue;
+    const ScenePhoto& source = scene.photo_at(*photo.mirror_of);
+    photo.image_path = source.image_path;
+    photo.photo = mirrored(source.photo);
+    photo.mask = mirrored(source.mask, source.photo.width, source.photo.height);
+    update_subject(photo);
+    photo.features.clear();
+    const std::vector<core::Feature> points = to_features(scene, source);
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const core::MirrorMap::Image image = (*scene.symmetry->map)(points[j].point);
+      FeatureSpec spec;
+      spec.face = image.face;
+      spec.bary = image.point.bary;
+      spec.pixel = Eigen::Vector2d(source.image.width - points[j].pixel.x(), points[j].pixel.y());
+      spec.name = source.features[j].name;
+      photo.features.push_back(spec);
+      ++scene.symmetry->mirrored_features;
+      scene.symmetry->intrinsic_features += image.intrinsic ? 1 : 0;
+    }
+  }
+}
 
 Scene parse_scene(const std::string& path, std::string_view text) {
   const json doc = parse_json(path, text);
@@ -195,11 +291,23 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       const std::string where = name + "photo " + std::to_string(k) + ", ";
       if (!photos[k].is_object()) throw InputError(name + "photo " + std::to_string(k) + " must be an object");
       ScenePhoto& photo = k == 0 ? static_cast<ScenePhoto&>(scene) : scene.more_photos.emplace_back();
-      parse_photo(photos[k], path, where, photo);
+      if (photos[k].contains("mirror_of"))
+        parse_mirror(photos[k], where, scene, static_cast<int>(k), photo);
+      else
+        parse_photo(photos[k], path, where, photo);
       if (photos[k].contains("params")) read_param_values(photos[k]["params"], where + "params", photo.params, true);
     }
   } else {
     parse_photo(doc, path, name, scene);
+  }
+  if (doc.contains("symmetry")) {
+    const json& sym = doc["symmetry"];
+    if (!sym.is_object() || !sym.contains("plane"))
+      throw InputError(name + "\"symmetry\" must be an object with \"plane\": [nx, ny, nz, d]");
+    const Eigen::Vector4d plane = vector_of<4>(sym["plane"], name + "symmetry.plane");
+    const double length = plane.head<3>().norm();
+    if (!(length > 0)) throw InputError(name + "symmetry.plane: its normal (the first three numbers) is zero");
+    scene.symmetry_plane = core::SymmetryPlane{plane.head<3>() / length, plane(3) / length};
   }
   scene.params.camera = scene.camera; // photo 0's camera is the scene's
   scene.camera.reset();
@@ -223,6 +331,7 @@ Scene parse_scene(const std::string& path, std::string_view text) {
 std::vector<std::string> Scene::input_files() const {
   std::vector<std::string> files{path, mesh_path};
   for (int k = 0; k < photo_count(); ++k) {
+    if (photo_at(k).mirror_of) continue; // its source's files
     files.push_back(photo_at(k).image_path);
     if (!photo_at(k).mask.file_path.empty()) files.push_back(photo_at(k).mask.file_path);
   }
@@ -283,10 +392,13 @@ Scene load_scene(const std::string& path, bool solvable) {
   scene.mesh = load_mesh(scene.mesh_path);
   for (int k = 0; k < scene.photo_count(); ++k) {
     ScenePhoto& entry = scene.photo_at(k);
+    if (entry.mirror_of) continue; // made from its source below
     Image photo = load_image(entry.image_path, false);
     load_mask_file(entry.mask, photo.width, photo.height);
     set_photo(entry, std::move(photo));
   }
+  check_scene_features(scene, false); // the sources' features, before they are mirrored
+  update_mirrors(scene);
   check_scene_features(scene, solvable);
   return scene;
 }
@@ -337,6 +449,7 @@ void apply_photo_cameras(const Scene& scene, core::SolverParams& params) {
   for (const ScenePhoto& photo : scene.more_photos) {
     core::PhotoParams p = params;
     p.known_camera = photo.camera;
+    if (photo.mirror_of) p.shape_weight = 0; // it textures, the photos it mirrors shape
     params.more_photos.push_back(p);
   }
 }
@@ -379,6 +492,8 @@ void photo_to_json(const ScenePhoto& photo, const std::optional<core::AffineCame
 json scene_to_json(const Scene& scene) {
   json doc;
   doc["mesh"] = scene.mesh_entry;
+  if (const auto& plane = scene.symmetry_plane)
+    doc["symmetry"] = {{"plane", {plane->normal.x(), plane->normal.y(), plane->normal.z(), plane->offset}}};
   ParamValues values = scene.params.values;
   // With one photo, its own settings are the scene's: written in the single-photo form's "params".
   if (scene.more_photos.empty())
@@ -399,7 +514,12 @@ json scene_to_json(const Scene& scene) {
   doc["photos"] = json::array();
   for (int k = 0; k < scene.photo_count(); ++k) {
     json photo;
-    photo_to_json(scene.photo_at(k), k == 0 ? scene.params.camera : scene.photo_at(k).camera, photo);
+    if (const auto of = scene.photo_at(k).mirror_of) {
+      photo["mirror_of"] = *of;
+      if (const auto& cam = scene.photo_at(k).camera) photo["camera"] = camera_to_json(*cam);
+    } else {
+      photo_to_json(scene.photo_at(k), k == 0 ? scene.params.camera : scene.photo_at(k).camera, photo);
+    }
     if (!scene.photo_at(k).params.empty()) photo["params"] = params_to_json(scene.photo_at(k).params);
     doc["photos"].push_back(photo);
   }

@@ -1,12 +1,14 @@
 #pragma once
 
 #include "core/solver.h"
+#include "core/symmetry.h"
 #include "io/image.h"
 #include "io/subject_mask.h"
 
 #include <nlohmann/json.hpp>
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,7 +66,26 @@ struct ScenePhoto {
   /// In the "photos" form, the photo's own "params": settings of a photo
   /// (core::ParamScope::Photo) that differ from the scene's.
   ParamValues params;
+  /// Photos 1, 2, ... only: {"mirror_of": k}, the mirror image of photo k
+  /// (update_mirrors): its photo and mask flipped left to right, its
+  /// features photo k's on the mesh points symmetric to them. Only the
+  /// entry, its camera and params are written.
+  std::optional<int> mirror_of;
 };
+
+/// How a scene's mirrored photos found their features.
+struct SceneSymmetry {
+  core::Symmetry symmetry;  ///< the plane used and how well it maps the mesh
+  bool detected = false;    ///< found by core::detect_symmetry, not given by the scene
+  int mirrored_features = 0; ///< features mirrored
+  int intrinsic_features = 0; ///< of those, found by geodesic distances (the pose not symmetric there)
+  std::shared_ptr<const core::MirrorMap> map; ///< kept for the edits that follow
+};
+
+/// The least share of the surface a mirror plane must map onto the surface
+/// (core::Symmetry::matched) for a mirrored photo: below it the mesh is not
+/// the mirror image of itself and the mirrored photo would paint the wrong parts.
+inline constexpr double kMinMirrorMatch = 0.1;
 
 /// SCENE.json, with one photo: {"mesh": ..., "image": ..., "features": [...],
 /// "params": {...}, "camera": {"M": [[3], [3]], "c": [2]}, "mask": ...}; with
@@ -80,6 +101,10 @@ struct Scene : ScenePhoto {
   core::Mesh mesh;
   SceneParams params;
   std::vector<ScenePhoto> more_photos;
+  /// "symmetry": {"plane": [nx, ny, nz, d]} as the file gives it (n . x = d in mesh units).
+  std::optional<core::SymmetryPlane> symmetry_plane;
+  /// With a mirrored photo: the symmetry its features were mirrored through (update_mirrors).
+  std::optional<SceneSymmetry> symmetry;
 
   [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
   [[nodiscard]] const ScenePhoto& photo_at(int k) const {
@@ -115,6 +140,13 @@ void set_photo(ScenePhoto& scene, Image photo);
 
 /// Composes the image again after the mask changed.
 void update_subject(ScenePhoto& scene);
+
+/// Derives every mirrored photo (ScenePhoto::mirror_of) from its source: the
+/// photo, mask and features flipped, the features' mesh points mirrored
+/// (core::MirrorMap). The symmetry is the scene's plane, or detected once and kept.
+/// \throw InputError naming the scene when the mesh is not symmetric enough
+///        (kMinMirrorMatch), with the share and RMS measured
+void update_mirrors(Scene& scene);
 
 /// Photo 0's features as surface points with their pixels.
 [[nodiscard]] std::vector<core::Feature> to_features(const Scene& scene);

@@ -57,6 +57,7 @@ MeshView::MeshView()
 }
 
 MeshView::~MeshView() {
+  set_other_photo_count(0);
   unsigned buffers[] = {positions_, normals_, cameras_, indices_, textured_buffer_, stretch_buffer_};
   glDeleteBuffers(6, buffers);
   unsigned textures[] = {textured_texture_, stretch_texture_, photo_, outside_};
@@ -109,6 +110,8 @@ void MeshView::set_shape(SharedArray<float> positions, SharedArray<float> normal
 
 namespace {
 
+void upload_distance(unsigned texture, int width, int height, const std::vector<float>& distance);
+
 void upload_rgba(unsigned texture, int width, int height, const std::vector<std::uint8_t>& rgba) {
   glBindTexture(GL_TEXTURE_2D, texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -135,8 +138,16 @@ void MeshView::set_photo_as_loaded(int width, int height, const std::vector<std:
 
 void MeshView::set_subject_distance(int width, int height, const std::vector<float>& distance) {
   const bool given = width > 0 && height > 0 && distance.size() == static_cast<std::size_t>(width) * height;
+  upload_distance(outside_, given ? width : 0, given ? height : 0, distance);
+  outline_band_ = given ? kOutlineBand : 0.0f;
+}
+
+namespace {
+
+void upload_distance(unsigned texture, int width, int height, const std::vector<float>& distance) {
+  const bool given = width > 0 && height > 0;
   const float none = 0.0f;
-  glBindTexture(GL_TEXTURE_2D, outside_);
+  glBindTexture(GL_TEXTURE_2D, texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, given ? width : 1, given ? height : 1, 0, GL_RED, GL_FLOAT,
                given ? distance.data() : &none);
@@ -146,7 +157,66 @@ void MeshView::set_subject_distance(int width, int height, const std::vector<flo
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
-  outline_band_ = given ? kOutlineBand : 0.0f;
+}
+
+} // namespace
+
+void MeshView::set_other_photo_count(int count) {
+  while (static_cast<int>(others_.size()) > count) {
+    OtherPhoto& o = others_.back();
+    unsigned buffers[] = {o.cameras, o.textured_buffer};
+    glDeleteBuffers(2, buffers);
+    unsigned textures[] = {o.textured_texture, o.photo, o.outside};
+    glDeleteTextures(3, textures);
+    others_.pop_back();
+  }
+  while (static_cast<int>(others_.size()) < count) {
+    OtherPhoto& o = others_.emplace_back();
+    unsigned buffers[2], textures[3];
+    glGenBuffers(2, buffers);
+    glGenTextures(3, textures);
+    o.cameras = buffers[0];
+    o.textured_buffer = buffers[1];
+    o.textured_texture = textures[0];
+    o.photo = textures[1];
+    o.outside = textures[2];
+  }
+}
+
+void MeshView::set_other_photo(int i, int width, int height, const std::vector<std::uint8_t>& rgba,
+                               const std::vector<float>& subject_distance) {
+  OtherPhoto& o = others_.at(static_cast<std::size_t>(i));
+  upload_rgba(o.photo, width, height, rgba);
+  o.size = glm::vec2(width, height);
+  const bool given = width > 0 && height > 0 && subject_distance.size() == static_cast<std::size_t>(width) * height;
+  upload_distance(o.outside, given ? width : 0, given ? height : 0, subject_distance);
+  o.outline_band = given ? kOutlineBand : 0.0f;
+}
+
+void MeshView::set_other_photo_shape(int i, SharedArray<float> cameras, SharedArray<std::uint8_t> textured) {
+  OtherPhoto& o = others_.at(static_cast<std::size_t>(i));
+  if (cameras && cameras != o.cameras_sent) {
+    glBindBuffer(GL_ARRAY_BUFFER, o.cameras);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cameras->size() * sizeof(float)), cameras->data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    o.cameras_sent = std::move(cameras);
+  }
+  if (textured && textured != o.textured_sent) {
+    glBindBuffer(GL_TEXTURE_BUFFER, o.textured_buffer);
+    glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(textured->size()), textured->data(), GL_STREAM_DRAW);
+    glBindTexture(GL_TEXTURE_BUFFER, o.textured_texture);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, o.textured_buffer);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    o.textured_sent = std::move(textured);
+  }
+}
+
+void MeshView::bind_cameras(unsigned buffer) const {
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), reinterpret_cast<void*>(4 * sizeof(float)));
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
 void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const {
@@ -177,6 +247,28 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+  if (!options.stretch && !others_.empty()) {
+    // Each further photo over the faces it textures, at the very depths of
+    // the first pass (the same vertices through the same shader).
+    glDepthFunc(GL_LEQUAL);
+    program_->set("u_mode", 3);
+    for (const OtherPhoto& o : others_) {
+      if (!o.cameras_sent || !o.textured_sent) continue;
+      bind_cameras(o.cameras);
+      program_->set("u_photo_size", o.size);
+      program_->set("u_outline_band", options.fragment_outline ? o.outline_band : 0.0f);
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, o.photo);
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_BUFFER, o.textured_texture);
+      glActiveTexture(GL_TEXTURE3);
+      glBindTexture(GL_TEXTURE_2D, o.outside);
+      glActiveTexture(GL_TEXTURE0);
+      glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    }
+    bind_cameras(cameras_);
+    glDepthFunc(GL_LESS);
+  }
   glDisable(GL_POLYGON_OFFSET_FILL);
   if (options.wireframe) {
     program_->set("u_mode", 2);

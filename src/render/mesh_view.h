@@ -61,9 +61,31 @@ public:
   void set_subject_distance(int width, int height, const std::vector<float>& distance);
   static constexpr float kOutlineBand = 1.5f; ///< photo pixels
 
+  /// Further photos, drawn over the one in front on the faces each textures
+  /// (its own per-vertex cameras and face flags), so that the model wears
+  /// every photo at once. Their faces should not be the front photo's.
+  void set_other_photo_count(int count);
+  [[nodiscard]] int other_photo_count() const { return static_cast<int>(others_.size()); }
+  /// Photo i's picture (RGBA rows top first) and its subject's distance field
+  /// (as set_subject_distance; empty for none).
+  void set_other_photo(int i, int width, int height, const std::vector<std::uint8_t>& rgba,
+                       const std::vector<float>& subject_distance);
+  /// Photo i's #V x 8 packed cameras and #F flags (1: the face wears it).
+  void set_other_photo_shape(int i, SharedArray<float> cameras, SharedArray<std::uint8_t> textured);
+
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
 
 private:
+  struct OtherPhoto {
+    unsigned cameras = 0, textured_buffer = 0, textured_texture = 0, photo = 0, outside = 0;
+    SharedArray<float> cameras_sent;
+    SharedArray<std::uint8_t> textured_sent;
+    glm::vec2 size{1, 1};
+    float outline_band = 0;
+  };
+  std::vector<OtherPhoto> others_;
+  void bind_cameras(unsigned buffer) const;
+
   std::unique_ptr<GlProgram> program_;
   unsigned vao_ = 0, positions_ = 0, normals_ = 0, cameras_ = 0, indices_ = 0;
   unsigned textured_buffer_ = 0, textured_texture_ = 0, stretch_buffer_ = 0, stretch_texture_ = 0;

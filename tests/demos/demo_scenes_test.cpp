@@ -53,8 +53,10 @@ protected:
     // test command fetches them and sets MORPHOTEX_REQUIRE_ASSETS, so there a
     // missing asset fails instead of skipping.
     const json scene = json::parse(std::ifstream(examples / (GetParam() + ".json")));
-    for (const char* key : {"mesh", "image"}) {
-      const fs::path asset = examples / scene[key].get<std::string>();
+    // A scene of several photos names its first photo's image in "photos".
+    const json& photo = scene.contains("photos") ? scene["photos"][0] : scene;
+    for (const fs::path& entry : {fs::path(scene["mesh"].get<std::string>()), fs::path(photo["image"].get<std::string>())}) {
+      const fs::path asset = examples / entry;
       if (fs::exists(asset)) continue;
       if (std::getenv("MORPHOTEX_REQUIRE_ASSETS")) FAIL() << asset << " is missing: run scripts/fetch-assets.sh";
       GTEST_SKIP() << asset << " is missing: run scripts/fetch-assets.sh";

@@ -23,8 +23,9 @@ const fs::path examples = fs::path(MORPHOTEX_SOURCE_DIR) / "examples";
 
 bool assets_present(const std::string& demo) {
   const auto scene = nlohmann::json::parse(std::ifstream(examples / (demo + ".json")));
+  const auto& photo = scene.contains("photos") ? scene["photos"][0] : scene; // several photos: the first's image
   return fs::exists(examples / scene["mesh"].get<std::string>()) &&
-         fs::exists(examples / scene["image"].get<std::string>());
+         fs::exists(examples / photo["image"].get<std::string>());
 }
 
 class DemoInViewer : public ::testing::TestWithParam<std::string> {};

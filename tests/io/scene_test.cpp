@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <iterator>
 #include <random>
@@ -412,5 +414,127 @@ TEST(SceneIo, SeveralPhotosRoundTripAndOnePhotoIsWrittenAsAlways) {
   bad = doc;
   bad["photos"][1].erase("image");
   refused(bad, "photo 1, \"image\" must be a file name");
+  fs::remove_all(dir);
+}
+
+namespace {
+
+/// The bent-tube scene's mesh and photo in `dir`, and the "features" list of its scene.
+nlohmann::json write_tube(const fs::path& dir, const core::SyntheticScene& tube) {
+  io::save_mesh((dir / "m.off").string(), tube.problem.mesh);
+  io::save_png((dir / "front.png").string(),
+               io::Image{tube.problem.image_width, tube.problem.image_height, tube.rgba, true});
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& f : tube.problem.features)
+    list.push_back({{"vertex", f.point.vertices(0)}, {"pixel", {f.pixel.x(), f.pixel.y()}}, {"name", "f"}});
+  return list;
+}
+
+} // namespace
+
+TEST(SceneIo, AMirroredPhotoIsItsSourceFlippedWithTheFeaturesOnTheSymmetricPoints) {
+  const fs::path dir = fresh_folder("mirror");
+  const auto tube = core::make_bent_tube_scene({.segments = 24, .rings = 16, .width = 320, .height = 240});
+  // The capsule is symmetric across every plane through its axis: the
+  // scene says which one, the plane of the photo's bend (z), which the
+  // photo sees from one side.
+  const Eigen::MatrixXd& V = tube.problem.mesh.V;
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d middle = (V.colwise().maxCoeff() + V.colwise().minCoeff()).transpose() / 2;
+  const double offset = n.dot(middle);
+  const nlohmann::json doc = {
+      {"mesh", "m.off"},
+      {"photos", {{{"image", "front.png"}, {"features", write_tube(dir, tube)}}, {{"mirror_of", 0}}}},
+      {"symmetry", {{"plane", {n.x(), n.y(), n.z(), offset}}}}};
+  std::ofstream(dir / "mirror.json") << doc.dump(1);
+  const io::Scene scene = io::load_scene((dir / "mirror.json").string());
+  ASSERT_EQ(scene.photo_count(), 2);
+  const io::ScenePhoto& source = scene;
+  const io::ScenePhoto& mirror = scene.more_photos[0];
+  ASSERT_EQ(mirror.image.width, 320);
+  ASSERT_EQ(mirror.image.height, 240);
+  for (const auto [x, y] : {std::pair{0, 0}, std::pair{17, 100}, std::pair{160, 120}, std::pair{319, 239}})
+    for (int c = 0; c < 4; ++c)
+      EXPECT_EQ(mirror.image.rgba[(y * 320 + x) * 4 + c], source.image.rgba[(y * 320 + (319 - x)) * 4 + c]);
+  ASSERT_EQ(mirror.features.size(), source.features.size());
+  ASSERT_TRUE(scene.symmetry);
+  EXPECT_FALSE(scene.symmetry->detected);
+  EXPECT_GT(scene.symmetry->symmetry.matched, 0.99);
+  const core::SymmetryPlane plane{n, offset};
+  const auto points = io::to_features(scene, source), images = io::to_features(scene, mirror);
+  const double diag = (scene.mesh.V.colwise().maxCoeff() - scene.mesh.V.colwise().minCoeff()).norm();
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    EXPECT_DOUBLE_EQ(images[j].pixel.x(), 320 - points[j].pixel.x());
+    EXPECT_DOUBLE_EQ(images[j].pixel.y(), points[j].pixel.y());
+    const Eigen::Vector3d reflected = plane.reflect(points[j].point.position(scene.mesh.V));
+    EXPECT_LT((images[j].point.position(scene.mesh.V) - reflected).norm(), 0.01 * diag) << "feature " << j;
+    EXPECT_EQ(mirror.features[j].name, "f");
+  }
+  EXPECT_EQ(scene.input_files().size(), 3u) << "a mirror reads no file of its own";
+
+  // Saved as the entry it was, read back the same.
+  io::save_scene((dir / "again.json").string(), scene);
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(dir / "again.json"));
+  EXPECT_EQ(saved["photos"][1], nlohmann::json({{"mirror_of", 0}}));
+  ASSERT_TRUE(saved.contains("symmetry"));
+  const io::Scene back = io::load_scene((dir / "again.json").string());
+  ASSERT_EQ(back.more_photos[0].features.size(), mirror.features.size());
+  EXPECT_EQ(back.more_photos[0].features[3].face, mirror.features[3].face);
+
+  // The mirrored photo textures the side photo 0 cannot see.
+  core::SolverParams params;
+  io::apply_scene_params(scene, params);
+  core::Solver solver(io::to_problem(scene), params);
+  std::optional<core::Snapshot> snap;
+  while (!solver.converged() && solver.iteration() < 10) snap = solver.step();
+  ASSERT_TRUE(snap);
+  const Eigen::Vector3d towards_photo = -snap->global_camera.view_direction().normalized();
+  const Eigen::Vector3d towards_mirror = -snap->global_camera_of(1).view_direction().normalized();
+  int far = 0, far_mirrored = 0, far_first = 0, near = 0, near_first = 0;
+  for (Eigen::Index f = 0; f < scene.mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = snap->V.row(scene.mesh.F(f, 0)), b = snap->V.row(scene.mesh.F(f, 1)),
+                          c = snap->V.row(scene.mesh.F(f, 2));
+    const Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+    const double facing = normal.dot(towards_photo);
+    const int photo = snap->face_photo[static_cast<std::size_t>(f)];
+    if (facing < -0.3 && normal.dot(towards_mirror) > 0.5) ++far, far_mirrored += photo == 1;
+    if (facing < -0.3) far_first += photo == 0;
+    if (facing > 0.5) ++near, near_first += photo == 0;
+  }
+  ASSERT_GT(far, 20);
+  EXPECT_GT(far_mirrored, 0.8 * far) << far_mirrored << " of " << far << " faces turned away from photo 0 and towards its mirror";
+  EXPECT_GT(near_first, 0.8 * near) << near_first << " of " << near << " faces facing photo 0";
+  EXPECT_EQ(far_first, 0) << "photo 0 sees none of the faces turned away from it";
+  fs::remove_all(dir);
+}
+
+TEST(SceneIo, AMirrorThatCannotBeIsRefusedSayingWhy) {
+  const fs::path dir = fresh_folder("mirror_refused");
+  const auto tube = core::make_bent_tube_scene({.segments = 24, .rings = 16, .width = 320, .height = 240});
+  const nlohmann::json features = write_tube(dir, tube);
+  const auto refused = [&](const nlohmann::json& bad, const std::string& expected) {
+    std::ofstream(dir / "bad.json") << bad.dump();
+    try {
+      (void)io::load_scene((dir / "bad.json").string());
+      ADD_FAILURE() << "taken: " << bad.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    }
+  };
+  const nlohmann::json front = {{"image", "front.png"}, {"features", features}};
+  refused({{"mesh", "m.off"}, {"photos", {{{"mirror_of", 0}}}}}, "photo 0, \"mirror_of\": the first photo");
+  refused({{"mesh", "m.off"}, {"photos", {front, {{"mirror_of", 1}}}}}, "must name an earlier photo (0 to 0), not 1");
+  refused({{"mesh", "m.off"}, {"photos", {front, {{"mirror_of", 0}}, {{"mirror_of", 1}}}}},
+          "photo 2, \"mirror_of\": photo 1 is a mirror itself; mirror photo 0 instead");
+  refused({{"mesh", "m.off"}, {"photos", {front, {{"mirror_of", 0}, {"image", "front.png"}}}}},
+          "\"image\" comes from photo 0 in a mirrored photo");
+  refused({{"mesh", "m.off"}, {"photos", {front, {{"mirror_of", 0}}}}, {"symmetry", {{"plane", {0, 0, 0, 1}}}}},
+          "symmetry.plane: its normal (the first three numbers) is zero");
+  // A plane across the tube's length, past its end, maps none of it onto itself.
+  const Eigen::MatrixXd& V = tube.problem.mesh.V;
+  const double across = V.col(0).maxCoeff() + 0.1 * (V.col(0).maxCoeff() - V.col(0).minCoeff());
+  refused({{"mesh", "m.off"}, {"photos", {front, {{"mirror_of", 0}}}}, {"symmetry", {{"plane", {1, 0, 0, across}}}}},
+          "the mesh is not symmetric enough: the scene's symmetry plane maps");
   fs::remove_all(dir);
 }
