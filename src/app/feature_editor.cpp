@@ -51,30 +51,51 @@ void FeatureEditor::change_params(const core::SolverParams& before, const core::
   params_ = after;
 }
 
+void FeatureEditor::set_derived(int photo, bool derived) {
+  if (photo < 0) return;
+  if (derived_.size() <= static_cast<std::size_t>(photo)) derived_.resize(static_cast<std::size_t>(photo) + 1, false);
+  derived_[static_cast<std::size_t>(photo)] = derived;
+}
+
+bool FeatureEditor::derived(int photo) const {
+  return photo >= 0 && static_cast<std::size_t>(photo) < derived_.size() && derived_[static_cast<std::size_t>(photo)];
+}
+
+void FeatureEditor::set_derived_features(int photo, Features features) {
+  if (photo < 0 || photo >= photo_count()) return;
+  photos_[static_cast<std::size_t>(photo)].features = std::move(features);
+  ++revision_;
+}
+
 void FeatureEditor::add(const io::FeatureSpec& feature) {
+  if (active_is_derived()) return;
   record();
   edited().push_back(feature);
 }
 
 void FeatureEditor::remove(int index) {
+  if (active_is_derived()) return;
   if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
   edited().erase(edited().begin() + index);
 }
 
 void FeatureEditor::move_pixel(int index, const Eigen::Vector2d& pixel) {
+  if (active_is_derived()) return;
   if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
   edited()[index].pixel = pixel;
 }
 
 void FeatureEditor::rename(int index, const std::string& name) {
+  if (active_is_derived()) return;
   if (index < 0 || index >= static_cast<int>(features().size()) || features()[index].name == name) return;
   record();
   edited()[index].name = name;
 }
 
 void FeatureEditor::move_point(int index, int face, const Eigen::Vector3d& bary) {
+  if (active_is_derived()) return;
   if (index < 0 || index >= static_cast<int>(features().size())) return;
   record();
   edited()[index].vertex.reset();
@@ -83,29 +104,34 @@ void FeatureEditor::move_point(int index, int face, const Eigen::Vector3d& bary)
 }
 
 void FeatureEditor::preview(Features features) {
+  if (active_is_derived()) return;
   edited() = std::move(features);
   ++revision_;
 }
 
 void FeatureEditor::commit_drag(const Features& before) {
+  if (active_is_derived()) return;
   State was = state();
   was.photos[static_cast<std::size_t>(active_)].features = before;
   push_undo(std::move(was));
 }
 
 void FeatureEditor::add_mask_polygon(io::MaskPolygon polygon) {
+  if (active_is_derived()) return;
   if (polygon.size() < 3) return;
   record();
   photos_[static_cast<std::size_t>(active_)].mask.push_back(std::move(polygon));
 }
 
 void FeatureEditor::clear_mask() {
+  if (active_is_derived()) return;
   if (mask().empty()) return;
   record();
   photos_[static_cast<std::size_t>(active_)].mask.clear();
 }
 
 void FeatureEditor::replace_all(Features features, Mask mask) {
+  if (active_is_derived()) return;
   record();
   photos_[static_cast<std::size_t>(active_)] = {std::move(features), std::move(mask)};
 }

@@ -36,6 +36,14 @@ public:
   [[nodiscard]] const Mask& mask() const { return photos_[static_cast<std::size_t>(active_)].mask; }
   [[nodiscard]] const Mask& mask(int photo) const { return photos_[static_cast<std::size_t>(photo)].mask; }
 
+  /// A derived photo (a mirror image, io::ScenePhoto::mirror_of) takes its
+  /// pairs from another: edits while it is active change nothing, and
+  /// set_derived_features replaces its pairs outside the history.
+  void set_derived(int photo, bool derived);
+  [[nodiscard]] bool derived(int photo) const;
+  [[nodiscard]] bool active_is_derived() const { return derived(active_); }
+  void set_derived_features(int photo, Features features);
+
   void add(const io::FeatureSpec& feature);
   void remove(int index);
   void move_pixel(int index, const Eigen::Vector2d& pixel);
@@ -85,6 +93,7 @@ private:
   void push_undo(State before);
   [[nodiscard]] Features& edited() { return photos_[static_cast<std::size_t>(active_)].features; }
   std::vector<PhotoEdits> photos_{1};
+  std::vector<bool> derived_;
   int active_ = 0;
   std::optional<core::SolverParams> params_;
   std::vector<State> undo_, redo_;

@@ -131,9 +131,11 @@ void PhotoPanel::build_tabs(SceneModel& model, int& selected) {
   int clicked = -1;
   if (ImGui::BeginTabBar("photos")) {
     for (int k = 0; k < scene.photo_count(); ++k) {
+      const auto& of = scene.photo_at(k).mirror_of;
       const std::string label = "photo " + std::to_string(k) + ": " +
-                                std::filesystem::path(scene.photo_at(k).image_path).filename().string() + " (" +
-                                std::to_string(model.editor().features(k).size()) + " pairs)###photo" +
+                                (of ? "mirror of photo " + std::to_string(*of)
+                                    : std::filesystem::path(scene.photo_at(k).image_path).filename().string()) +
+                                " (" + std::to_string(model.editor().features(k).size()) + " pairs)###photo" +
                                 std::to_string(k);
       if (ImGui::BeginTabItem(label.c_str(), nullptr, forced && k == active ? ImGuiTabItemFlags_SetSelected : 0)) {
         if (!forced && k != active) clicked = k;
@@ -144,6 +146,8 @@ void PhotoPanel::build_tabs(SceneModel& model, int& selected) {
     ImGui::EndTabBar();
   }
   shown_photo_ = active;
+  if (const auto& of = scene.photo_at(active).mirror_of)
+    ImGui::TextDisabled("Photo %d's mirror image: its pairs follow photo %d's (edit them there)", *of, *of);
   if (clicked >= 0) {
     stop_drawing();
     dragged_ = -1;

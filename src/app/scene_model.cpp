@@ -28,6 +28,8 @@ void SceneModel::adopt_scene(io::Scene scene) {
     masks.push_back(scene_.photo_at(k).mask.polygons);
   }
   editor_.reset_photos(std::move(features), std::move(masks));
+  for (int k = 0; k < std::max(scene_.photo_count(), 16); ++k)
+    editor_.set_derived(k, k < scene_.photo_count() && scene_.photo_at(k).mirror_of.has_value());
   // A scene brings its own params (what was tuned and saved with it); the rest are the defaults.
   const bool deform = params_.deform;
   params_ = core::SolverParams{};
@@ -187,12 +189,32 @@ bool SceneModel::restore_autosave() {
   }
 }
 
+void SceneModel::follow_mirrors(std::vector<int>& edited, bool photo_changed) {
+  if (!scene_.symmetry) return;
+  bool source_edited = photo_changed;
+  for (const int k : edited) source_edited |= !scene_.photo_at(k).mirror_of;
+  if (!source_edited) return;
+  try {
+    io::update_mirrors(scene_);
+  } catch (const std::exception& e) {
+    say(describe(e));
+    return;
+  }
+  for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k) {
+    if (!scene_.photo_at(k).mirror_of) continue;
+    editor_.set_derived_features(k, scene_.photo_at(k).features);
+    if (std::find(edited.begin(), edited.end(), k) == edited.end()) edited.push_back(k);
+  }
+  if (photo_changed) on_photo_changed(); // the mirrors' pictures follow the subject drawn
+}
+
 void SceneModel::restart(bool from_original, bool photo_changed) {
   // The photos whose pairs changed since the worker was last told.
   std::vector<int> edited;
   for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
     if (!same_features(scene_.photo_at(k).features, editor_.features(k))) edited.push_back(k);
   take_editor_features();
+  follow_mirrors(edited, photo_changed);
   write_autosave();
   try {
     // An edit goes to the worker's living solver as features only; a scene,

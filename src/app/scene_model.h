@@ -32,6 +32,10 @@ public:
   /// Sends the current features and parameters to the worker (and the
   /// photo's subject when the mask changed), running it unless paused.
   void restart(bool from_original, bool photo_changed = false);
+  /// Mirrored photos follow the photos they mirror (io::update_mirrors): after
+  /// an edit of a source, their pairs (and pictures, with the subject) are
+  /// made again and added to `edited`.
+  void follow_mirrors(std::vector<int>& edited, bool photo_changed);
   /// Takes the worker's newest snapshot when should_adopt allows it; true when it did.
   bool take_snapshot();
   /// The worker has a snapshot that take_snapshot would take.

@@ -123,6 +123,12 @@ void Viewer::build_ui() {
     frame.pair_pending = pending_.has_value();
     frame.feature_uv = [this](const io::FeatureSpec& f) { return feature_uv(f); };
     frame.finish_pair = [this](const Eigen::Vector2d& pixel) {
+      if (const auto& of = active_photo().mirror_of) {
+        say("photo " + std::to_string(active_photo_index()) + " is photo " + std::to_string(*of) +
+            "'s mirror image: its pairs follow photo " + std::to_string(*of) + "'s; make the pair there");
+        end_pair();
+        return;
+      }
       io::FeatureSpec spec;
       spec.face = pending_->face;
       spec.bary = pending_->bary;

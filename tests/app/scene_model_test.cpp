@@ -526,3 +526,55 @@ TEST(SceneModel, ASubjectOutlineDrawnOnTheSecondPhotoReachesTheRunningSolve) {
   model.flush_autosave();
   fs::remove_all(dir);
 }
+
+// A mirrored photo's pairs are its source's, mirrored: an edit of the source
+// reaches them (and the solve), an edit on the mirror's tab changes nothing,
+// and the save keeps the mirror as the entry it is.
+TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
+  const fs::path dir = fresh("mirror");
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  made.more_photos.emplace_back().mirror_of = 0;
+  const Eigen::MatrixXd& V = made.mesh.V;
+  made.symmetry_plane = core::SymmetryPlane{Eigen::Vector3d::UnitZ(), (V.col(2).maxCoeff() + V.col(2).minCoeff()) / 2};
+  io::save_scene((dir / "a.json").string(), made);
+
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  const std::size_t pairs = model.scene().features.size();
+  ASSERT_EQ(model.scene().photo_at(1).features.size(), pairs);
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+
+  // On the mirror's tab, an edit is no edit.
+  model.set_active_photo(1);
+  model.editor().add(made.features[0]);
+  model.editor().remove(0);
+  EXPECT_EQ(model.editor().features().size(), pairs);
+  EXPECT_FALSE(model.editor().can_undo());
+
+  // An edit of photo 0 reaches its mirror, mirrored, and the solve takes both.
+  model.set_active_photo(0);
+  model.editor().move_pixel(0, Eigen::Vector2d(100.25, 50.5));
+  model.editor().remove(1);
+  model.restart(false);
+  const io::ScenePhoto& mirror = model.scene().photo_at(1);
+  ASSERT_EQ(mirror.features.size(), pairs - 1);
+  EXPECT_DOUBLE_EQ(mirror.features[0].pixel.x(), 320 - 100.25);
+  EXPECT_DOUBLE_EQ(mirror.features[0].pixel.y(), 50.5);
+  EXPECT_EQ(model.editor().features(1).size(), pairs - 1) << "the mirror's tab shows them";
+  ASSERT_TRUE(wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  }));
+  EXPECT_EQ(model.worker().status().error, "");
+
+  ASSERT_TRUE(model.write_scene());
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(dir / "a.json"));
+  ASSERT_EQ(saved["photos"].size(), 2u);
+  EXPECT_EQ(saved["photos"][1], nlohmann::json({{"mirror_of", 0}}));
+  EXPECT_EQ(saved["photos"][0]["features"].size(), pairs - 1);
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
