@@ -3,6 +3,7 @@
 in vec3 v_normal;
 in vec3 v_view_position;
 in vec2 v_uv;
+in vec4 v_fill;
 
 uniform sampler2D u_photo;
 uniform usamplerBuffer u_face_textured; // 1 per face: gets the photo
@@ -10,6 +11,7 @@ uniform samplerBuffer u_face_stretch;   // log2 area stretch per face
 uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass),
                                         // 3 a further photo: only the faces it textures
 uniform vec3 u_untextured_colour;
+uniform bool u_fill;                    // faces no photo textures take the fill's colour
 uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
 uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
 uniform vec3 u_flat_colour;
@@ -30,8 +32,10 @@ void main() {
   vec3 to_eye = normalize(-v_view_position);
   if (!gl_FrontFacing) n = -n;
   bool textured = texelFetch(u_face_textured, gl_PrimitiveID).r != 0u;
+  // Where no photo reaches: the fill where every corner has its colour, grey elsewhere.
+  vec3 bare = u_fill && v_fill.a > 0.999 ? v_fill.rgb : u_untextured_colour;
   if (u_mode == 3 && (!textured || !gl_FrontFacing)) discard;
-  vec3 albedo = u_untextured_colour;
+  vec3 albedo = bare;
   if (u_mode == 1) {
     albedo = heat(texelFetch(u_face_stretch, gl_PrimitiveID).r);
   } else if (textured && gl_FrontFacing) {
@@ -39,7 +43,7 @@ void main() {
     // its outline the fragment fades to the untextured colour.
     float keep = 1.0;
     if (u_outline_band > 0.0) keep = 1.0 - smoothstep(0.0, u_outline_band, texture(u_outside, v_uv).r);
-    albedo = mix(u_untextured_colour, texture(u_photo, v_uv).rgb, keep);
+    albedo = mix(bare, texture(u_photo, v_uv).rgb, keep);
   } else if (!gl_FrontFacing) {
     albedo = vec3(0.35, 0.30, 0.40);
   }

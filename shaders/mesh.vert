@@ -5,6 +5,7 @@ layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec4 a_camera_row0; // m00 m01 m02 c0
 layout(location = 3) in vec4 a_camera_row1; // m10 m11 m12 c1
+layout(location = 4) in vec4 a_fill;        // the fill's colour (alpha 1 where it has one)
 
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
@@ -13,6 +14,7 @@ uniform vec2 u_photo_size; // pixels
 out vec3 v_normal;
 out vec3 v_view_position;
 out vec2 v_uv;
+out vec4 v_fill;
 // Equal depths in every pass: further photos are drawn over the first with GL_LEQUAL.
 invariant gl_Position;
 
@@ -23,5 +25,6 @@ void main() {
   vec2 pixel = vec2(dot(a_camera_row0.xyz, a_position) + a_camera_row0.w,
                     dot(a_camera_row1.xyz, a_position) + a_camera_row1.w);
   v_uv = pixel / u_photo_size; // rows are uploaded top first, so t = y / H
+  v_fill = a_fill;
   gl_Position = u_projection * view_position;
 }

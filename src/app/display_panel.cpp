@@ -15,6 +15,9 @@ bool DisplayPanel::build(DisplaySettings& display) {
   const bool photos_toggled = ImGui::Checkbox("every photo on the model", &display.every_photo);
   hint("With several photos: each face wears the photo that sees it best.\n"
        "Off: only the photo in front (its tab), on every face it textures");
+  const bool fill_toggled = ImGui::Checkbox("fill what no photo sees", &display.draw.fill);
+  hint("Faces no photo textures take the colours around them (a smooth diffusion from the textured faces).\n"
+       "Off: they stay grey, which shows what the photos do not reach");
   ImGui::Checkbox("feature markers", &display.show_markers);
   hint("Numbered markers on the mesh (faint when behind the surface); drag one to move it");
   ImGui::Checkbox("texture ends at the outline", &display.draw.fragment_outline);
@@ -36,7 +39,7 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &display.screenshot_transparent);
   hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
-  return original_toggled || photos_toggled;
+  return original_toggled || photos_toggled || fill_toggled;
 }
 
 } // namespace morphotex::app

@@ -93,6 +93,9 @@ std::vector<float> subject_distance(const io::Image& image) {
 } // namespace
 
 void Viewer::upload_photo() {
+  cancel_fill(); // the job reads the photos about to change
+  fill_photos_.clear();
+  for (int k = 0; k < scene_.photo_count(); ++k) fill_photos_.push_back(scene_.photo_at(k).image);
   const io::ScenePhoto& photo = active_photo();
   const io::Image& image = photo.image;
   view_->set_photo(image.width, image.height, image.rgba);
@@ -115,8 +118,68 @@ void Viewer::upload_photo() {
 
 
 
+void Viewer::cancel_fill() {
+  if (fill_job_.valid()) fill_job_.wait();
+  fill_job_ = {};
+  fill_stale_ = false;
+}
+
+void Viewer::request_fill() {
+  if (!display_.draw.fill || !snapshot_ || !view_) return;
+  if (fill_job_.valid()) {
+    fill_stale_ = true;
+    return;
+  }
+  std::vector<std::int8_t> face_photo = snapshot_->face_photo;
+  if (snapshot_->photo_count() == 1 || face_photo.size() != snapshot_->textured.size()) {
+    face_photo.assign(snapshot_->textured.size(), -1);
+    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = snapshot_->textured[f] ? 0 : -1;
+  }
+  std::vector<Eigen::MatrixXd> uvs;
+  for (int k = 0; k < snapshot_->photo_count() && k < static_cast<int>(fill_photos_.size()); ++k)
+    uvs.push_back(snapshot_->uv_of(k));
+  fill_job_ = std::async(std::launch::async, [F = scene_.mesh.F, n = snapshot_->V.rows(), face_photo = std::move(face_photo),
+                                              uvs = std::move(uvs), photos = &fill_photos_] {
+    std::vector<const Eigen::MatrixXd*> uv_of;
+    std::vector<core::PhotoPixels> pixels;
+    for (std::size_t k = 0; k < uvs.size(); ++k) {
+      uv_of.push_back(&uvs[k]);
+      pixels.push_back({(*photos)[k].width, (*photos)[k].height, (*photos)[k].rgba.data()});
+    }
+    core::SurfaceFill fill = core::fill_surface(F, n, face_photo, uv_of, pixels);
+    glfwPostEmptyEvent(); // wake the render loop to show it
+    return fill;
+  });
+}
+
+bool Viewer::take_fill(bool wait) {
+  if (!fill_job_.valid()) return false;
+  if (!wait && fill_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  core::SurfaceFill fill;
+  try {
+    fill = fill_job_.get();
+  } catch (const std::exception& e) {
+    say("fill: " + describe(e));
+    return false;
+  }
+  if (fill.colour.rows() == scene_.mesh.V.rows() && display_.draw.fill) {
+    std::vector<float> rgba(static_cast<std::size_t>(fill.colour.rows()) * 4);
+    for (Eigen::Index v = 0; v < fill.colour.rows(); ++v) {
+      for (int c = 0; c < 3; ++c) rgba[static_cast<std::size_t>(v) * 4 + c] = fill.colour(v, c);
+      rgba[static_cast<std::size_t>(v) * 4 + 3] = fill.coloured[static_cast<std::size_t>(v)] ? 1.0f : 0.0f;
+    }
+    view_->set_fill(rgba);
+  }
+  if (fill_stale_) {
+    fill_stale_ = false;
+    request_fill();
+  }
+  return true;
+}
+
 bool Viewer::poll_solver() {
   if (finish_loading()) return true;
+  const bool filled = take_fill();
   const bool first = !snapshot_;
   const bool adopted = take_snapshot();
   if (adopted) {
@@ -124,7 +187,7 @@ bool Viewer::poll_solver() {
     upload();
   }
   report_worker_error();
-  return adopted;
+  return adopted || filled;
 }
 
 void Viewer::upload_original() {
@@ -182,6 +245,10 @@ void Viewer::upload() {
   }
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();
+  if (display_.draw.fill)
+    request_fill();
+  else
+    view_->set_fill({});
 }
 
 void Viewer::save_scene() {

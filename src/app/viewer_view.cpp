@@ -182,6 +182,7 @@ void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const 
 
 void Viewer::save_screenshot(const std::string& path, int width, int height, bool transparent) {
   io::check_output_file(path, input_files(true));
+  take_fill(true); // the picture shows the fill of the shape it shows
   render::OffscreenTarget target(width, height);
   render_to(target, transparent);
   io::Image image{width, height, target.read_rgba(), transparent};

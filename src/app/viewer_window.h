@@ -27,6 +27,7 @@
 #include "app/solver_panel.h"
 #include "app/solver_worker.h"
 #include "core/contour.h"
+#include "core/fill.h"
 #include "core/solver.h"
 #include "io/scene.h"
 #include "render/mesh_view.h"
@@ -228,6 +229,18 @@ private:
   std::vector<std::pair<std::string, std::filesystem::path>> demos_;
   core::DrawArrays original_draw_; ///< the scene's own shape as drawn (Show original), made with its first upload
   double upload_ms_ = 0;
+
+  // The fill (core::fill_surface) of the snapshot shown, made off the UI
+  // thread: a job at a time, the newest snapshot's next when one came meanwhile.
+  /// The photos as the job reads them; replaced only while no job runs
+  /// (declared first: the job, which may still read them, goes first).
+  std::vector<io::Image> fill_photos_;
+  std::future<core::SurfaceFill> fill_job_;
+  bool fill_stale_ = false;
+  void request_fill();
+  /// Uploads a finished job's colours (waiting for it with `wait`); true when it did.
+  bool take_fill(bool wait = false);
+  void cancel_fill();
 };
 
 } // namespace morphotex::app

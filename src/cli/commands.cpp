@@ -115,7 +115,22 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     record.warnings.push_back("no face is textured: no visible face of the mesh lands on the photo's subject");
     print("warning: " + record.warnings.back());
   }
-  const nlohmann::json report = io::make_report(record, last);
+  // The fill: the photos' colours diffused over what no photo textures.
+  std::optional<core::SurfaceFill> fill;
+  if (options.fill) {
+    std::vector<const Eigen::MatrixXd*> uvs;
+    std::vector<core::PhotoPixels> pixels;
+    std::vector<std::int8_t> face_photo = last.face_photo;
+    if (scene.photo_count() == 1)
+      for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
+    for (int k = 0; k < scene.photo_count(); ++k) {
+      uvs.push_back(&last.uv_of(k));
+      const io::Image& image = scene.photo_at(k).image;
+      pixels.push_back({image.width, image.height, image.rgba.data()});
+    }
+    fill = core::fill_surface(scene.mesh.F, last.V.rows(), face_photo, uvs, pixels);
+  }
+  const nlohmann::json report = io::make_report(record, last, fill ? &*fill : nullptr);
   io::Image preview;
   if (options.preview) {
     Eigen::MatrixXd pixels(scene.features.size(), 2);
@@ -127,7 +142,7 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
   for (int k = 0; k < scene.photo_count(); ++k)
     result_photos.push_back({scene.photo_at(k).image_path, &scene.photo_at(k).image});
   io::write_result(options.out, scene.mesh.F, last, result_photos, report, options.preview ? &preview : nullptr,
-                   options.glb);
+                   options.glb, fill ? &*fill : nullptr);
   std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
                 record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
                 last.textured.size(), options.out.c_str());

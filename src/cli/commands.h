@@ -27,6 +27,9 @@ struct SolveOptions {
   int threads = 0;
   bool preview = true;
   bool glb = false; ///< also write result.glb
+  /// Colour the faces no photo textures from the textured ones around them
+  /// (core::fill_surface), written as material "fill" on fill.png.
+  bool fill = false;
   int preview_width = 0, preview_height = 0; ///< 0: the default size
 };
 

@@ -108,6 +108,9 @@ int main(int argc, char** argv) {
   bool no_preview = false;
   solve_cmd->add_flag("--no-preview", no_preview, "Do not render DIR/preview.png");
   solve_cmd->add_flag("--glb", solve.glb, "Also write DIR/result.glb (binary glTF, the photo embedded)");
+  solve_cmd->add_flag("--fill", solve.fill,
+                      "Colour the faces no photo textures from the textured ones around them (a smooth diffusion), "
+                      "as material \"fill\" on DIR/fill.png");
   std::string preview_size;
   solve_cmd->add_option("--preview-size", preview_size, "Size of DIR/preview.png, WxH (default: panels 400 pixels high)");
 

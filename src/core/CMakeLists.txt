@@ -4,6 +4,7 @@ add_library(morphotex_core
   deformation.cpp
   dense_product.cpp
   distance_cache.cpp
+  fill.cpp
   draw_arrays.cpp
   feature_term.cpp
   heat_geodesics.cpp

@@ -1,6 +1,7 @@
 add_library(morphotex_io
   atomic_output.cpp
   default_scene.cpp
+  fill_texture.cpp
   gltf_writer.cpp
   image.cpp
   text_mesh_readers.cpp

@@ -1,5 +1,7 @@
 #include "io/gltf_writer.h"
 
+#include <limits>
+
 #include "core/error.h"
 #include "core/operators.h"
 #include "io/atomic_output.h"
@@ -54,7 +56,7 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
 }
 
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result,
-               const std::vector<const Image*>& photos) {
+               const std::vector<const Image*>& photos, const FillTexture* fill) {
   const Eigen::MatrixXd& V = result.V;
   const Eigen::MatrixXd N = core::vertex_normals(V, F);
   const int n_photos = static_cast<int>(photos.size());
@@ -93,9 +95,8 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
   sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
   sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
   model.samplers.push_back(sampler);
-  for (int p = 0; p < n_photos; ++p) {
-    // The photo, embedded as PNG bytes.
-    const Image& photo = *photos[p];
+  // A picture embedded as PNG bytes, and a material that shows it.
+  const auto add_textured_material = [&](const Image& photo, const std::string& name) {
     std::vector<unsigned char> png;
     stbi_write_png_to_func(
         [](void* context, void* data, int size) {
@@ -110,17 +111,19 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
     model.bufferViews.back().target = 0;
     model.images.push_back(image);
     tinygltf::Texture texture;
-    texture.source = p;
+    texture.source = static_cast<int>(model.images.size()) - 1;
     texture.sampler = 0;
     model.textures.push_back(texture);
     tinygltf::Material material;
-    material.name = n_photos == 1 ? "photo" : "photo" + std::to_string(p);
-    material.pbrMetallicRoughness.baseColorTexture.index = p;
+    material.name = name;
+    material.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
     material.pbrMetallicRoughness.metallicFactor = 0.0;
     material.pbrMetallicRoughness.roughnessFactor = 0.9;
     material.doubleSided = false;
     model.materials.push_back(material);
-  }
+  };
+  for (int p = 0; p < n_photos; ++p) add_textured_material(*photos[p], n_photos == 1 ? "photo" : "photo" + std::to_string(p));
+  if (fill) add_textured_material(fill->image, "fill");
   tinygltf::Material grey;
   grey.name = "untextured";
   grey.pbrMetallicRoughness.baseColorFactor = {0.55, 0.55, 0.58, 1.0};
@@ -128,15 +131,59 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
   grey.pbrMetallicRoughness.roughnessFactor = 0.9;
   model.materials.push_back(grey);
 
-  // A primitive per photo with the faces it textures, then the untextured faces.
+  const int fill_material = fill ? n_photos : -1;
+  const int grey_material = fill ? n_photos + 1 : n_photos;
+  // A primitive per photo with the faces it textures, then the filled faces, then the untextured.
   const auto material_of = [&](Eigen::Index f) {
-    if (n_photos == 1) return result.textured[f] ? 0 : 1;
+    if (fill && fill->slot[static_cast<std::size_t>(f)] >= 0) return fill_material;
+    if (n_photos == 1) return result.textured[f] ? 0 : grey_material;
     const int p = result.face_photo.empty() ? -1 : result.face_photo[static_cast<std::size_t>(f)];
-    return p < 0 ? n_photos : p;
+    return p < 0 ? grey_material : p;
   };
   tinygltf::Mesh mesh;
   mesh.name = "morphotex result";
-  for (int material = 0; material <= n_photos; ++material) {
+  for (int material = 0; material <= grey_material; ++material) {
+    if (material == fill_material) {
+      // Its own corners: each filled face has its triangle in the fill's picture.
+      std::vector<float> corner_positions, corner_normals, corner_uvs;
+      std::vector<unsigned> indices;
+      for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const int slot = fill->slot[static_cast<std::size_t>(f)];
+        if (slot < 0) continue;
+        for (int k = 0; k < 3; ++k) {
+          for (int c = 0; c < 3; ++c) {
+            corner_positions.push_back(static_cast<float>(V(F(f, k), c)));
+            corner_normals.push_back(static_cast<float>(N(F(f, k), c)));
+          }
+          const Eigen::Vector2d& t = fill->uv[static_cast<std::size_t>(slot) * 3 + k];
+          corner_uvs.push_back(static_cast<float>(t.x()));
+          corner_uvs.push_back(static_cast<float>(t.y()));
+          indices.push_back(static_cast<unsigned>(indices.size()));
+        }
+      }
+      const std::size_t corners = indices.size();
+      Eigen::Vector3d c_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), c_hi = -c_lo;
+      for (std::size_t i = 0; i < corners; ++i)
+        for (int c = 0; c < 3; ++c) {
+          c_lo(c) = std::min<double>(c_lo(c), corner_positions[i * 3 + c]);
+          c_hi(c) = std::max<double>(c_hi(c), corner_positions[i * 3 + c]);
+        }
+      tinygltf::Primitive primitive;
+      primitive.attributes = {
+          {"POSITION", add_accessor(model, add_view(model, corner_positions, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, corners,
+                                    {c_lo(0), c_lo(1), c_lo(2)}, {c_hi(0), c_hi(1), c_hi(2)})},
+          {"NORMAL", add_accessor(model, add_view(model, corner_normals, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, corners)},
+          {"TEXCOORD_0", add_accessor(model, add_view(model, corner_uvs, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, corners)}};
+      primitive.indices = add_accessor(model, add_view(model, indices, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, corners);
+      primitive.material = material;
+      primitive.mode = TINYGLTF_MODE_TRIANGLES;
+      if (corners > 0) mesh.primitives.push_back(primitive);
+      continue;
+    }
     std::vector<unsigned> indices;
     for (Eigen::Index f = 0; f < F.rows(); ++f)
       if (material_of(f) == material)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/solver.h"
+#include "io/fill_texture.h"
 #include "io/image.h"
 
 #include <string>
@@ -18,8 +19,9 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
 
 /// The same for a result of several photos (photos[k] is photo k): a primitive
 /// per photo with the faces it textures (Snapshot::face_photo), each with
-/// that photo's texture coordinates and embedded photo, then the untextured faces.
+/// that photo's texture coordinates and embedded photo, then the filled faces
+/// (with `fill`: their own corners on the fill's picture), then the untextured faces.
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result,
-               const std::vector<const Image*>& photos);
+               const std::vector<const Image*>& photos, const FillTexture* fill = nullptr);
 
 } // namespace morphotex::io

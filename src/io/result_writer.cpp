@@ -1,4 +1,6 @@
 #include "io/result_writer.h"
+
+#include "io/fill_texture.h"
 #include "io/gltf_writer.h"
 
 #include "core/param_table.h"
@@ -146,7 +148,7 @@ json photo_summary(const PhotoRecord& r, const Eigen::MatrixXi& faces, const Eig
 
 } // namespace
 
-json make_report(const SolveRecord& r, const core::Snapshot& last) {
+json make_report(const SolveRecord& r, const core::Snapshot& last, const core::SurfaceFill* fill) {
   json report;
   report["format"] = kReportFormat;
   report["scene"] = r.scene_path;
@@ -233,6 +235,20 @@ json make_report(const SolveRecord& r, const core::Snapshot& last) {
       if (last.face_photo[f] >= 0) any += area(static_cast<Eigen::Index>(f));
     report["textured_area"] = any / total;
   }
+  {
+    // The surface by what colours it: a photo, the fill, or nothing.
+    const Eigen::VectorXd area = core::face_areas(last.V, r.faces);
+    const double total = std::max(area.sum(), 1e-300);
+    double photo = 0, filled = 0;
+    for (Eigen::Index f = 0; f < area.size(); ++f) {
+      const bool textured = r.more_photos.empty() ? last.textured[static_cast<std::size_t>(f)] != 0
+                                                  : last.face_photo[static_cast<std::size_t>(f)] >= 0;
+      if (textured) photo += area(f);
+      else if (fill && fill->filled[static_cast<std::size_t>(f)]) filled += area(f);
+    }
+    if (fill) report["filled_area"] = filled / total;
+    report["untextured_area"] = std::max(0.0, (total - photo - filled) / total);
+  }
   if (const auto& sym = r.symmetry) {
     // The mirror plane the mirrored photos' features went through, and how well it maps the mesh.
     const core::SymmetryPlane& plane = sym->symmetry.plane;
@@ -254,7 +270,9 @@ namespace {
 /// and untextured faces keep their (unused) vt, as results always had them.
 void write_obj_text(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                     const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
-                    const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
+                    const std::vector<std::int8_t>& face_photo, const std::string& mtllib,
+                    const FillTexture* fill = nullptr) {
+  if (fill && fill->empty()) fill = nullptr;
   const bool several = uvs.size() > 1;
   char line[160];
   const auto n = V.rows();
@@ -271,6 +289,12 @@ void write_obj_text(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::Ma
                     1.0 - (*uvs[k])(v, 1) / sizes[k][1]);
       out << line;
     }
+  // The filled faces' corners in the fill's picture, three per filled face after the photos' blocks.
+  if (fill)
+    for (const Eigen::Vector2d& t : fill->uv) {
+      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", t.x(), 1.0 - t.y());
+      out << line;
+    }
   // One normal per vertex, in the same order, so that Blender and MeshLab shade it smooth.
   const Eigen::MatrixXd N = core::vertex_normals(V, F);
   for (Eigen::Index v = 0; v < N.rows(); ++v) {
@@ -280,15 +304,23 @@ void write_obj_text(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::Ma
   // Faces keep the input order; the material switches where it changes. One
   // smoothing group: importers that go by groups, not normals (Blender's), shade it smooth too.
   out << "s 1\n";
-  int current = -2;
+  int current = -3;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int photo = face_photo[static_cast<std::size_t>(f)];
-    if (photo != current) {
-      out << "usemtl " << (photo < 0 ? "untextured" : several ? "photo" + std::to_string(photo) : "photo") << "\n";
-      current = photo;
+    const int slot = fill && photo < 0 ? fill->slot[static_cast<std::size_t>(f)] : -1;
+    const int material = slot >= 0 ? -1 : photo < 0 ? -2 : photo; // -1 fill, -2 untextured
+    if (material != current) {
+      out << "usemtl "
+          << (material == -1 ? "fill" : material == -2 ? "untextured" : several ? "photo" + std::to_string(photo) : "photo")
+          << "\n";
+      current = material;
     }
     const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
-    if (photo < 0 && several) {
+    if (slot >= 0) {
+      const long long t = static_cast<long long>(uvs.size()) * n + 3LL * slot + 1;
+      std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, t, a, b, t + 1, b, c,
+                    t + 2, c);
+    } else if (photo < 0 && several) {
       std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
     } else {
       const long long o = static_cast<long long>(std::max(photo, 0)) * n;
@@ -354,7 +386,8 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
 }
 
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
-                  const std::vector<ResultPhoto>& photos, const json& report, const Image* preview, bool glb) {
+                  const std::vector<ResultPhoto>& photos, const json& report, const Image* preview, bool glb,
+                  const core::SurfaceFill* surface_fill) {
   std::vector<std::string> inputs;
   for (const auto& p : photos) inputs.push_back(p.path);
   check_result_folder(dir, inputs);
@@ -371,20 +404,28 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
     if (ext.empty()) bytes.back().clear();
     names.push_back((several ? "photo" + std::to_string(k) : std::string("photo")) + (ext.empty() ? ".png" : ext));
   }
+  // The fill baked into a picture of its own (fill.png, material "fill").
+  const FillTexture fill = surface_fill ? bake_fill_texture(F, *surface_fill) : FillTexture{};
   std::ostringstream obj;
-  if (!several) {
+  if (!several && fill.empty()) {
     write_obj(obj, last.V, F, last.uv, last.textured, photos[0].image->width, photos[0].image->height, "result.mtl");
+  } else if (!several) {
+    std::vector<std::int8_t> face_photo(last.textured.size());
+    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
+    write_obj_text(obj, last.V, F, {&last.uv}, {{photos[0].image->width, photos[0].image->height}}, face_photo,
+                   "result.mtl", &fill);
   } else {
     std::vector<const Eigen::MatrixXd*> uvs{&last.uv};
     for (const auto& view : last.more_photos) uvs.push_back(&view.uv);
     std::vector<std::array<int, 2>> sizes;
     for (const auto& p : photos) sizes.push_back({p.image->width, p.image->height});
-    write_obj(obj, last.V, F, uvs, sizes, last.face_photo, "result.mtl");
+    write_obj_text(obj, last.V, F, uvs, sizes, last.face_photo, "result.mtl", &fill);
   }
   std::string mtl = "# morphotex materials\n";
   for (std::size_t k = 0; k < photos.size(); ++k)
     mtl += "newmtl " + (several ? "photo" + std::to_string(k) : std::string("photo")) +
            "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + names[k] + "\n\n";
+  if (!fill.empty()) mtl += "newmtl fill\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd fill.png\n\n";
   mtl += "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n";
   const std::string report_text = report.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   write_folder_atomically(dir, [&](const std::string& tmp) {
@@ -397,12 +438,13 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
       else
         write_text(folder / names[k], bytes[k]);
     }
+    if (!fill.empty()) save_png((folder / "fill.png").string(), fill.image);
     write_text(folder / "report.json", report_text);
     if (preview) save_png((folder / "preview.png").string(), *preview);
     if (glb) {
       std::vector<const Image*> images;
       for (const auto& p : photos) images.push_back(p.image);
-      write_glb((folder / "result.glb").string(), F, last, images);
+      write_glb((folder / "result.glb").string(), F, last, images, fill.empty() ? nullptr : &fill);
     }
   });
 }

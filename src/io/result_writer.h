@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/fill.h"
 #include "core/solver.h"
 #include "io/image.h"
 #include "io/scene.h"
@@ -55,7 +56,9 @@ struct SolveRecord {
 /// report.json's content. With several photos it gains "photos" (each photo's
 /// errors, IoU, camera, faces and share of the area it textures) and
 /// "textured_area"; the top-level fields stay photo 0's.
-[[nodiscard]] nlohmann::json make_report(const SolveRecord& record, const core::Snapshot& last);
+/// With `fill`, "filled_area" is the share of the surface it fills; "untextured_area" is what is left grey.
+[[nodiscard]] nlohmann::json make_report(const SolveRecord& record, const core::Snapshot& last,
+                                         const core::SurfaceFill* fill = nullptr);
 
 /// Writes result.obj (vertices in input order at their deformed positions, one
 /// vt per vertex, faces under "photo" or "untextured"), result.mtl, a copy of
@@ -78,9 +81,11 @@ struct ResultPhoto {
 /// textures it (`usemtl photo0`, `photo1`, ..., `untextured`), result.mtl with
 /// a map_Kd per photo, the photos as photo0.*, photo1.*, ... With one photo,
 /// exactly the single-photo result.
+/// \param fill where given, the faces it fills go under material "fill", on
+///        its picture (fill.png, io::bake_fill_texture) with their own corners
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::vector<ResultPhoto>& photos, const nlohmann::json& report, const Image* preview,
-                  bool glb = false);
+                  bool glb = false, const core::SurfaceFill* fill = nullptr);
 
 /// Refuses, before any work, an output folder that would lose something when
 /// replaced or cannot be written: one that contains any of the inputs, a file,

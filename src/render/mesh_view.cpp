@@ -19,9 +19,9 @@ MeshView::MeshView()
           shaders::mesh_vert, shaders::mesh_frag,
           std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
                                    "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour", "u_outside",
-                                   "u_outline_band"},
+                                   "u_outline_band", "u_fill"},
           std::vector<GlProgram::Attribute>{
-              {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}})) {
+              {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}, {"a_fill", 4}})) {
   glGenVertexArrays(1, &vao_);
   unsigned buffers[7];
   glGenBuffers(7, buffers);
@@ -52,12 +52,30 @@ MeshView::MeshView()
   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
   glEnableVertexAttribArray(3);
   glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), reinterpret_cast<void*>(4 * sizeof(float)));
+  glGenBuffers(1, &fill_);
+  glBindBuffer(GL_ARRAY_BUFFER, fill_);
+  glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
+  glBindVertexArray(0);
+}
+
+void MeshView::set_fill(const std::vector<float>& rgba) {
+  has_fill_ = !rgba.empty();
+  glBindVertexArray(vao_);
+  if (has_fill_) {
+    glBindBuffer(GL_ARRAY_BUFFER, fill_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glEnableVertexAttribArray(4);
+  } else {
+    glDisableVertexAttribArray(4);
+  }
   glBindVertexArray(0);
 }
 
 MeshView::~MeshView() {
   set_other_photo_count(0);
+  glDeleteBuffers(1, &fill_);
   unsigned buffers[] = {positions_, normals_, cameras_, indices_, textured_buffer_, stretch_buffer_};
   glDeleteBuffers(6, buffers);
   unsigned textures[] = {textured_texture_, stretch_texture_, photo_, outside_};
@@ -226,6 +244,7 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   program_->set("u_projection", projection);
   program_->set("u_photo_size", photo_size_);
   program_->set("u_untextured_colour", options.untextured_colour);
+  program_->set("u_fill", options.fill && has_fill_ ? 1 : 0);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, photo_);
   program_->set("u_photo", 0);

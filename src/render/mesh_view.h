@@ -18,6 +18,8 @@ struct DrawOptions {
   /// (see set_subject_distance), not at whole faces.
   bool fragment_outline = true;
   glm::vec3 untextured_colour{0.62f, 0.62f, 0.66f};
+  /// Faces no photo textures take the fill's colours (set_fill) where it has them.
+  bool fill = true;
 };
 
 /// GPU copy of one mesh: faces once, then shapes, cameras and visibility per
@@ -73,6 +75,11 @@ public:
   /// Photo i's #V x 8 packed cameras and #F flags (1: the face wears it).
   void set_other_photo_shape(int i, SharedArray<float> cameras, SharedArray<std::uint8_t> textured);
 
+  /// #V x 4 colours of the fill (core::fill_surface), alpha 1 where a vertex
+  /// has one; empty: none (the untextured colour everywhere).
+  void set_fill(const std::vector<float>& rgba);
+  [[nodiscard]] bool has_fill() const { return has_fill_; }
+
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
 
 private:
@@ -94,6 +101,8 @@ private:
   SharedArray<std::uint8_t> textured_sent_;
   Uploads last_uploads_;
   float outline_band_ = 0;
+  unsigned fill_ = 0;
+  bool has_fill_ = false;
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};
 };

@@ -424,3 +424,44 @@ TEST_F(SolveCommand, APhotosOwnCameraIsUsedUnlessGlobalCameraSaysFitIt) {
   EXPECT_NE(b["photos"][1]["global_camera"]["c"], camera["c"]);
   EXPECT_EQ(b["photos"][1]["global_camera"], b["photos"][0]["global_camera"]) << "the same photo, fitted alike";
 }
+
+// --fill colours what the photo does not reach: material "fill" on fill.png,
+// each filled face with corners of its own there; the report says how much.
+TEST_F(SolveCommand, FillColoursWhatThePhotoDoesNotReach) {
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "scene.json").string();
+  ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview", work_).code, 0);
+  const json plain = json::parse(slurp(out / "report.json"));
+  EXPECT_FALSE(plain.contains("filled_area"));
+  EXPECT_FALSE(fs::exists(out / "fill.png"));
+  const double untextured = plain["untextured_area"].get<double>();
+  EXPECT_GT(untextured, 0.3) << "one photo leaves the far side bare";
+
+  const Outcome r = run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview --fill --glb", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(out / "report.json"));
+  EXPECT_NEAR(report["filled_area"].get<double>(), untextured, 1e-9) << "one tube: the fill reaches all of it";
+  EXPECT_LT(report["untextured_area"].get<double>(), 1e-9);
+  const morphotex::io::Image fill = morphotex::io::load_image((out / "fill.png").string());
+  EXPECT_GT(fill.width, 0);
+  EXPECT_NE(slurp(out / "result.mtl").find("newmtl fill"), std::string::npos);
+  EXPECT_NE(slurp(out / "result.mtl").find("map_Kd fill.png"), std::string::npos);
+  // The filled faces follow "usemtl fill" and index texture coordinates past the photo's #V.
+  std::istringstream obj(slurp(out / "result.obj"));
+  std::string line, material;
+  long long vertices = 0, texcoords = 0, filled_faces = 0;
+  while (std::getline(obj, line)) {
+    if (line.rfind("v ", 0) == 0) ++vertices;
+    if (line.rfind("vt ", 0) == 0) ++texcoords;
+    if (line.rfind("usemtl ", 0) == 0) material = line.substr(7);
+    if (line.rfind("f ", 0) == 0 && material == "fill") {
+      ++filled_faces;
+      long long a = 0, ta = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "f %lld/%lld/", &a, &ta), 2) << line;
+      EXPECT_GT(ta, vertices) << line;
+    }
+  }
+  EXPECT_GT(filled_faces, 0);
+  EXPECT_EQ(texcoords, vertices + 3 * filled_faces);
+  EXPECT_EQ(slurp(out / "result.glb").substr(0, 4), "glTF");
+}
