@@ -33,9 +33,13 @@ std::vector<std::pair<std::string, fs::path>> available_demos() {
     if (p.extension() != ".json" || p.stem().extension() == ".autosave") continue;
     try {
       const auto doc = io::parse_json(p.string(), io::read_file(p.string(), "scene file", io::kMaxJsonBytes));
-      if (fs::exists(p.parent_path() / doc.at("mesh").get<std::string>()) &&
-          fs::exists(p.parent_path() / doc.at("image").get<std::string>()))
-        demos.emplace_back(p.stem().string(), p);
+      bool present = fs::exists(p.parent_path() / doc.at("mesh").get<std::string>());
+      // Every photo's image: the single-photo form's, or each of "photos" but mirrors (they have none).
+      if (!doc.contains("photos")) present = present && fs::exists(p.parent_path() / doc.at("image").get<std::string>());
+      else
+        for (const auto& photo : doc.at("photos"))
+          if (!photo.contains("mirror_of")) present = present && fs::exists(p.parent_path() / photo.at("image").get<std::string>());
+      if (present) demos.emplace_back(p.stem().string(), p);
     } catch (const std::exception&) {
       // Not a scene: not listed.
     }

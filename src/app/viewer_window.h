@@ -100,6 +100,11 @@ public:
   [[nodiscard]] bool loading() const { return loading_.valid(); }
   CameraController& camera() { return camera_; }
   void set_global_view(bool on) { display_.global_view = on; }
+  /// Faces no photo textures: the fill's colours (on) or the untextured grey.
+  void set_fill_shown(bool on) {
+    display_.draw.fill = on;
+    upload();
+  }
 
 private:
   // The scene and the solver (viewer_scene.cpp).

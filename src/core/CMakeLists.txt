@@ -9,6 +9,7 @@ add_library(morphotex_core
   feature_term.cpp
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
+  labelling.cpp
   linear_solver.cpp
   mesh.cpp
   nearest_pixel.cpp
@@ -27,5 +28,5 @@ add_library(morphotex_core
   visibility.cpp
 )
 target_include_directories(morphotex_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::cholmod morphotex::cblas morphotex::threads ${CMAKE_DL_LIBS})
+target_link_libraries(morphotex_core PUBLIC morphotex::eigen PRIVATE morphotex::graphcut morphotex::cholmod morphotex::cblas morphotex::threads ${CMAKE_DL_LIBS})
 add_library(morphotex::core ALIAS morphotex_core)

@@ -1,5 +1,7 @@
 #include "core/solver.h"
 
+#include "core/labelling.h"
+
 #include "core/distance_cache.h"
 #include "core/error.h"
 #include "core/operators.h"
@@ -328,21 +330,15 @@ struct Solver::State {
     return all;
   }
 
-  /// Face by face, the photo that textures it best: of those that texture it,
-  /// the one that gives it the most photo pixels per unit of surface area.
-  static std::vector<std::int8_t> face_photos(const std::vector<PhotoView>& views) {
-    const std::size_t faces = views.front().textured.size();
-    std::vector<std::int8_t> best(faces, -1);
-    std::vector<double> score(faces, -std::numeric_limits<double>::infinity());
-    for (std::size_t k = 0; k < views.size(); ++k) {
-      const double resolution = std::log2(std::max(views[k].global_camera.scale(), 1e-300));
-      for (std::size_t f = 0; f < faces; ++f)
-        if (views[k].textured[f] && views[k].stretch[f] + resolution > score[f]) {
-          score[f] = views[k].stretch[f] + resolution;
-          best[f] = static_cast<std::int8_t>(k);
-        }
-    }
-    return best;
+  /// Face by face, the photo it wears: a labelling that trades each photo's
+  /// pixels per unit of surface against seams (core::label_faces). A photo
+  /// that does not shape (a mirror) gives way where a real one sees as well.
+  std::vector<std::int8_t> face_photos(const Eigen::MatrixXd& V, const std::vector<PhotoView>& views) const {
+    std::vector<LabelPhoto> photos;
+    for (std::size_t k = 0; k < views.size(); ++k)
+      photos.push_back({&views[k].textured, &views[k].stretch, views[k].global_camera.scale(),
+                        params.photo(static_cast<int>(k)).shape_weight > 0 ? 0.0 : kMirrorPenalty});
+    return label_faces(V, frame.F, photos);
   }
 };
 
@@ -510,7 +506,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     snap.outline_term = outline_terms;
     snap.energy = (1 - s.params.alpha) * deformed.detail + s.params.alpha * (photo_terms + outline_terms);
     snap.normals = vertex_normals(snap.V, s.frame.F);
-    snap.face_photo = State::face_photos(views);
+    snap.face_photo = s.face_photos(snap.V, views);
     if (s.params.deform && s.params.alpha > 0)
       for (int k = 0; k < n_photos; ++k)
         if (const std::string why = s.photos[k].held(); !why.empty())

@@ -101,9 +101,11 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   const std::string scene = (dir / "scene" / "scene.json").string();
   const std::string run = "xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " + scene + " --solve --size 640x400";
   ASSERT_EQ(sh(run + " --view global --screenshot " + (dir / "global.png").string() + " >/dev/null"), 0);
-  ASSERT_EQ(sh(run + " --view back --screenshot " + (dir / "side.png").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(run + " --view back --no-fill --screenshot " + (dir / "side.png").string() + " >/dev/null"), 0);
+  ASSERT_EQ(sh(run + " --view back --screenshot " + (dir / "filled.png").string() + " >/dev/null"), 0);
   const io::Image global = io::load_image((dir / "global.png").string());
   const io::Image side = io::load_image((dir / "side.png").string());
+  const io::Image filled = io::load_image((dir / "filled.png").string());
   ASSERT_EQ(global.width, 640);
   ASSERT_EQ(global.height, 400);
   const Coverage g = measure(global), s = measure(side);
@@ -113,6 +115,10 @@ TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   // ...and from behind, the far half shows the untextured colour, not a mirrored photo.
   EXPECT_GT(s.untextured, 0.03) << "untextured " << s.untextured;
   EXPECT_LT(s.photo, 0.5 * g.photo) << "photo colours from behind " << s.photo;
+  // With the fill (the default), nothing of it is grey: the photo's colours carry on around.
+  const Coverage b = measure(filled);
+  EXPECT_LT(b.untextured, 0.2 * s.untextured) << "untextured with the fill " << b.untextured;
+  EXPECT_GT(b.photo, s.photo);
   // Transparent background: alpha 0 where nothing is drawn, opaque on the model.
   ASSERT_EQ(sh(run + " --transparent --screenshot " + (dir / "clear.png").string() + " >/dev/null"), 0);
   const io::Image clear = io::load_image((dir / "clear.png").string());
