@@ -42,10 +42,10 @@ demos=("elephant -50 10" "bull 40 10" "camel -50 10" "bottle 50 25")
 for entry in "${demos[@]}"; do
   read -r name orbit elevation <<<"$entry"
   scene="$root/examples/$name.json"
-  "$bin" solve "$scene" --out "$tmp/$name" --no-preview >"$tmp/$name.log"
+  "$bin" solve "$scene" --out "$tmp/$name" --no-preview --fill >"$tmp/$name.log"
   "$bin" solve "$scene" --out "$tmp/$name-texture-only" --no-deform --no-preview >/dev/null
   "$bin" solve "$scene" --out "$tmp/$name-features-only" --silhouette 0 --no-preview >/dev/null
-  photo=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['image'])" "$scene")
+  photo=$(python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print((s['photos'][0] if 'photos' in s else s)['image'])" "$scene")
   convert "$root/examples/$photo" -background '#292b30' -alpha remove -resize 420x360 -gravity center \
     -extent 420x360 "$tmp/$name-photo.png"
   capture "$scene" --no-deform --solve --view global --screenshot "$tmp/$name-texture-only.png"
@@ -114,7 +114,9 @@ def aspect(folder):
             ys.append(sum(m * q for m, q in zip(camera["M"][1], p)) + camera["c"][1])
     return (max(ys) - min(ys)) / (max(xs) - min(xs))
 def subject_aspect(folder):
-    w, h = subprocess.run(["convert", os.path.join(tmp, folder, "photo.png"), "-alpha", "extract", "-threshold", "50%",
+    photo = os.path.join(tmp, folder, "photo.png")
+    if not os.path.exists(photo): photo = os.path.join(tmp, folder, "photo0.png") # several photos: the first
+    w, h = subprocess.run(["convert", photo, "-alpha", "extract", "-threshold", "50%",
                            "-trim", "-format", "%w %h", "info:"], capture_output=True, text=True, check=True).stdout.split()
     return float(h) / float(w)
 def iterations(r):
@@ -125,6 +127,25 @@ for name in sys.argv[2:]:
           f"| {plain['reprojection_error']['mean']:.1f} px | {outline['reprojection_error']['mean']:.1f} px "
           f"| {iterations(plain)} | {iterations(outline)} | {subject_aspect(name):.2f} "
           f"| {aspect(name + '-features-only'):.2f} | {aspect(name):.2f} |")
+PY
+  echo
+  echo "What colours the surface (shares of the result's area, \`report.json\`'s \`textured_area\`,"
+  echo "\`filled_area\` and \`untextured_area\` with \`--fill\`): the photos (a mirrored photo counts"
+  echo "as one), the fill, nothing; and what one photo alone leaves bare:"
+  echo
+  echo "| demo | photos | textured by a photo | filled | untextured | untextured, first photo alone without fill |"
+  echo "|---|---:|---:|---:|---:|---:|"
+  python3 - "$tmp" "${demos[@]%% *}" <<'PY'
+import json, os, sys
+tmp = sys.argv[1]
+for name in sys.argv[2:]:
+    r = json.load(open(os.path.join(tmp, name, "report.json")))
+    photos = len(r.get("photos", [])) or 1
+    first = r["photos"][0]["textured_area"] if "photos" in r else r["textured_area"]
+    mirrors = sum(1 for p in r.get("photos", []) if "mirror_of" in p)
+    label = f"{photos}" + (f" ({mirrors} mirrored)" if mirrors else "")
+    print(f"| {name} | {label} | {100 * r['textured_area']:.1f} % | {100 * r['filled_area']:.1f} % "
+          f"| {100 * r['untextured_area']:.1f} % | {100 * (1 - first):.1f} % |")
 PY
 } >"$table"
 python3 - "$root/README.md" "$table" <<'PY'
