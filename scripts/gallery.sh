@@ -92,7 +92,7 @@ PY
   echo
   echo "The photo's outline: the silhouette IoU of the result seen by the global camera with the"
   echo "photo's subject (\`report.json\`'s \`silhouette_iou\`), texture only, deformed by the"
-  echo "features alone (\`--silhouette 0\`) and deformed with the outline term (the default), the"
+  echo "features alone (\`--outline 0\`) and deformed with the outline term (the default), the"
   echo "mean feature error and the iterations without and with it, and the height over the width"
   echo "of the result seen by the global camera against the subject's (its alpha's bounding box):"
   echo
@@ -141,10 +141,11 @@ tmp = sys.argv[1]
 for name in sys.argv[2:]:
     r = json.load(open(os.path.join(tmp, name, "report.json")))
     photos = len(r.get("photos", [])) or 1
-    first = r["photos"][0]["textured_area"] if "photos" in r else r["textured_area"]
+    textured = r.get("textured_area", 1 - r["filled_area"] - r["untextured_area"]) # one photo: what is left
+    first = r["photos"][0]["textured_area"] if "photos" in r else textured
     mirrors = sum(1 for p in r.get("photos", []) if "mirror_of" in p)
     label = f"{photos}" + (f" ({mirrors} mirrored)" if mirrors else "")
-    print(f"| {name} | {label} | {100 * r['textured_area']:.1f} % | {100 * r['filled_area']:.1f} % "
+    print(f"| {name} | {label} | {100 * textured:.1f} % | {100 * r['filled_area']:.1f} % "
           f"| {100 * r['untextured_area']:.1f} % | {100 * (1 - first):.1f} % |")
 PY
 } >"$table"

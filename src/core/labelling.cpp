@@ -6,6 +6,7 @@
 #include <CGAL/boost/graph/alpha_expansion_graphcut.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -43,22 +44,22 @@ std::vector<std::int8_t> label_faces(const Eigen::MatrixXd& V, const Eigen::Matr
   if (photos.size() < 2 || faces == 0) return best;
   const std::size_t none = photos.size(); // the label "no photo"
 
-  // Data costs: label by face, relative to the face's best photo.
-  std::vector<std::vector<double>> cost(photos.size() + 1, std::vector<double>(faces, kOut));
+  // Only the faces that more than one photo may texture have a choice: the
+  // others keep their one photo (leaving such a face bare costs more than any
+  // seam around it), and the cut runs on the contested faces alone, each
+  // paying the seams to its fixed neighbours in its own costs.
+  std::vector<int> index(faces, -1);
+  std::vector<std::size_t> contested;
   for (std::size_t f = 0; f < faces; ++f) {
-    if (best[f] < 0) {
-      cost[none][f] = 0;
-      continue;
-    }
-    const double top = quality(photos[static_cast<std::size_t>(best[f])], f);
-    for (std::size_t k = 0; k < photos.size(); ++k)
-      if ((*photos[k].textured)[f]) cost[k][f] = top - quality(photos[k], f);
-    cost[none][f] = settings.untextured;
+    int candidates = 0;
+    for (const auto& photo : photos) candidates += (*photo.textured)[f] ? 1 : 0;
+    if (candidates > 1) index[f] = static_cast<int>(contested.size()), contested.push_back(f);
   }
+  if (contested.empty()) return best;
 
   // Seams: the faces across each interior edge, weighted by its length.
   std::map<std::pair<int, int>, int> first_face;
-  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  std::vector<std::array<std::size_t, 2>> across;
   std::vector<double> lengths;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
@@ -66,25 +67,51 @@ std::vector<std::int8_t> label_faces(const Eigen::MatrixXd& V, const Eigen::Matr
       const auto key = std::minmax(a, b);
       const auto [it, fresh] = first_face.emplace(std::pair<int, int>(key.first, key.second), static_cast<int>(f));
       if (fresh) continue;
-      edges.emplace_back(static_cast<std::size_t>(it->second), static_cast<std::size_t>(f));
+      across.push_back({static_cast<std::size_t>(it->second), static_cast<std::size_t>(f)});
       lengths.push_back((V.row(a) - V.row(b)).norm());
     }
   double mean = 0;
   for (const double l : lengths) mean += l;
   mean = lengths.empty() ? 1 : std::max(mean / static_cast<double>(lengths.size()), 1e-300);
+
+  // Data costs of the contested faces, by label, relative to each face's best photo.
+  const std::size_t m = contested.size();
+  std::vector<std::vector<double>> cost(photos.size() + 1, std::vector<double>(m, kOut));
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t f = contested[i];
+    const double top = quality(photos[static_cast<std::size_t>(best[f])], f);
+    for (std::size_t k = 0; k < photos.size(); ++k)
+      if ((*photos[k].textured)[f]) cost[k][i] = top - quality(photos[k], f);
+    cost[none][i] = settings.untextured;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
   std::vector<double> edge_costs;
-  edge_costs.reserve(lengths.size());
-  for (const double l : lengths) edge_costs.push_back(settings.seam * l / mean);
+  for (std::size_t e = 0; e < across.size(); ++e) {
+    const double seam = settings.seam * lengths[e] / mean;
+    const int a = index[across[e][0]], b = index[across[e][1]];
+    if (a >= 0 && b >= 0) {
+      edges.emplace_back(static_cast<std::size_t>(a), static_cast<std::size_t>(b));
+      edge_costs.push_back(seam);
+    } else if (a >= 0 || b >= 0) {
+      // A seam to a fixed neighbour: paid by every label but the neighbour's.
+      const std::size_t i = static_cast<std::size_t>(a >= 0 ? a : b);
+      const int fixed = best[a >= 0 ? across[e][1] : across[e][0]];
+      const std::size_t label = fixed < 0 ? none : static_cast<std::size_t>(fixed);
+      for (std::size_t l = 0; l <= none; ++l)
+        if (l != label) cost[l][i] += seam;
+    }
+  }
 
-  std::vector<std::size_t> labels(faces);
-  for (std::size_t f = 0; f < faces; ++f) labels[f] = best[f] < 0 ? none : static_cast<std::size_t>(best[f]);
-  CGAL::alpha_expansion_graphcut(edges, edge_costs, cost, labels);
+  std::vector<std::size_t> labels(m);
+  for (std::size_t i = 0; i < m; ++i) labels[i] = static_cast<std::size_t>(best[contested[i]]);
+  CGAL::alpha_expansion_graphcut(edges, edge_costs, cost, labels, CGAL::Alpha_expansion_boost_compressed_sparse_row_tag());
 
-  std::vector<std::int8_t> out(faces);
-  for (std::size_t f = 0; f < faces; ++f) {
+  std::vector<std::int8_t> out = best;
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t f = contested[i];
     // Never a photo that may not texture the face (the cut keeps to finite costs).
-    const bool allowed = labels[f] != none && cost[labels[f]][f] < kOut;
-    out[f] = allowed ? static_cast<std::int8_t>(labels[f]) : (labels[f] == none ? std::int8_t{-1} : best[f]);
+    if (labels[i] == none) out[f] = -1;
+    else if ((*photos[labels[i]].textured)[f]) out[f] = static_cast<std::int8_t>(labels[i]);
   }
   return out;
 }
