@@ -2,11 +2,14 @@
 // Loop subdivisions (30 k, 120 k, 480 k) with 86 features, on one thread;
 // and the whole alternation, to convergence, on each demo scene in examples/.
 // scripts/bench.sh runs each size in its own process and prints the tables.
+#include "core/fill.h"
+#include "core/labelling.h"
 #include "core/operators.h"
 #include "core/parallel.h"
 #include "core/raster.h"
 #include "core/shapes.h"
 #include "core/solver.h"
+#include "io/fill_texture.h"
 #include "io/mesh_io.h"
 #include "io/scene.h"
 
@@ -18,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <chrono>
 #include <thread>
@@ -254,6 +258,52 @@ void BM_DemoSolve(benchmark::State& state) {
   state.counters["later_ms"] = later;
 }
 
+/// What textures the whole model once a demo has converged: the labelling of
+/// the faces by photo (core::label_faces), the fill (core::fill_surface) and
+/// its picture for the export (io::bake_fill_texture), on one thread.
+void BM_WholeModel(benchmark::State& state) {
+  core::set_thread_count(1);
+  const std::string name = demos.at(static_cast<std::size_t>(state.range(0)));
+  const io::Scene scene = io::load_scene(MORPHOTEX_SOURCE_DIR "/examples/" + name + ".json");
+  core::SolverParams params;
+  io::apply_scene_params(scene, params);
+  core::Solver solver(io::to_problem(scene), params);
+  std::optional<core::Snapshot> last;
+  while (!solver.converged() && solver.iteration() < params.iterations) last = solver.step();
+  std::vector<core::PhotoView> views;
+  for (int k = 0; k < last->photo_count(); ++k) views.push_back(last->photo(k));
+  std::vector<core::LabelPhoto> photos;
+  std::vector<const Eigen::MatrixXd*> uvs;
+  std::vector<core::PhotoPixels> pixels;
+  for (int k = 0; k < last->photo_count(); ++k) {
+    photos.push_back({&views[k].textured, &views[k].stretch, views[k].global_camera.scale(),
+                      params.photo(k).shape_weight > 0 ? 0.0 : core::kMirrorPenalty});
+    uvs.push_back(&views[k].uv);
+    const io::Image& image = scene.photo_at(k).image;
+    pixels.push_back({image.width, image.height, image.rgba.data()});
+  }
+  double label_ms = 0, fill_ms = 0, bake_ms = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto labels = core::label_faces(last->V, scene.mesh.F, photos);
+    const auto t1 = std::chrono::steady_clock::now();
+    const core::SurfaceFill fill = core::fill_surface(scene.mesh.F, last->V.rows(), labels, uvs, pixels);
+    const auto t2 = std::chrono::steady_clock::now();
+    const io::FillTexture texture = io::bake_fill_texture(scene.mesh.F, fill);
+    const auto t3 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(texture.image.rgba.data());
+    label_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    fill_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    bake_ms = std::chrono::duration<double, std::milli>(t3 - t2).count();
+  }
+  state.SetLabel(name);
+  state.counters["photos"] = last->photo_count();
+  state.counters["faces"] = static_cast<double>(scene.mesh.F.rows());
+  state.counters["label_ms"] = label_ms;
+  state.counters["fill_ms"] = fill_ms;
+  state.counters["bake_ms"] = bake_ms;
+}
+
 /// A solver of the lion that has made its first step (factorisations and distances done), kept per size.
 core::Solver& stepped_solver(int levels) {
   static std::map<int, std::unique_ptr<core::Solver>> solvers;
@@ -370,6 +420,7 @@ BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benc
 BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_CancelLatency)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_DemoSolve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WholeModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   core::keep_freed_memory(); // as the morphotex executable does
