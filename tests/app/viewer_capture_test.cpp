@@ -95,6 +95,37 @@ std::string slurp(const fs::path& path) {
 
 } // namespace
 
+// The model wears every photo at once: turned away from photo 0, the
+// generated tube shows its mirror image's colours where one photo leaves it grey.
+TEST(ViewerCapture, TheFarSideWearsTheMirroredPhoto) {
+  const fs::path dir = fresh("capture_mirror");
+  ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
+  const fs::path single = dir / "scene" / "scene.json";
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(single));
+  const io::Scene loaded = io::load_scene(single.string());
+  const Eigen::MatrixXd& V = loaded.mesh.V;
+  nlohmann::json photo = {{"image", doc["image"]}, {"features", doc["features"]}};
+  doc.erase("image");
+  doc.erase("features");
+  doc["photos"] = {photo, {{"mirror_of", 0}}};
+  // The tube is bent in its z = middle plane, which the photo sees from one side.
+  doc["symmetry"] = {{"plane", {0, 0, 1, (V.col(2).maxCoeff() + V.col(2).minCoeff()) / 2}}};
+  const fs::path mirrored = dir / "scene" / "mirrored.json";
+  std::ofstream(mirrored) << doc.dump(1);
+  const auto shot = [&](const fs::path& scene, const std::string& name) {
+    const std::string png = (dir / name).string();
+    EXPECT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " + scene.string() +
+                 " --solve --size 480x320 --view global --orbit 180 --no-fill --screenshot " + png + " >/dev/null"),
+              0);
+    return measure(io::load_image(png));
+  };
+  const Coverage one = shot(single, "one.png"), two = shot(mirrored, "two.png");
+  EXPECT_GT(one.untextured, 0.03) << "one photo leaves the far side grey";
+  EXPECT_LT(two.untextured, 0.5 * one.untextured) << "grey with the mirror " << two.untextured;
+  EXPECT_GT(two.photo, 2 * one.photo) << "photo colours with the mirror " << two.photo << " against " << one.photo;
+  fs::remove_all(dir);
+}
+
 TEST(ViewerCapture, ScriptedCaptureShowsTheTexturedModel) {
   const fs::path dir = fresh("capture");
   ASSERT_EQ(sh(binary() + " demo " + (dir / "scene").string() + " >/dev/null"), 0);
