@@ -60,6 +60,7 @@ void copy_photo_entries(const io::ScenePhoto& from, io::ScenePhoto& to) {
   to.mask.polygons = from.mask.polygons;
   to.camera = from.camera;
   to.params = from.params;
+  to.mirror_of = from.mirror_of; // a mirror is saved as the entry it is
 }
 
 } // namespace
@@ -71,6 +72,7 @@ io::Scene SceneModel::scene_file() const {
   file.mesh_entry = scene_.mesh_entry;
   file.mesh_path = scene_.mesh_path;
   file.params = scene_.params;
+  file.symmetry_plane = scene_.symmetry_plane;
   copy_photo_entries(scene_, file);
   for (const io::ScenePhoto& photo : scene_.more_photos) copy_photo_entries(photo, file.more_photos.emplace_back());
   // The edits as they stand, every photo's.
@@ -85,7 +87,8 @@ bool SceneModel::sync_mask() {
   bool changed = false;
   for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k) {
     io::ScenePhoto& photo = scene_.photo_at(k);
-    if (editor_.mask(k) == photo.mask.polygons) continue;
+    // A mirror's subject is its source's, mirrored (follow_mirrors), never the editor's.
+    if (photo.mirror_of || editor_.mask(k) == photo.mask.polygons) continue;
     photo.mask.polygons = editor_.mask(k);
     io::update_subject(photo);
     changed = true;
@@ -174,11 +177,19 @@ bool SceneModel::restore_autosave() {
     std::vector<FeatureEditor::Features> features;
     std::vector<FeatureEditor::Mask> masks;
     for (int k = 0; k < saved.photo_count(); ++k) {
+      if (saved.photo_at(k).mirror_of != scene_.photo_at(k).mirror_of)
+        throw InputError("its photo " + std::to_string(k) + " is " + (saved.photo_at(k).mirror_of ? "" : "not ") +
+                         "a mirror, the scene's is " + (scene_.photo_at(k).mirror_of ? "" : "not"));
       saved.photo_at(k).image = scene_.photo_at(k).image;
-      features.push_back(saved.photo_at(k).features);
-      masks.push_back(saved.photo_at(k).mask.polygons);
     }
     io::check_scene_features(saved, false);
+    // Its mirrors' pairs are its sources' pairs mirrored, through the open scene's symmetry.
+    saved.symmetry = scene_.symmetry;
+    io::update_mirrors(saved);
+    for (int k = 0; k < saved.photo_count(); ++k) {
+      features.push_back(saved.photo_at(k).features);
+      masks.push_back(saved.photo_at(k).mirror_of ? editor_.mask(k) : saved.photo_at(k).mask.polygons);
+    }
     editor_.replace_photos(std::move(features), std::move(masks)); // one undoable step, and unsaved
     sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");

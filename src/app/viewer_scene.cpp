@@ -130,10 +130,14 @@ void Viewer::request_fill() {
     fill_stale_ = true;
     return;
   }
+  // The faces as the model wears them: every photo's labelling, or the photo in front alone.
   std::vector<std::int8_t> face_photo = snapshot_->face_photo;
-  if (snapshot_->photo_count() == 1 || face_photo.size() != snapshot_->textured.size()) {
-    face_photo.assign(snapshot_->textured.size(), -1);
-    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = snapshot_->textured[f] ? 0 : -1;
+  const bool every = display_.every_photo && snapshot_->photo_count() > 1 && face_photo.size() == snapshot_->textured.size();
+  if (!every) {
+    const int k = std::min(active_photo_index(), snapshot_->photo_count() - 1);
+    const std::vector<std::uint8_t> textured = k == 0 ? snapshot_->textured : snapshot_->photo(k).textured;
+    face_photo.assign(textured.size(), -1);
+    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = textured[f] ? static_cast<std::int8_t>(k) : -1;
   }
   std::vector<Eigen::MatrixXd> uvs;
   for (int k = 0; k < snapshot_->photo_count() && k < static_cast<int>(fill_photos_.size()); ++k)
@@ -160,7 +164,6 @@ bool Viewer::take_fill(bool wait) {
     fill = fill_job_.get();
   } catch (const std::exception& e) {
     say("fill: " + describe(e));
-    return false;
   }
   if (fill.colour.rows() == scene_.mesh.V.rows() && display_.draw.fill) {
     std::vector<float> rgba(static_cast<std::size_t>(fill.colour.rows()) * 4);

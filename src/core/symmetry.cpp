@@ -84,12 +84,14 @@ SymmetryPlane refine(const Mesh& mesh, const SurfaceLocator& locator, const std:
     for (const int v : sample) {
       const Eigen::Vector3d x = mesh.V.row(v);
       const SurfaceLocator::Hit hit = locator.closest(plane.reflect(x));
+      if (hit.face < 0) continue; // a mesh without faces
       const Eigen::Vector3d q = hit.bary(0) * mesh.V.row(mesh.F(hit.face, 0)).transpose() +
                                 hit.bary(1) * mesh.V.row(mesh.F(hit.face, 1)).transpose() +
                                 hit.bary(2) * mesh.V.row(mesh.F(hit.face, 2)).transpose();
       pairs.emplace_back(x, q);
       residual.push_back(hit.distance);
     }
+    if (residual.empty()) break;
     std::vector<double> sorted = residual;
     const std::size_t keep = std::max<std::size_t>(3, sorted.size() / 2);
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(keep - 1), sorted.end());
@@ -109,11 +111,20 @@ SymmetryPlane refine(const Mesh& mesh, const SurfaceLocator& locator, const std:
 
 SurfaceLocator::SurfaceLocator(const Mesh& mesh) : V_(mesh.V), F_(mesh.F) {
   const int n = static_cast<int>(V_.rows());
-  if (n > 0) diagonal_ = std::max((V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm(), 1e-300);
-  order_.resize(static_cast<std::size_t>(n));
-  std::iota(order_.begin(), order_.end(), 0);
-  axis_.assign(static_cast<std::size_t>(n), 0);
-  build(0, n);
+  // Only vertices of faces: one of no face has no surface near it (and would widen the box).
+  std::vector<std::uint8_t> used(static_cast<std::size_t>(n), 0);
+  for (Eigen::Index f = 0; f < F_.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(F_(f, k))] = 1;
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), high = -low;
+  for (int v = 0; v < n; ++v)
+    if (used[static_cast<std::size_t>(v)]) {
+      order_.push_back(v);
+      low = low.cwiseMin(V_.row(v).transpose());
+      high = high.cwiseMax(V_.row(v).transpose());
+    }
+  if (!order_.empty()) diagonal_ = std::max((high - low).norm(), 1e-300);
+  axis_.assign(order_.size(), 0);
+  build(0, static_cast<int>(order_.size()));
   faces_start_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (Eigen::Index f = 0; f < F_.rows(); ++f)
     for (int k = 0; k < 3; ++k) ++faces_start_[static_cast<std::size_t>(F_(f, k)) + 1];
@@ -271,6 +282,7 @@ SurfacePoint mirror_point(const Mesh& mesh, const SurfaceLocator& locator, const
   const SurfaceLocator::Hit hit = locator.closest(plane.reflect(point.position(mesh.V)));
   if (distance) *distance = hit.distance;
   if (face) *face = hit.face;
+  if (hit.face < 0) return point; // a mesh without faces: no surface to land on
   SurfacePoint out;
   out.vertices = mesh.F.row(hit.face).transpose();
   out.bary = hit.bary;
@@ -321,10 +333,12 @@ SurfacePoint MirrorMap::intrinsic_image(const SurfacePoint& point, int* face) co
     }
     return sum;
   };
-  Eigen::Index best = 0;
+  Eigen::Index best = -1;
   double lowest = std::numeric_limits<double>::infinity();
   for (Eigen::Index v = 0; v < distances_.rows(); ++v)
-    if (const double e = mismatch(distances_.row(v).tail(m)); e < lowest) lowest = e, best = v;
+    if (faces_start_[v + 1] > faces_start_[v]) // a vertex of some face
+      if (const double e = mismatch(distances_.row(v).tail(m)); e < lowest) lowest = e, best = v;
+  if (best < 0) return mirror_point(mesh_, locator_, plane_, point, nullptr, face);
   // Then within the faces around it, on a grid of barycentric weights (the
   // vertex itself is on it: the result is always on a face).
   SurfacePoint out = SurfacePoint::at_vertex(static_cast<int>(best));
@@ -347,6 +361,7 @@ SurfacePoint MirrorMap::intrinsic_image(const SurfacePoint& point, int* face) co
         }
       }
   }
+  if (out_face < 0) return mirror_point(mesh_, locator_, plane_, point, nullptr, face);
   if (face) *face = out_face;
   return out;
 }

@@ -246,8 +246,9 @@ json make_report(const SolveRecord& r, const core::Snapshot& last, const core::S
       if (textured) photo += area(f);
       else if (fill && fill->filled[static_cast<std::size_t>(f)]) filled += area(f);
     }
+    // A single-photo report without a fill stays as it was.
     if (fill) report["filled_area"] = filled / total;
-    report["untextured_area"] = std::max(0.0, (total - photo - filled) / total);
+    if (fill || !r.more_photos.empty()) report["untextured_area"] = std::max(0.0, (total - photo - filled) / total);
   }
   if (const auto& sym = r.symmetry) {
     // The mirror plane the mirrored photos' features went through, and how well it maps the mesh.

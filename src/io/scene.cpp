@@ -254,6 +254,9 @@ void update_mirrors(Scene& scene) {
     const std::vector<core::Feature> points = to_features(scene, source);
     for (std::size_t j = 0; j < points.size(); ++j) {
       const core::MirrorMap::Image image = (*scene.symmetry->map)(points[j].point);
+      if (image.face < 0)
+        throw InputError(scene.path + ": photo " + std::to_string(*photo.mirror_of) + ", feature " + std::to_string(j) +
+                         ": no point of the mesh's surface mirrors it");
       FeatureSpec spec;
       spec.face = image.face;
       spec.bary = image.point.bary;
@@ -304,10 +307,16 @@ Scene parse_scene(const std::string& path, std::string_view text) {
     const json& sym = doc["symmetry"];
     if (!sym.is_object() || !sym.contains("plane"))
       throw InputError(name + "\"symmetry\" must be an object with \"plane\": [nx, ny, nz, d]");
-    const Eigen::Vector4d plane = vector_of<4>(sym["plane"], name + "symmetry.plane");
+    Eigen::Vector4d plane = vector_of<4>(sym["plane"], name + "symmetry.plane");
+    // Scaled by its largest normal component first: a norm of numbers near 1e300 would overflow.
+    const double largest = plane.head<3>().cwiseAbs().maxCoeff();
+    if (!(largest > 0)) throw InputError(name + "symmetry.plane: its normal (the first three numbers) is zero");
+    plane /= largest;
     const double length = plane.head<3>().norm();
-    if (!(length > 0)) throw InputError(name + "symmetry.plane: its normal (the first three numbers) is zero");
-    scene.symmetry_plane = core::SymmetryPlane{plane.head<3>() / length, plane(3) / length};
+    plane /= length;
+    if (!plane.allFinite())
+      throw InputError(name + "symmetry.plane: its offset is too large against its normal to be a plane");
+    scene.symmetry_plane = core::SymmetryPlane{plane.head<3>(), plane(3)};
   }
   scene.params.camera = scene.camera; // photo 0's camera is the scene's
   scene.camera.reset();

@@ -269,6 +269,8 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   if (!options.stretch && !others_.empty()) {
     // Each further photo over the faces it textures, at the very depths of
     // the first pass (the same vertices through the same shader).
+    GLint depth_func = GL_LESS;
+    glGetIntegerv(GL_DEPTH_FUNC, &depth_func);
     glDepthFunc(GL_LEQUAL);
     program_->set("u_mode", 3);
     for (const OtherPhoto& o : others_) {
@@ -285,8 +287,17 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
       glActiveTexture(GL_TEXTURE0);
       glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
     }
+    // The front photo's state back, as the first pass had it.
     bind_cameras(cameras_);
-    glDepthFunc(GL_LESS);
+    program_->set("u_photo_size", photo_size_);
+    program_->set("u_outline_band", options.fragment_outline ? outline_band_ : 0.0f);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_BUFFER, textured_texture_);
+    glActiveTexture(GL_TEXTURE3);
+    glBindTexture(GL_TEXTURE_2D, outside_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, photo_);
+    glDepthFunc(static_cast<GLenum>(depth_func));
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   if (options.wireframe) {

@@ -575,6 +575,28 @@ TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
   ASSERT_EQ(saved["photos"].size(), 2u);
   EXPECT_EQ(saved["photos"][1], nlohmann::json({{"mirror_of", 0}}));
   EXPECT_EQ(saved["photos"][0]["features"].size(), pairs - 1);
+  ASSERT_TRUE(saved.contains("symmetry"));
+
+  // Save As elsewhere keeps the mirror an entry (not a copy of photo 0's
+  // picture with mirrored pairs) and the plane.
+  fs::create_directories(dir / "elsewhere");
+  ASSERT_TRUE(model.write_scene_as((dir / "elsewhere" / "b.json").string()));
+  const nlohmann::json moved = nlohmann::json::parse(std::ifstream(dir / "elsewhere" / "b.json"));
+  EXPECT_EQ(moved["photos"][1], nlohmann::json({{"mirror_of", 0}}));
+  EXPECT_TRUE(moved.contains("symmetry"));
+  EXPECT_EQ(io::load_scene((dir / "elsewhere" / "b.json").string()).photo_at(1).features.size(), pairs - 1);
+
+  // An unsaved edit of photo 0 comes back from the autosave, its mirror with it.
+  model.set_active_photo(0);
+  model.editor().remove(0);
+  model.restart(false);
   model.flush_autosave();
+  TestModel again;
+  again.adopt_scene(io::load_scene((dir / "elsewhere" / "b.json").string()));
+  ASSERT_TRUE(again.restore_autosave()) << again.message();
+  EXPECT_EQ(again.editor().features(0).size(), pairs - 2);
+  EXPECT_EQ(again.editor().features(1).size(), pairs - 2) << "the mirror follows the restored pairs";
+  model.flush_autosave();
+  again.flush_autosave();
   fs::remove_all(dir);
 }

@@ -432,15 +432,14 @@ TEST_F(SolveCommand, FillColoursWhatThePhotoDoesNotReach) {
   const std::string scene = (work_ / "scene" / "scene.json").string();
   ASSERT_EQ(run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview", work_).code, 0);
   const json plain = json::parse(slurp(out / "report.json"));
-  EXPECT_FALSE(plain.contains("filled_area"));
+  EXPECT_FALSE(plain.contains("filled_area")) << "a single-photo report without --fill is as it was";
+  EXPECT_FALSE(plain.contains("untextured_area"));
   EXPECT_FALSE(fs::exists(out / "fill.png"));
-  const double untextured = plain["untextured_area"].get<double>();
-  EXPECT_GT(untextured, 0.3) << "one photo leaves the far side bare";
 
   const Outcome r = run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview --fill --glb", work_);
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(out / "report.json"));
-  EXPECT_NEAR(report["filled_area"].get<double>(), untextured, 1e-9) << "one tube: the fill reaches all of it";
+  EXPECT_GT(report["filled_area"].get<double>(), 0.3) << "one photo leaves the far side to the fill";
   EXPECT_LT(report["untextured_area"].get<double>(), 1e-9);
   const morphotex::io::Image fill = morphotex::io::load_image((out / "fill.png").string());
   EXPECT_GT(fill.width, 0);

@@ -88,6 +88,33 @@ TEST(Symmetry, AVertexsMirrorImageIsTheVertexAcrossThePlane) {
   EXPECT_GT(checked, 20);
 }
 
+TEST(Symmetry, VerticesOfNoFaceAreNeverLandedOn) {
+  Blob blob = lopsided_blob();
+  // Leftovers of a deleted part: vertices of no face, near the shape and far from it.
+  const Eigen::Index n = blob.mesh.V.rows();
+  blob.mesh.V.conservativeResize(n + 40, 3);
+  const Eigen::Vector3d cluster = blob.turn * Eigen::Vector3d(0, 0, 3) + blob.shift; // off the plane, off the shape
+  for (int i = 0; i < 40; ++i)
+    blob.mesh.V.row(n + i) = (cluster + 0.01 * Eigen::Vector3d(i % 4, (i / 4) % 4, i / 16)).transpose();
+  const Symmetry found = detect_symmetry(blob.mesh);
+  EXPECT_LT(degrees_between(found.plane.normal, blob.turn * Eigen::Vector3d::UnitZ()), 1.0);
+  const SurfaceLocator locator(blob.mesh);
+  const MirrorMap map(blob.mesh, found.plane);
+  for (const Eigen::Index v : {Eigen::Index{0}, Eigen::Index{17}, Eigen::Index{300}, n - 1}) {
+    const MirrorMap::Image image = map(SurfacePoint::at_vertex(static_cast<int>(v)));
+    ASSERT_GE(image.face, 0);
+    ASSERT_LT(image.face, blob.mesh.F.rows());
+    EXPECT_LT(image.point.vertices.maxCoeff(), n) << "a vertex of no face";
+  }
+  // At the leftovers themselves, the nearest surface is still the shape's.
+  const SurfaceLocator::Hit hit = locator.closest(cluster);
+  ASSERT_GE(hit.face, 0);
+  EXPECT_NEAR(hit.distance, (cluster - blob.shift).norm() - 1.0, 0.1);
+  // Their mirror image lands on the shape too.
+  const MirrorMap::Image image = map(SurfacePoint::at_vertex(static_cast<int>(n)));
+  EXPECT_GE(image.face, 0);
+}
+
 TEST(Symmetry, ClosestPointsLieOnTheSurface) {
   const Mesh sphere = icosphere(3);
   const SurfaceLocator locator(sphere);

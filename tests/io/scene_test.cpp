@@ -471,6 +471,16 @@ TEST(SceneIo, AMirroredPhotoIsItsSourceFlippedWithTheFeaturesOnTheSymmetricPoint
     EXPECT_EQ(mirror.features[j].name, "f");
   }
   EXPECT_EQ(scene.input_files().size(), 3u) << "a mirror reads no file of its own";
+  {
+    // A plane written with huge numbers is the same plane.
+    nlohmann::json big = doc;
+    big["symmetry"]["plane"] = {0.0, 0.0, 1e300, offset * 1e300};
+    std::ofstream(dir / "big.json") << big.dump(1);
+    const io::Scene read = io::parse_scene((dir / "big.json").string(), big.dump());
+    ASSERT_TRUE(read.symmetry_plane);
+    EXPECT_NEAR(read.symmetry_plane->normal.z(), 1.0, 1e-12);
+    EXPECT_NEAR(read.symmetry_plane->offset, offset, 1e-9);
+  }
 
   // Saved as the entry it was, read back the same.
   io::save_scene((dir / "again.json").string(), scene);
