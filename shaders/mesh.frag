@@ -12,6 +12,8 @@ uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 fla
                                         // 3 a further photo: only the faces it textures
 uniform vec3 u_untextured_colour;
 uniform bool u_fill;                    // faces no photo textures take the fill's colour
+uniform vec3 u_tint;                    // this pass's photo's colour, shown where it textures
+uniform float u_tint_amount;            // 0: the photo as it is
 uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
 uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
 uniform vec3 u_flat_colour;
@@ -43,7 +45,7 @@ void main() {
     // its outline the fragment fades to the untextured colour.
     float keep = 1.0;
     if (u_outline_band > 0.0) keep = 1.0 - smoothstep(0.0, u_outline_band, texture(u_outside, v_uv).r);
-    albedo = mix(bare, texture(u_photo, v_uv).rgb, keep);
+    albedo = mix(bare, mix(texture(u_photo, v_uv).rgb, u_tint, u_tint_amount), keep);
   } else if (!gl_FrontFacing) {
     albedo = vec3(0.35, 0.30, 0.40);
   }

@@ -15,6 +15,9 @@ bool DisplayPanel::build(DisplaySettings& display) {
   const bool photos_toggled = ImGui::Checkbox("every photo on the model", &display.every_photo);
   hint("With several photos: each face wears the photo that sees it best.\n"
        "Off: only the photo in front (its tab), on every face it textures");
+  ImGui::Checkbox("photo regions", &display.draw.photo_regions);
+  hint("Each face tinted with the colour of the photo it wears (photo 0 orange, 1 blue, 2 green, 3 purple, ...):\n"
+       "which photo textures what, and the seams the labelling chose between them");
   const bool fill_toggled = ImGui::Checkbox("fill what no photo sees", &display.draw.fill);
   hint("Faces no photo textures take the colours around them (a smooth diffusion from the textured faces).\n"
        "Off: they stay grey, which shows what the photos do not reach");

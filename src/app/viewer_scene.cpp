@@ -82,6 +82,13 @@ void Viewer::on_scene_adopted() {
 
 namespace {
 
+/// Photo k's colour for Display > "photo regions".
+glm::vec3 photo_colour(int k) {
+  static const glm::vec3 palette[] = {{0.95f, 0.55f, 0.15f}, {0.20f, 0.55f, 0.95f}, {0.25f, 0.80f, 0.35f},
+                                      {0.70f, 0.35f, 0.90f}, {0.95f, 0.85f, 0.20f}, {0.20f, 0.85f, 0.85f}};
+  return palette[static_cast<std::size_t>(k) % std::size(palette)];
+}
+
 /// The subject's outline, per fragment: each pixel's distance to the subject (empty without an alpha).
 std::vector<float> subject_distance(const io::Image& image) {
   if (!image.has_alpha) return {};
@@ -104,12 +111,15 @@ void Viewer::upload_photo() {
   view_->set_subject_distance(distance.empty() ? 0 : image.width, distance.empty() ? 0 : image.height, distance);
   // The other photos, in order, drawn over the one in front where they texture.
   view_->set_other_photo_count(scene_.photo_count() - 1);
+  std::vector<glm::vec3> tints{photo_colour(active_photo_index())};
   int i = 0;
   for (int k = 0; k < scene_.photo_count(); ++k) {
     if (k == active_photo_index()) continue;
     const io::Image& other = scene_.photo_at(k).image;
     view_->set_other_photo(i++, other.width, other.height, other.rgba, subject_distance(other));
+    tints.push_back(photo_colour(k));
   }
+  view_->set_photo_tints(std::move(tints));
 }
 
 

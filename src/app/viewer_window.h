@@ -105,6 +105,8 @@ public:
     display_.draw.fill = on;
     upload();
   }
+  /// Each face tinted with its photo's colour (Display > "photo regions").
+  void set_photo_regions_shown(bool on) { display_.draw.photo_regions = on; }
 
 private:
   // The scene and the solver (viewer_scene.cpp).

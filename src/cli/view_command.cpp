@@ -27,6 +27,8 @@ CLI::App* add_view_command(CLI::App& app, app::ViewerOptions& options) {
   view->add_option("--turntable", options.turntable, "Save N screenshots around the model, the first from --view, all at one framing (name_000.png ...)");
   view->add_flag("--transparent", options.transparent, "Transparent background in screenshots");
   view->add_flag("--no-deform", options.no_deform, "Texture only: keep the shape (as solve --no-deform)");
+  view->add_flag("--photo-regions", options.photo_regions,
+                 "Screenshot: each face tinted with its photo's colour (photo 0 orange, 1 blue, ...)");
   view->add_flag("--no-fill", options.no_fill,
                  "Screenshot: leave what no photo textures grey (the viewer fills it from the colours around)");
   view->add_option("--orbit", options.orbit_degrees,

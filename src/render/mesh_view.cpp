@@ -19,7 +19,7 @@ MeshView::MeshView()
           shaders::mesh_vert, shaders::mesh_frag,
           std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
                                    "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour", "u_outside",
-                                   "u_outline_band", "u_fill"},
+                                   "u_outline_band", "u_fill", "u_tint", "u_tint_amount"},
           std::vector<GlProgram::Attribute>{
               {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}, {"a_fill", 4}})) {
   glGenVertexArrays(1, &vao_);
@@ -245,6 +245,9 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   program_->set("u_photo_size", photo_size_);
   program_->set("u_untextured_colour", options.untextured_colour);
   program_->set("u_fill", options.fill && has_fill_ ? 1 : 0);
+  const float tint_amount = options.photo_regions ? 0.55f : 0.0f;
+  program_->set("u_tint_amount", tint_amount);
+  program_->set("u_tint", tint(0));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, photo_);
   program_->set("u_photo", 0);
@@ -273,8 +276,10 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
     glGetIntegerv(GL_DEPTH_FUNC, &depth_func);
     glDepthFunc(GL_LEQUAL);
     program_->set("u_mode", 3);
-    for (const OtherPhoto& o : others_) {
+    for (std::size_t i = 0; i < others_.size(); ++i) {
+      const OtherPhoto& o = others_[i];
       if (!o.cameras_sent || !o.textured_sent) continue;
+      program_->set("u_tint", tint(i + 1));
       bind_cameras(o.cameras);
       program_->set("u_photo_size", o.size);
       program_->set("u_outline_band", options.fragment_outline ? o.outline_band : 0.0f);
@@ -289,6 +294,7 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
     }
     // The front photo's state back, as the first pass had it.
     bind_cameras(cameras_);
+    program_->set("u_tint", tint(0));
     program_->set("u_photo_size", photo_size_);
     program_->set("u_outline_band", options.fragment_outline ? outline_band_ : 0.0f);
     glActiveTexture(GL_TEXTURE1);

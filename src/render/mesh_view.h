@@ -20,6 +20,9 @@ struct DrawOptions {
   glm::vec3 untextured_colour{0.62f, 0.62f, 0.66f};
   /// Faces no photo textures take the fill's colours (set_fill) where it has them.
   bool fill = true;
+  /// Each textured face tinted with its photo's colour (set_photo_tints):
+  /// which photo textures what, and the seams between them.
+  bool photo_regions = false;
 };
 
 /// GPU copy of one mesh: faces once, then shapes, cameras and visibility per
@@ -78,6 +81,8 @@ public:
   /// #V x 4 colours of the fill (core::fill_surface), alpha 1 where a vertex
   /// has one; empty: none (the untextured colour everywhere).
   void set_fill(const std::vector<float>& rgba);
+  /// The tints of DrawOptions::photo_regions: the front photo's, then each further photo's.
+  void set_photo_tints(std::vector<glm::vec3> tints) { tints_ = std::move(tints); }
   [[nodiscard]] bool has_fill() const { return has_fill_; }
 
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
@@ -103,6 +108,8 @@ private:
   float outline_band_ = 0;
   unsigned fill_ = 0;
   bool has_fill_ = false;
+  std::vector<glm::vec3> tints_;
+  [[nodiscard]] glm::vec3 tint(std::size_t i) const { return i < tints_.size() ? tints_[i] : glm::vec3(1.0f); }
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};
 };

@@ -123,6 +123,25 @@ TEST(ViewerCapture, TheFarSideWearsTheMirroredPhoto) {
   EXPECT_GT(one.untextured, 0.03) << "one photo leaves the far side grey";
   EXPECT_LT(two.untextured, 0.5 * one.untextured) << "grey with the mirror " << two.untextured;
   EXPECT_GT(two.photo, 2 * one.photo) << "photo colours with the mirror " << two.photo << " against " << one.photo;
+  // Tinted by photo: from photo 0's side orange faces (photo 0's), from the far side blue ones (its mirror's).
+  const auto tinted = [&](const std::string& turn, const std::string& name) {
+    const std::string png = (dir / name).string();
+    EXPECT_EQ(sh("xvfb-run -a -s '-screen 0 1280x1024x24' " + binary() + " view " + mirrored.string() +
+                 " --solve --size 480x320 --view global " + turn + " --photo-regions --screenshot " + png +
+                 " >/dev/null"),
+              0);
+    const io::Image im = io::load_image(png);
+    std::pair<int, int> orange_blue{0, 0};
+    for (std::size_t k = 0; k < static_cast<std::size_t>(im.width) * im.height; ++k) {
+      const int r = im.rgba[4 * k], b = im.rgba[4 * k + 2];
+      if (r > b + 60) ++orange_blue.first;
+      if (b > r + 60) ++orange_blue.second;
+    }
+    return orange_blue;
+  };
+  const auto front = tinted("", "front-regions.png"), back = tinted("--orbit 180", "back-regions.png");
+  EXPECT_GT(front.first, 3 * front.second) << "orange " << front.first << ", blue " << front.second;
+  EXPECT_GT(back.second, 3 * back.first) << "orange " << back.first << ", blue " << back.second;
   fs::remove_all(dir);
 }
 
