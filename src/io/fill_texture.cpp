@@ -15,20 +15,24 @@ FillTexture bake_fill_texture(const Eigen::MatrixXi& F, const core::SurfaceFill&
   const int cells = (slots + 1) / 2;
   const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells))));
   const int rows = (cells + columns - 1) / columns;
-  out.image.width = columns * kFillCell;
-  out.image.height = rows * kFillCell;
+  int cell = kFillCell;
+  while (cell > kMinFillCell && static_cast<long long>(columns) * cell > kMaxFillSide) cell /= 2;
+  out.image.width = columns * cell;
+  out.image.height = rows * cell;
   out.image.rgba.assign(static_cast<std::size_t>(out.image.width) * out.image.height * 4, 255);
   out.uv.resize(static_cast<std::size_t>(slots) * 3);
 
-  // A cell's two triangles share its diagonal, each corner a pixel in from the cell's edge.
-  constexpr double lo = 1.0, hi = kFillCell - 1.0;
+  // A cell's two triangles share its diagonal, each corner a pixel in from
+  // the cell's edge (in a cell of 2 pixels, at the pixel centres).
+  const double lo = cell > 2 ? 1.0 : 0.5, hi = cell - lo;
   const Eigen::Vector2d corners[2][3] = {{{lo, lo}, {hi, lo}, {lo, hi}}, {{hi, hi}, {lo, hi}, {hi, lo}}};
+
   const double W = out.image.width, H = out.image.height;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int s = out.slot[static_cast<std::size_t>(f)];
     if (s < 0) continue;
-    const int cell = s / 2, half = s % 2;
-    const Eigen::Vector2d origin((cell % columns) * kFillCell, (cell / columns) * kFillCell);
+    const int pair = s / 2, half = s % 2;
+    const Eigen::Vector2d origin((pair % columns) * cell, (pair / columns) * cell);
     Eigen::Vector2d p[3];
     for (int k = 0; k < 3; ++k) {
       p[k] = origin + corners[half][k];
@@ -38,9 +42,9 @@ FillTexture bake_fill_texture(const Eigen::MatrixXi& F, const core::SurfaceFill&
     // centre's barycentric weights, clamped onto the triangle.
     const Eigen::Vector2d e1 = p[1] - p[0], e2 = p[2] - p[0];
     const double det = e1.x() * e2.y() - e1.y() * e2.x();
-    for (int y = 0; y < kFillCell; ++y)
-      for (int x = 0; x < kFillCell; ++x) {
-        const bool first = x + y < kFillCell; // the upper-left half (the diagonal pixels too)
+    for (int y = 0; y < cell; ++y)
+      for (int x = 0; x < cell; ++x) {
+        const bool first = x + y < cell; // the upper-left half (the diagonal pixels too)
         if (first != (half == 0)) continue;
         const Eigen::Vector2d q = origin + Eigen::Vector2d(x + 0.5, y + 0.5) - p[0];
         Eigen::Vector3d w;

@@ -22,8 +22,11 @@ struct FillTexture {
   [[nodiscard]] bool empty() const { return uv.empty(); }
 };
 
-/// Pixels per cell side.
+/// Pixels per cell side, and the fewest: a picture wider than kMaxFillSide
+/// takes smaller cells (what glTF viewers and GPUs load is bounded).
 inline constexpr int kFillCell = 8;
+inline constexpr int kMinFillCell = 2;
+inline constexpr int kMaxFillSide = 8192;
 
 [[nodiscard]] FillTexture bake_fill_texture(const Eigen::MatrixXi& F, const core::SurfaceFill& fill);
 

@@ -1,5 +1,6 @@
 #include "core/error.h"
 #include "io/atomic_output.h"
+#include "io/fill_texture.h"
 #include "io/result_writer.h"
 
 #include <gtest/gtest.h>
@@ -98,4 +99,30 @@ TEST(Preview, ASmallPhotoIsEnlargedToPanelsOf400Pixels) {
                                             io::Image{120, 90, std::vector<std::uint8_t>(120 * 90 * 4, 180), false},
                                             camera, Eigen::MatrixXd(0, 2), 0, 0);
   EXPECT_EQ(tall.height, 420) << "panels 400 pixels high, a 20-pixel border";
+}
+
+// The fill's picture of a very large mesh stays a size that viewers load:
+// its cells shrink rather than the picture passing kMaxFillSide.
+TEST(FillTexture, AHugeFillTakesSmallerCellsNotABiggerPicture) {
+  const Eigen::Index faces = 2'200'000;
+  Eigen::MatrixXi F(faces, 3);
+  F.col(0).setZero();
+  F.col(1).setOnes();
+  F.col(2).setConstant(2);
+  morphotex::core::SurfaceFill fill;
+  fill.colour = Eigen::MatrixXf::Constant(3, 3, 0.5f);
+  fill.coloured.assign(3, 1);
+  fill.filled.assign(static_cast<std::size_t>(faces), 1);
+  const morphotex::io::FillTexture texture = morphotex::io::bake_fill_texture(F, fill);
+  EXPECT_LE(texture.image.width, morphotex::io::kMaxFillSide);
+  EXPECT_LE(texture.image.height, morphotex::io::kMaxFillSide);
+  ASSERT_EQ(texture.uv.size(), static_cast<std::size_t>(faces) * 3);
+  for (const Eigen::Vector2d& t : {texture.uv.front(), texture.uv.back()}) {
+    EXPECT_GT(t.x(), 0.0);
+    EXPECT_LT(t.x(), 1.0);
+    EXPECT_GT(t.y(), 0.0);
+    EXPECT_LT(t.y(), 1.0);
+  }
+  EXPECT_NE(texture.uv[0], texture.uv[1]);
+  EXPECT_EQ(texture.image.rgba[0], 128) << "the fill's grey, rounded";
 }
