@@ -14,6 +14,8 @@ uniform vec3 u_untextured_colour;
 uniform bool u_fill;                    // faces no photo textures take the fill's colour
 uniform vec3 u_tint;                    // this pass's photo's colour, shown where it textures
 uniform float u_tint_amount;            // 0: the photo as it is
+uniform vec3 u_gain;                    // this pass's photo's colour levels (core::ColourLevels)
+uniform vec3 u_offset;
 uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
 uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
 uniform vec3 u_flat_colour;
@@ -45,7 +47,8 @@ void main() {
     // its outline the fragment fades to the untextured colour.
     float keep = 1.0;
     if (u_outline_band > 0.0) keep = 1.0 - smoothstep(0.0, u_outline_band, texture(u_outside, v_uv).r);
-    albedo = mix(bare, mix(texture(u_photo, v_uv).rgb, u_tint, u_tint_amount), keep);
+    vec3 photo = clamp(texture(u_photo, v_uv).rgb * u_gain + u_offset, 0.0, 1.0);
+    albedo = mix(bare, mix(photo, u_tint, u_tint_amount), keep);
   } else if (!gl_FrontFacing) {
     albedo = vec3(0.35, 0.30, 0.40);
   }

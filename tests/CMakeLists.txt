@@ -14,6 +14,7 @@ morphotex_test(core_tests
   core/few_pairs_test.cpp
   core/fill_test.cpp
   core/labelling_test.cpp
+  core/levelling_test.cpp
   core/deformation_test.cpp
   core/heat_geodesics_test.cpp
   core/mesh_test.cpp

@@ -134,8 +134,15 @@ void Viewer::cancel_fill() {
   fill_stale_ = false;
 }
 
+std::vector<int> Viewer::same_exposure() const {
+  std::vector<int> out; // a mirror shares its source's exposure
+  for (int k = 0; k < scene_.photo_count(); ++k) out.push_back(scene_.photo_at(k).mirror_of.value_or(k));
+  return out;
+}
+
 void Viewer::request_fill() {
-  if (!display_.draw.fill || !snapshot_ || !view_) return;
+  const bool several = snapshot_ && snapshot_->photo_count() > 1;
+  if ((!display_.draw.fill && !several) || !snapshot_ || !view_) return;
   if (fill_job_.valid()) {
     fill_stale_ = true;
     return;
@@ -153,28 +160,48 @@ void Viewer::request_fill() {
   for (int k = 0; k < snapshot_->photo_count() && k < static_cast<int>(fill_photos_.size()); ++k)
     uvs.push_back(snapshot_->uv_of(k));
   fill_job_ = std::async(std::launch::async, [F = scene_.mesh.F, n = snapshot_->V.rows(), face_photo = std::move(face_photo),
-                                              uvs = std::move(uvs), photos = &fill_photos_] {
+                                              uvs = std::move(uvs), photos = &fill_photos_, fill = display_.draw.fill,
+                                              same_exposure = same_exposure()] {
     std::vector<const Eigen::MatrixXd*> uv_of;
     std::vector<core::PhotoPixels> pixels;
     for (std::size_t k = 0; k < uvs.size(); ++k) {
       uv_of.push_back(&uvs[k]);
       pixels.push_back({(*photos)[k].width, (*photos)[k].height, (*photos)[k].rgba.data()});
     }
-    core::SurfaceFill fill = core::fill_surface(F, n, face_photo, uv_of, pixels);
+    SurfaceColours out;
+    // Several photos: their colours levelled where they meet, the fill from the levelled colours.
+    out.levels = core::level_photos(core::seam_samples(F, face_photo, uv_of, pixels), static_cast<int>(pixels.size()),
+                                    same_exposure);
+    std::vector<Eigen::Array3f> gains, offsets;
+    for (const core::ColourLevels& l : out.levels) gains.push_back(l.gain), offsets.push_back(l.offset);
+    if (fill) out.fill = core::fill_surface(F, n, face_photo, uv_of, pixels, gains, offsets);
     glfwPostEmptyEvent(); // wake the render loop to show it
-    return fill;
+    return out;
   });
 }
 
 bool Viewer::take_fill(bool wait) {
   if (!fill_job_.valid()) return false;
   if (!wait && fill_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-  core::SurfaceFill fill;
+  SurfaceColours made;
   try {
-    fill = fill_job_.get();
+    made = fill_job_.get();
   } catch (const std::exception& e) {
     say("fill: " + describe(e));
   }
+  // The levels in the view's order: the photo in front, then the others.
+  if (made.levels.size() == static_cast<std::size_t>(scene_.photo_count())) {
+    const auto glm_of = [](const Eigen::Array3f& a) { return glm::vec3(a(0), a(1), a(2)); };
+    std::vector<std::pair<glm::vec3, glm::vec3>> levels;
+    const core::ColourLevels& front = made.levels[static_cast<std::size_t>(active_photo_index())];
+    levels.emplace_back(glm_of(front.gain), glm_of(front.offset));
+    for (int k = 0; k < scene_.photo_count(); ++k)
+      if (k != active_photo_index())
+        levels.emplace_back(glm_of(made.levels[static_cast<std::size_t>(k)].gain),
+                            glm_of(made.levels[static_cast<std::size_t>(k)].offset));
+    view_->set_photo_levels(std::move(levels));
+  }
+  const core::SurfaceFill& fill = made.fill;
   if (fill.colour.rows() == scene_.mesh.V.rows() && display_.draw.fill) {
     std::vector<float> rgba(static_cast<std::size_t>(fill.colour.rows()) * 4);
     for (Eigen::Index v = 0; v < fill.colour.rows(); ++v) {
@@ -258,10 +285,8 @@ void Viewer::upload() {
   }
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();
-  if (display_.draw.fill)
-    request_fill();
-  else
-    view_->set_fill({});
+  if (!display_.draw.fill) view_->set_fill({});
+  request_fill(); // the fill and, with several photos, their colour levels
 }
 
 void Viewer::save_scene() {

@@ -28,6 +28,7 @@
 #include "app/solver_worker.h"
 #include "core/contour.h"
 #include "core/fill.h"
+#include "core/levelling.h"
 #include "core/solver.h"
 #include "io/scene.h"
 #include "render/mesh_view.h"
@@ -242,9 +243,15 @@ private:
   /// The photos as the job reads them; replaced only while no job runs
   /// (declared first: the job, which may still read them, goes first).
   std::vector<io::Image> fill_photos_;
-  std::future<core::SurfaceFill> fill_job_;
+  /// What the job makes: the photos' colour levels (several photos) and the fill.
+  struct SurfaceColours {
+    core::SurfaceFill fill;
+    std::vector<core::ColourLevels> levels;
+  };
+  std::future<SurfaceColours> fill_job_;
   bool fill_stale_ = false;
   void request_fill();
+  [[nodiscard]] std::vector<int> same_exposure() const;
   /// Uploads a finished job's colours (waiting for it with `wait`); true when it did.
   bool take_fill(bool wait = false);
   void cancel_fill();

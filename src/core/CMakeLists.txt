@@ -10,6 +10,7 @@ add_library(morphotex_core
   heat_geodesics.cpp
   intrinsic_triangulation.cpp
   labelling.cpp
+  levelling.cpp
   linear_solver.cpp
   mesh.cpp
   nearest_pixel.cpp

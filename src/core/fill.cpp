@@ -27,7 +27,8 @@ Eigen::Vector3f sample_photo(const PhotoPixels& photo, const Eigen::Vector2d& pi
 }
 
 SurfaceFill fill_surface(const Eigen::MatrixXi& F, Eigen::Index vertex_count, const std::vector<std::int8_t>& face_photo,
-                         const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<PhotoPixels>& photos) {
+                         const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<PhotoPixels>& photos,
+                         const std::vector<Eigen::Array3f>& gains, const std::vector<Eigen::Array3f>& offsets) {
   const Eigen::Index n = vertex_count;
   SurfaceFill out;
   out.colour = Eigen::MatrixXf::Zero(n, 3);
@@ -41,7 +42,11 @@ SurfaceFill fill_surface(const Eigen::MatrixXi& F, Eigen::Index vertex_count, co
     if (k < 0 || static_cast<std::size_t>(k) >= uvs.size() || static_cast<std::size_t>(k) >= photos.size()) continue;
     for (int c = 0; c < 3; ++c) {
       const int v = F(f, c);
-      out.colour.row(v) += sample_photo(photos[static_cast<std::size_t>(k)], uvs[static_cast<std::size_t>(k)]->row(v).transpose()).transpose();
+      Eigen::Array3f colour =
+          sample_photo(photos[static_cast<std::size_t>(k)], uvs[static_cast<std::size_t>(k)]->row(v).transpose()).array();
+      if (static_cast<std::size_t>(k) < gains.size() && static_cast<std::size_t>(k) < offsets.size())
+        colour = (gains[static_cast<std::size_t>(k)] * colour + offsets[static_cast<std::size_t>(k)]).max(0.0f).min(1.0f);
+      out.colour.row(v) += colour.matrix().transpose();
       count(v) += 1;
     }
   }

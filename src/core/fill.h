@@ -31,10 +31,14 @@ struct SurfaceFill {
 /// textured face reaches stay without colour.
 /// \param face_photo #F, the photo each face wears (-1: none)
 /// \param uvs each photo's #V by 2 photo coordinates in pixels
+/// \param gains, offsets where given, each photo's colour correction
+///        (core::ColourLevels), applied to its colours before they spread
 [[nodiscard]] SurfaceFill fill_surface(const Eigen::MatrixXi& F, Eigen::Index vertex_count,
                                        const std::vector<std::int8_t>& face_photo,
                                        const std::vector<const Eigen::MatrixXd*>& uvs,
-                                       const std::vector<PhotoPixels>& photos);
+                                       const std::vector<PhotoPixels>& photos,
+                                       const std::vector<Eigen::Array3f>& gains = {},
+                                       const std::vector<Eigen::Array3f>& offsets = {});
 
 /// The photo's colour at a photo coordinate (pixels, the top-left pixel's
 /// centre at (0.5, 0.5)), bilinear and clamped to the border, in [0, 1].

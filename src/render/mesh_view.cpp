@@ -19,7 +19,7 @@ MeshView::MeshView()
           shaders::mesh_vert, shaders::mesh_frag,
           std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
                                    "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour", "u_outside",
-                                   "u_outline_band", "u_fill", "u_tint", "u_tint_amount"},
+                                   "u_outline_band", "u_fill", "u_tint", "u_tint_amount", "u_gain", "u_offset"},
           std::vector<GlProgram::Attribute>{
               {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}, {"a_fill", 4}})) {
   glGenVertexArrays(1, &vao_);
@@ -230,6 +230,12 @@ void MeshView::set_other_photo_shape(int i, SharedArray<float> cameras, SharedAr
   }
 }
 
+void MeshView::set_levels(std::size_t i) const {
+  const bool given = i < levels_.size();
+  program_->set("u_gain", given ? levels_[i].first : glm::vec3(1.0f));
+  program_->set("u_offset", given ? levels_[i].second : glm::vec3(0.0f));
+}
+
 void MeshView::bind_cameras(unsigned buffer) const {
   glBindBuffer(GL_ARRAY_BUFFER, buffer);
   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
@@ -248,6 +254,7 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
   const float tint_amount = options.photo_regions ? 0.55f : 0.0f;
   program_->set("u_tint_amount", tint_amount);
   program_->set("u_tint", tint(0));
+  set_levels(0);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, photo_);
   program_->set("u_photo", 0);
@@ -280,6 +287,7 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
       const OtherPhoto& o = others_[i];
       if (!o.cameras_sent || !o.textured_sent) continue;
       program_->set("u_tint", tint(i + 1));
+      set_levels(i + 1);
       bind_cameras(o.cameras);
       program_->set("u_photo_size", o.size);
       program_->set("u_outline_band", options.fragment_outline ? o.outline_band : 0.0f);
@@ -295,6 +303,7 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
     // The front photo's state back, as the first pass had it.
     bind_cameras(cameras_);
     program_->set("u_tint", tint(0));
+    set_levels(0);
     program_->set("u_photo_size", photo_size_);
     program_->set("u_outline_band", options.fragment_outline ? outline_band_ : 0.0f);
     glActiveTexture(GL_TEXTURE1);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace morphotex::render {
@@ -83,6 +84,8 @@ public:
   void set_fill(const std::vector<float>& rgba);
   /// The tints of DrawOptions::photo_regions: the front photo's, then each further photo's.
   void set_photo_tints(std::vector<glm::vec3> tints) { tints_ = std::move(tints); }
+  /// Colour levels (gain, offset) of the front photo, then each further photo's; none: as they are.
+  void set_photo_levels(std::vector<std::pair<glm::vec3, glm::vec3>> levels) { levels_ = std::move(levels); }
   [[nodiscard]] bool has_fill() const { return has_fill_; }
 
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
@@ -109,6 +112,8 @@ private:
   unsigned fill_ = 0;
   bool has_fill_ = false;
   std::vector<glm::vec3> tints_;
+  std::vector<std::pair<glm::vec3, glm::vec3>> levels_;
+  void set_levels(std::size_t i) const;
   [[nodiscard]] glm::vec3 tint(std::size_t i) const { return i < tints_.size() ? tints_[i] : glm::vec3(1.0f); }
   int index_count_ = 0;
   glm::vec2 photo_size_{1, 1};
