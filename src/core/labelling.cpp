@@ -1,5 +1,7 @@
 #include "core/labelling.h"
 
+#include "core/contour.h"
+
 // Boost Graph's max-flow warns of its own uninitialised edge descriptors.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -9,7 +11,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 
 namespace morphotex::core {
 
@@ -58,18 +59,13 @@ std::vector<std::int8_t> label_faces(const Eigen::MatrixXd& V, const Eigen::Matr
   if (contested.empty()) return best;
 
   // Seams: the faces across each interior edge, weighted by its length.
-  std::map<std::pair<int, int>, int> first_face;
   std::vector<std::array<std::size_t, 2>> across;
   std::vector<double> lengths;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = F(f, c), b = F(f, (c + 1) % 3);
-      const auto key = std::minmax(a, b);
-      const auto [it, fresh] = first_face.emplace(std::pair<int, int>(key.first, key.second), static_cast<int>(f));
-      if (fresh) continue;
-      across.push_back({static_cast<std::size_t>(it->second), static_cast<std::size_t>(f)});
-      lengths.push_back((V.row(a) - V.row(b)).norm());
-    }
+  for (const Eigen::Vector4i& e : edge_faces(F)) {
+    if (e(3) < 0) continue; // a boundary edge: no face across it
+    across.push_back({static_cast<std::size_t>(e(2)), static_cast<std::size_t>(e(3))});
+    lengths.push_back((V.row(e(0)) - V.row(e(1))).norm());
+  }
   double mean = 0;
   for (const double l : lengths) mean += l;
   mean = lengths.empty() ? 1 : std::max(mean / static_cast<double>(lengths.size()), 1e-300);

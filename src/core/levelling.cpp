@@ -1,10 +1,10 @@
 #include "core/levelling.h"
 
+#include "core/contour.h"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
-#include <map>
-#include <utility>
 
 namespace morphotex::core {
 
@@ -15,24 +15,19 @@ std::vector<SeamSample> seam_samples(const Eigen::MatrixXi& F, const std::vector
   const auto valid = [&](int k) {
     return k >= 0 && static_cast<std::size_t>(k) < uvs.size() && static_cast<std::size_t>(k) < photos.size();
   };
-  std::map<std::pair<int, int>, int> first_face;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = F(f, c), b = F(f, (c + 1) % 3);
-      const auto key = std::minmax(a, b);
-      const auto [it, fresh] = first_face.emplace(std::pair<int, int>(key.first, key.second), static_cast<int>(f));
-      if (fresh) continue;
-      const int k = face_photo[static_cast<std::size_t>(it->second)], l = face_photo[static_cast<std::size_t>(f)];
-      if (k == l || !valid(k) || !valid(l)) continue;
-      for (const int v : {a, b}) {
-        SeamSample s;
-        s.photo_a = k;
-        s.photo_b = l;
-        s.a = sample_photo(photos[static_cast<std::size_t>(k)], uvs[static_cast<std::size_t>(k)]->row(v).transpose());
-        s.b = sample_photo(photos[static_cast<std::size_t>(l)], uvs[static_cast<std::size_t>(l)]->row(v).transpose());
-        out.push_back(s);
-      }
+  for (const Eigen::Vector4i& e : edge_faces(F)) {
+    if (e(3) < 0) continue; // a boundary edge
+    const int k = face_photo[static_cast<std::size_t>(e(2))], l = face_photo[static_cast<std::size_t>(e(3))];
+    if (k == l || !valid(k) || !valid(l)) continue;
+    for (const int v : {e(0), e(1)}) {
+      SeamSample s;
+      s.photo_a = k;
+      s.photo_b = l;
+      s.a = sample_photo(photos[static_cast<std::size_t>(k)], uvs[static_cast<std::size_t>(k)]->row(v).transpose());
+      s.b = sample_photo(photos[static_cast<std::size_t>(l)], uvs[static_cast<std::size_t>(l)]->row(v).transpose());
+      out.push_back(s);
     }
+  }
   return out;
 }
 
