@@ -11,7 +11,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libglfw3-dev libglm-dev libepoxy-dev libimgui-dev libtinygltf-dev
   xvfb xauth xdotool libgl1-mesa-dri libx11-dev
-  clang libclang-rt-14-dev libcgal-dev
+  clang libclang-rt-14-dev libcgal-dev libboost-dev
 )
 missing=()
 for p in "${packages[@]}"; do
