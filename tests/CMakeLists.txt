@@ -23,6 +23,7 @@ morphotex_test(core_tests
   core/solver_edit_test.cpp
   core/several_photos_test.cpp
   core/silhouette_test.cpp
+  core/slivers_test.cpp
   core/symmetry_test.cpp
 )
 # The heat method against exact geodesics: CGAL (header-only, libcgal-dev) as a test-only oracle.

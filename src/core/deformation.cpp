@@ -111,6 +111,7 @@ Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& C) {
 ShapeOperators ShapeOperators::build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   ShapeOperators ops;
   ops.cotan = cotan_stiffness(V, F, &ops.clamped_faces);
+  if (ops.clamped_faces > 0) ops.curvature = cotan_stiffness(V, F, nullptr, 1e3, DegenerateFaces::Skip);
   ops.mass = vertex_areas(V, F);
   ops.area = face_areas(V, F).sum();
   return ops;
@@ -479,17 +480,33 @@ struct Deformer::Impl {
   SpMat S;                                      // #points by #V
   std::uint64_t columns_version = 0;            // changes with Z and G
   LowRankUpdate update;                         // the photo term's capacitance matrix
+  double anchor_raise = 1;                      // the anchor's factor that made A positive definite
+  long failed_vertex = -1;                      // where A first broke down, when it was raised
 
   [[nodiscard]] Eigen::Index n() const { return V0.rows(); }
 
   void factor(const DeformSettings& s) {
     if (solver && solver->is_factored()) return;
-    SpMat matrix = (1 - s.alpha) * detail;
-    for (Eigen::Index i = 0; i < n(); ++i) matrix.coeffRef(i, i) += s.anchor * mass(i);
-    fix_rows(matrix, movable);
-    auto fresh = make_linear_solver(s.linear_solver);
-    fresh->factor(matrix, false, "deformation");
-    solver = std::move(fresh);
+    // The anchor pulls each vertex to where the round starts it: a stronger
+    // one slows the steps but leaves where they converge. Raised only where
+    // the factorisation's rounding outweighs it (a mesh's needles, a huge
+    // bending weight), so that such a mesh solves instead of stopping.
+    for (const double raise : {1.0, 1e2, 1e4}) {
+      SpMat matrix = (1 - s.alpha) * detail;
+      for (Eigen::Index i = 0; i < n(); ++i) matrix.coeffRef(i, i) += raise * s.anchor * mass(i);
+      fix_rows(matrix, movable);
+      auto fresh = make_linear_solver(s.linear_solver);
+      try {
+        fresh->factor(matrix, false, "deformation");
+      } catch (const NotPositiveDefinite& e) {
+        if (raise == 1e4) throw;
+        if (raise == 1.0) failed_vertex = e.row();
+        continue;
+      }
+      anchor_raise = raise;
+      solver = std::move(fresh);
+      return;
+    }
   }
 
   /// Z and G for the points of `terms`. Z keeps its storage and its columns
@@ -708,10 +725,10 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
     d.colours[c].push_back(static_cast<int>(i));
   }
 
-  d.cotan = K;
+  d.cotan = operators.curvature.size() ? operators.curvature : K;
   d.inv_mass = d.mass.cwiseInverse();
   if (settings.mode == DeformMode::Laplacian) {
-    d.detail = K * d.inv_mass.asDiagonal() * K;
+    d.detail = d.cotan * d.inv_mass.asDiagonal() * d.cotan;
     d.rest_laplacian = d.detail * V0;
   } else {
     d.detail.resize(nv, nv);
@@ -720,8 +737,8 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
       d.gamma = settings.bending * operators.area;
     } else if (settings.bending > 0) {
       d.lambda = settings.bending * operators.area;
-      d.rest_normals = d.inv_mass.asDiagonal() * (K * V0);
-      d.detail += d.lambda * SpMat(K * d.inv_mass.asDiagonal() * K);
+      d.rest_normals = d.inv_mass.asDiagonal() * (d.cotan * V0);
+      d.detail += d.lambda * SpMat(d.cotan * d.inv_mass.asDiagonal() * d.cotan);
     }
     if (settings.mode == DeformMode::Asap) {
       d.similar = true;
@@ -780,7 +797,7 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
       throw_if_cancelled(stop);
     }
     // The detail and anchor terms here; the photo term's right-hand side enters through the update.
-    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + settings_.anchor * (d.mass.asDiagonal() * current);
+    Eigen::MatrixXd rhs = (1 - alpha) * detail_rhs + d.anchor_raise * settings_.anchor * (d.mass.asDiagonal() * current);
     for (Eigen::Index i = 0; i < nv; ++i)
       if (!d.movable[i]) rhs.row(i) = current.row(i);
     Eigen::MatrixXd solved = d.solver->solve(rhs);
@@ -794,6 +811,8 @@ Deformer::Result Deformer::deform(const Eigen::MatrixXd& V, const std::vector<Ei
 }
 
 std::size_t Deformer::columns_solved() const { return impl_->columns_solved; }
+
+Deformer::AnchorRaise Deformer::anchor_raise() const { return {impl_->anchor_raise, impl_->failed_vertex}; }
 
 double Deformer::detail_energy(const Eigen::MatrixXd& V, const std::vector<Eigen::Matrix3d>& rotations) const {
   const auto& d = *impl_;

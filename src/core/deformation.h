@@ -92,7 +92,12 @@ private:
 /// The shape operators of a rest shape that several parts of the solver
 /// need: built once per shape (the cotangent matrix is the costliest).
 struct ShapeOperators {
-  Eigen::SparseMatrix<double> cotan; ///< K, cotangents of sliver faces clamped
+  Eigen::SparseMatrix<double> cotan; ///< K, cotangents of sliver faces clamped (ARAP's edge weights)
+  /// K without the sliver faces, for the curvature normals M^-1 K V: the
+  /// bending term K M^-1 K squares a clamped cotangent and divides it by a
+  /// sliver's near-zero area, past what a double's factorisation resolves.
+  /// Empty where no face is a sliver: `cotan` itself.
+  Eigen::SparseMatrix<double> curvature;
   Eigen::VectorXd mass;              ///< lumped vertex areas
   double area = 0;                   ///< total surface area
   int clamped_faces = 0;             ///< faces whose cotangents were clamped
@@ -150,6 +155,15 @@ public:
   /// Back-substitutions for constraint points so far: one per point new to
   /// the deformation (a point it solved for lately costs none).
   [[nodiscard]] std::size_t columns_solved() const;
+
+  /// How much the anchor had to be raised for the system to factor (1: not
+  /// at all; 100 or 10^4 on a mesh of needles), and where it first broke
+  /// down (-1 when it did not); {1, -1} until the first deform().
+  struct AnchorRaise {
+    double factor = 1;
+    long vertex = -1;
+  };
+  [[nodiscard]] AnchorRaise anchor_raise() const;
 
   [[nodiscard]] const DeformSettings& settings() const { return settings_; }
 

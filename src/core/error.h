@@ -42,6 +42,17 @@ public:
   using Error::Error;
 };
 
+/// A factorisation that broke down at one row: in the solver's systems a
+/// row is a vertex, which the solver names with its faces.
+class NotPositiveDefinite : public SolverError {
+public:
+  NotPositiveDefinite(const std::string& what, long row) : SolverError(what), row_(row) {}
+  [[nodiscard]] long row() const { return row_; }
+
+private:
+  long row_;
+};
+
 /// The graphics driver refused something (a shader, a framebuffer): the
 /// viewer shows it and keeps the user's edits.
 class GlError : public Error {

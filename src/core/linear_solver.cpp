@@ -13,6 +13,35 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+/// CHOLMOD's decomposition, quiet (a failure is the caller's to say) and
+/// telling where a factorisation stopped.
+class CholmodCholesky : public Eigen::CholmodDecomposition<SpMat, Eigen::Lower> {
+public:
+  CholmodCholesky() {
+    cholmod().print = 0;
+    // A small system takes the simplicial path, whose LDL^T factors an
+    // indefinite matrix without a word: LL^T stops at the first bad pivot.
+    cholmod().final_ll = 1;
+  }
+  /// L->minor is the first column of the permuted matrix that failed; Perm maps it back.
+  [[nodiscard]] Eigen::Index failed_row() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (!L || L->minor >= L->n) return -1;
+    return L->Perm ? static_cast<const int*>(L->Perm)[L->minor] : static_cast<Eigen::Index>(L->minor);
+  }
+};
+
+/// Eigen's LDL^T: the first pivot that is not positive, in A's own numbering.
+class EigenLdlt : public Eigen::SimplicialLDLT<SpMat, Eigen::Lower> {
+public:
+  [[nodiscard]] Eigen::Index failed_row() const {
+    const Eigen::VectorXd D = vectorD();
+    for (Eigen::Index k = 0; k < D.size(); ++k)
+      if (!(D(k) > 0)) return permutationPinv().indices()(k);
+    return -1;
+  }
+};
+
 /// Any Eigen sparse Cholesky-like decomposition with analyzePattern/factorize/solve.
 template <typename Decomposition>
 class EigenSolver final : public LinearSolver {
@@ -23,8 +52,10 @@ protected:
   void analyze(const SpMat& A) override { decomposition_.analyzePattern(A); }
   bool factorize(const SpMat& A) override {
     decomposition_.factorize(A);
-    return decomposition_.info() == Eigen::Success;
+    // LDL^T takes a negative pivot without complaint: A is not positive definite all the same.
+    return decomposition_.info() == Eigen::Success && decomposition_.failed_row() < 0;
   }
+  [[nodiscard]] Eigen::Index failed_row() const override { return decomposition_.failed_row(); }
 
 private:
   // Eigen's solve() is const but CHOLMOD's wrapper keeps workspace: one thread per solver.
@@ -51,14 +82,18 @@ void LinearSolver::factor(const SpMat& A, bool same_pattern, const char* what) {
     analyzed_ = true;
     rows_ = A.rows();
   }
-  if (!factorize(A)) throw SolverError(std::string(what) + ": the system matrix is not positive definite");
+  if (!factorize(A)) {
+    const Eigen::Index row = failed_row();
+    std::string message = std::string(what) + ": the system matrix is not positive definite";
+    if (row >= 0) message += " at vertex " + std::to_string(row);
+    throw NotPositiveDefinite(message, static_cast<long>(row));
+  }
   factored_ = true;
 }
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
-  if (kind == LinearSolverKind::SimplicialLdlt)
-    return std::make_unique<EigenSolver<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>>>();
-  return std::make_unique<EigenSolver<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>>>();
+  if (kind == LinearSolverKind::SimplicialLdlt) return std::make_unique<EigenSolver<EigenLdlt>>();
+  return std::make_unique<EigenSolver<CholmodCholesky>>();
 }
 
 } // namespace morphotex::core

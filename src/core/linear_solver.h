@@ -27,7 +27,8 @@ public:
   virtual ~LinearSolver() = default;
   /// Orders and factors A. A later matrix of the same sparsity pattern needs
   /// only factor(A, /*same_pattern=*/true), which skips the ordering.
-  /// \throw SolverError when A is not positive definite; `what` names the system
+  /// \throw NotPositiveDefinite when A is not: `what` names the system, and
+  /// the message the row (a vertex) where the factorisation broke down
   void factor(const Eigen::SparseMatrix<double>& A, bool same_pattern, const char* what);
   [[nodiscard]] virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const = 0;
   [[nodiscard]] bool is_factored() const { return factored_; }
@@ -39,6 +40,8 @@ protected:
   virtual void analyze(const Eigen::SparseMatrix<double>& A) = 0;
   /// Returns false when A is not positive definite.
   virtual bool factorize(const Eigen::SparseMatrix<double>& A) = 0;
+  /// After a failed factorize: the row of A where it broke down, -1 if unknown.
+  [[nodiscard]] virtual Eigen::Index failed_row() const = 0;
 
 private:
   bool analyzed_ = false, factored_ = false;

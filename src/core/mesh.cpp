@@ -2,7 +2,12 @@
 
 #include "core/error.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
@@ -132,6 +137,29 @@ Eigen::MatrixXi unique_edges(const Eigen::MatrixXi& F) {
   Eigen::MatrixXi E(edges.size(), 2);
   for (std::size_t e = 0; e < edges.size(); ++e) E.row(e) << edges[e].first, edges[e].second;
   return E;
+}
+
+std::string faces_around_vertex(const Mesh& mesh, long vertex) {
+  const Eigen::MatrixXd& V = mesh.V;
+  const Eigen::MatrixXi& F = mesh.F;
+  std::vector<Eigen::Index> faces;
+  double smallest = 180;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (F(f, 0) != vertex && F(f, 1) != vertex && F(f, 2) != vertex) continue;
+    faces.push_back(f);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = V.row(F(f, (k + 1) % 3)) - V.row(F(f, k)), b = V.row(F(f, (k + 2) % 3)) - V.row(F(f, k));
+      smallest = std::min(smallest, std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / std::numbers::pi);
+    }
+  }
+  if (faces.empty()) return "";
+  std::string text = " (of faces";
+  for (std::size_t k = 0; k < std::min<std::size_t>(faces.size(), 8); ++k)
+    text += (k ? ", " : " ") + std::to_string(faces[k]);
+  if (faces.size() > 8) text += ", ...";
+  char angle[64];
+  std::snprintf(angle, sizeof angle, "; their smallest angle %.3g degrees)", smallest);
+  return text + angle;
 }
 
 } // namespace morphotex::core

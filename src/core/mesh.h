@@ -38,4 +38,9 @@ void check_manifold(const Mesh& mesh, const std::string& name);
 /// Undirected edges, each once, as #E by 2 (smaller index first).
 [[nodiscard]] Eigen::MatrixXi unique_edges(const Eigen::MatrixXi& F);
 
+/// A vertex as a person finds it in a modeller, for messages: the faces
+/// around it and their smallest angle, " (of faces 3, 8, 9; their smallest
+/// angle 0.01 degrees)"; empty for a vertex of no face.
+[[nodiscard]] std::string faces_around_vertex(const Mesh& mesh, long vertex);
+
 } // namespace morphotex::core

@@ -4,34 +4,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace morphotex::core {
 
 Eigen::SparseMatrix<double> cotan_stiffness(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                            int* clamped_faces, double max_cot) {
+                                            int* clamped_faces, double max_cot, DegenerateFaces degenerate) {
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(12 * F.rows());
   int clamped = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     bool face_clamped = false;
+    double cots[3];
     for (int k = 0; k < 3; ++k) {
       // Angle at corner k is opposite the edge (k+1, k+2).
       const int i = F(f, k), j = F(f, (k + 1) % 3), l = F(f, (k + 2) % 3);
       const Eigen::Vector3d a = V.row(j) - V.row(i), b = V.row(l) - V.row(i);
       const double sine = a.cross(b).norm();
-      double cot = sine > 0 ? a.dot(b) / sine : max_cot;
-      if (!(std::abs(cot) <= max_cot)) {
+      double cot = sine > 0 ? a.dot(b) / sine : std::numeric_limits<double>::infinity();
+      if (!(std::abs(cot) <= max_cot)) { // a zero sine (a face of collinear corners) included
         cot = std::clamp(std::isfinite(cot) ? cot : max_cot, -max_cot, max_cot);
         face_clamped = true;
       }
-      const double w = 0.5 * cot;
+      cots[k] = cot;
+    }
+    clamped += face_clamped;
+    if (face_clamped && degenerate == DegenerateFaces::Skip) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int j = F(f, (k + 1) % 3), l = F(f, (k + 2) % 3);
+      const double w = 0.5 * cots[k];
       triplets.emplace_back(j, l, -w);
       triplets.emplace_back(l, j, -w);
       triplets.emplace_back(j, j, w);
       triplets.emplace_back(l, l, w);
     }
-    clamped += face_clamped;
   }
   Eigen::SparseMatrix<double> K(V.rows(), V.rows());
   K.setFromTriplets(triplets.begin(), triplets.end());

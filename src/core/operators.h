@@ -5,12 +5,19 @@
 
 namespace morphotex::core {
 
+/// What cotan_stiffness makes of a degenerate or sliver face: one with a
+/// cotangent beyond +-max_cot (an angle under 0.06 degrees or over 179.94).
+enum class DegenerateFaces {
+  Clamp, ///< its cotangents clamped to +-max_cot: the face keeps its edges stiff
+  Skip   ///< left out: its cotangents are not its shape's, only rounding's
+};
+
 /// The cotangent stiffness matrix K (#V by #V, symmetric positive semi-definite):
 /// K_ij = -(cot a_ij + cot b_ij) / 2 for each edge, K_ii = -sum_j K_ij.
-/// Cotangents of degenerate or sliver triangles are clamped to +-max_cot.
-/// \param clamped_faces if not null, receives how many faces had a cotangent clamped
+/// \param clamped_faces if not null, receives how many faces were degenerate (clamped or skipped)
 [[nodiscard]] Eigen::SparseMatrix<double> cotan_stiffness(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                                          int* clamped_faces = nullptr, double max_cot = 1e3);
+                                                          int* clamped_faces = nullptr, double max_cot = 1e3,
+                                                          DegenerateFaces degenerate = DegenerateFaces::Clamp);
 
 /// Lumped (barycentric) vertex areas, #V; vertices in no face get a tiny positive area.
 [[nodiscard]] Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);

@@ -237,4 +237,26 @@ Mesh loop_subdivide(const Mesh& mesh) {
   return out;
 }
 
+Mesh midpoint_subdivide(const Mesh& mesh) {
+  const int nv = mesh.vertex_count();
+  const Eigen::MatrixXi E = unique_edges(mesh.F);
+  std::map<std::pair<int, int>, int> edge_id;
+  for (Eigen::Index e = 0; e < E.rows(); ++e) edge_id[{E(e, 0), E(e, 1)}] = static_cast<int>(e);
+  Mesh out;
+  out.V.resize(nv + E.rows(), 3);
+  out.V.topRows(nv) = mesh.V;
+  for (Eigen::Index e = 0; e < E.rows(); ++e) out.V.row(nv + e) = 0.5 * (mesh.V.row(E(e, 0)) + mesh.V.row(E(e, 1)));
+  out.F.resize(4 * mesh.F.rows(), 3);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    const int ab = nv + edge_id[std::minmax(a, b)], bc = nv + edge_id[std::minmax(b, c)],
+              ca = nv + edge_id[std::minmax(c, a)];
+    out.F.row(4 * f + 0) << a, ab, ca;
+    out.F.row(4 * f + 1) << b, bc, ab;
+    out.F.row(4 * f + 2) << c, ca, bc;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  return out;
+}
+
 } // namespace morphotex::core

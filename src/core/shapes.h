@@ -34,4 +34,9 @@ namespace morphotex::core {
 /// Loop subdivision of a closed manifold triangle mesh (each face into four).
 [[nodiscard]] Mesh loop_subdivide(const Mesh& mesh);
 
+/// Each face into four at its edges' midpoints, nothing moved: the surface
+/// and every face's shape stay (a sliver becomes four slivers), as a
+/// scanner's or CAD export's densified mesh keeps its flaws.
+[[nodiscard]] Mesh midpoint_subdivide(const Mesh& mesh);
+
 } // namespace morphotex::core

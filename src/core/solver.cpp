@@ -532,6 +532,9 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
     s.answering_edit = false;
   } catch (const Cancelled&) {
     return std::nullopt;
+  } catch (const NotPositiveDefinite& e) {
+    if (e.row() < 0 || e.row() >= s.frame.V0.rows()) throw;
+    throw SolverError(e.what() + faces_around_vertex(s.problem.mesh, e.row()));
   }
   ++s.iteration;
   snap.iteration = s.iteration;
@@ -565,6 +568,15 @@ Solver::CacheCounters Solver::cache_counters() const {
 const std::vector<std::string>& Solver::warnings() const {
   auto& s = *state_;
   s.all_warnings = s.frame.warnings;
+  if (s.deformer)
+    if (const auto raise = s.deformer->anchor_raise(); raise.factor > 1) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "the deformation's system was not positive definite at vertex %ld", raise.vertex);
+      s.all_warnings.push_back(text + faces_around_vertex(s.problem.mesh, raise.vertex) + ": its anchor was raised " +
+                               std::to_string(static_cast<int>(raise.factor)) +
+                               "-fold, which slows the steps but does not move where they converge");
+    }
   const bool several = s.photos.size() > 1;
   for (std::size_t k = 0; k < s.photos.size(); ++k) {
     std::vector<std::string> photo = s.photos[k].warnings();
