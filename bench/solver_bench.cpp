@@ -1,5 +1,6 @@
 // Per-step cost of the alternation on CGAL's lion.off (7.5 k vertices) and its
-// Loop subdivisions (30 k, 120 k, 480 k) with 86 features, on one thread;
+// Loop subdivisions (30 k, 120 k, 480 k), and on CGAL's man.off midpoint-
+// subdivided to 1.1 M vertices (slivers kept), with 86 features, on one thread;
 // and the whole alternation, to convergence, on each demo scene in examples/.
 // scripts/bench.sh runs each size in its own process and prints the tables.
 #include "core/fill.h"
@@ -36,15 +37,24 @@ std::string assets() {
   return dir ? dir : MORPHOTEX_SOURCE_DIR "/assets/fetched";
 }
 
-/// The lion, subdivided `levels` times, with 86 features whose pixels are the
-/// projection of a smoothly displaced copy (so the deformation has work to do).
+/// The size that stands for a million vertices: CGAL's man.off,
+/// midpoint-subdivided 3 times (1,119,554 vertices), which keeps its sliver
+/// faces as slivers (Loop subdivision would smooth them away).
+constexpr int kMillion = 4;
+
+/// The lion, subdivided `levels` times (0 to 3), or the million-vertex man
+/// (kMillion), with 86 features whose pixels are the projection of a
+/// smoothly displaced copy (so the deformation has work to do).
 const core::Problem& lion_problem(int levels) {
   static std::map<int, core::Problem> cache;
   if (auto it = cache.find(levels); it != cache.end()) return it->second;
-  const std::string path = assets() + "/cgal/lion.off";
+  const std::string path = assets() + (levels == kMillion ? "/cgal/man.off" : "/cgal/lion.off");
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + " missing: run scripts/fetch-assets.sh");
   core::Mesh mesh = io::load_mesh(path);
-  for (int k = 0; k < levels; ++k) mesh = core::loop_subdivide(mesh);
+  if (levels == kMillion)
+    for (int k = 0; k < 3; ++k) mesh = core::midpoint_subdivide(mesh);
+  else
+    for (int k = 0; k < levels; ++k) mesh = core::loop_subdivide(mesh);
   core::Problem problem;
   problem.mesh = mesh;
   problem.image_width = 1024;
@@ -409,9 +419,9 @@ void BM_CancelLatency(benchmark::State& state) {
 } // namespace
 
 // The first step runs first, in a fresh process, as a solve from the command line does.
-BENCHMARK(BM_FirstStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_Step)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_FirstStep)->DenseRange(0, kMillion)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_StepKeepingDistances)->DenseRange(0, kMillion)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Step)->DenseRange(0, kMillion)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {0, 1}, {0}})->Unit(benchmark::kMillisecond)->Iterations(8);
 BENCHMARK(BM_StepWithOutline)->ArgsProduct({{0, 1, 2}, {1}, {256}})->Unit(benchmark::kMillisecond)->Iterations(8);
 // {mesh size, threads}: one thread as every row here, and two as the viewer's worker on this machine.

@@ -6,7 +6,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/fetch-assets.sh" >/dev/null
 bin="$root/build/bench/morphotex_bench"
 out=$(mktemp -d)
-for size in 0 1 2 3; do
+for size in 0 1 2 3 4; do
   "$bin" --benchmark_filter="BM_(FirstStep|Step|StepKeepingDistances)/$size(/|\$)" --benchmark_format=json >"$out/$size.json"
 done
 commit=$(git -C "$root" rev-parse --short HEAD)

@@ -549,20 +549,27 @@ struct Deformer::Impl {
           slot_used.push_back(0);
         }
       }
-      Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n(), static_cast<Eigen::Index>(missing.size()));
-      for (std::size_t m = 0; m < missing.size(); ++m) {
-        const SurfacePoint& p = terms[missing[m]].point;
-        for (int k = 0; k < 3; ++k) columns(p.vertices(k), static_cast<Eigen::Index>(m)) += p.bary(k);
+      // A chunk of columns at a time: the right-hand sides and their solutions
+      // are two #V-tall temporaries, which for all 86 features at once cost
+      // more than Z itself.
+      constexpr std::size_t chunk = 32;
+      for (std::size_t begin = 0; begin < missing.size(); begin += chunk) {
+        const std::size_t count = std::min(chunk, missing.size() - begin);
+        Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n(), static_cast<Eigen::Index>(count));
+        for (std::size_t m = 0; m < count; ++m) {
+          const SurfacePoint& p = terms[missing[begin + m]].point;
+          for (int k = 0; k < 3; ++k) columns(p.vertices(k), static_cast<Eigen::Index>(m)) += p.bary(k);
+        }
+        const Eigen::MatrixXd solved = solver->solve(columns);
+        for (std::size_t m = 0; m < count; ++m) {
+          const Eigen::Index slot = free[begin + m];
+          Z.col(slot) = solved.col(static_cast<Eigen::Index>(m));
+          slot_point[slot] = terms[missing[begin + m]].point;
+          slot_used[slot] = columns_version;
+          term_slot[missing[begin + m]] = slot;
+        }
       }
-      const Eigen::MatrixXd solved = solver->solve(columns);
       columns_solved += missing.size();
-      for (std::size_t m = 0; m < missing.size(); ++m) {
-        const Eigen::Index slot = free[m];
-        Z.col(slot) = solved.col(static_cast<Eigen::Index>(m));
-        slot_point[slot] = terms[missing[m]].point;
-        slot_used[slot] = columns_version;
-        term_slot[missing[m]] = slot;
-      }
     }
     S = selection_matrix(terms, n());
     // G = S Z for the terms' own columns, read at each point's three vertices:

@@ -104,16 +104,21 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
   for (Eigen::Index begin = 0; begin < ns; begin += chunk) {
     throw_if_cancelled(stop);
     const Eigen::Index cols = std::min(chunk, ns - begin);
-    Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(nv, cols);
-    for (Eigen::Index s = 0; s < cols; ++s)
-      for (int k = 0; k < 3; ++k) delta(sources[begin + s].vertices(k), s) += sources[begin + s].bary(k);
-    const Eigen::MatrixXd u = fac.heat->solve(delta);
+    // Each #V-tall temporary lives only until the next is made: two at a time at most.
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    RowMajor heat;
+    {
+      Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(nv, cols);
+      for (Eigen::Index s = 0; s < cols; ++s)
+        for (int k = 0; k < 3; ++k) delta(sources[begin + s].vertices(k), s) += sources[begin + s].bary(k);
+      Eigen::MatrixXd u = fac.heat->solve(delta);
+      delta.resize(0, 0);
+      heat = u;
+    }
 
     // Normalised negative gradient per face, integrated divergence per vertex.
     // Faces outside, sources inside: each face's data is read once per chunk,
     // and the sources of a vertex sit next to each other (row-major).
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const RowMajor heat = u;
     RowMajor div_rows = RowMajor::Zero(nv, cols);
     parallel_for(
         cols,
@@ -143,8 +148,11 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
           }
         },
         8);
-    const Eigen::MatrixXd divergence = div_rows;
+    heat.resize(0, 0);
+    Eigen::MatrixXd divergence = div_rows;
+    div_rows.resize(0, 0);
     const Eigen::MatrixXd phi = fac.poisson->solve(divergence);
+    divergence.resize(0, 0);
 
     parallel_for(
         cols,
