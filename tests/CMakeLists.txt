@@ -1,13 +1,24 @@
 include(GoogleTest)
 
 # One executable per module; ctest sees every test case.
+#   morphotex_test(NAME [LOCK RESOURCE] SOURCES...): LOCK keeps ctest -j from
+#   running two of the tests that take RESOURCE at once.
 function(morphotex_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LOCK" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE morphotex::core morphotex::io morphotex::gtest)
+  set(lock)
+  if(arg_LOCK)
+    set(lock RESOURCE_LOCK ${arg_LOCK})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "MORPHOTEX_BIN=$<TARGET_FILE:morphotex>")
+    PROPERTIES ENVIRONMENT "MORPHOTEX_BIN=$<TARGET_FILE:morphotex>" ${lock})
 endfunction()
+
+# Every test that starts `xvfb-run -a` takes this lock: two started at once
+# can pick the same free display number, and then one's server fails.
+set(xvfb_lock xvfb)
 
 morphotex_test(core_tests
   core/cameras_test.cpp
@@ -69,7 +80,7 @@ if(MORPHOTEX_BUILD_VIEWER)
     app/solver_worker_test.cpp
   )
   target_link_libraries(app_tests PRIVATE morphotex_app_model) # no GL: the model alone
-  morphotex_test(viewer_tests app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
+  morphotex_test(viewer_tests LOCK ${xvfb_lock} app/viewer_capture_test.cpp demos/demo_viewer_test.cpp)
   # A file manager's drop, for the viewer's drop test (xdotool cannot drag files).
   find_package(X11 REQUIRED)
   add_executable(xdnd_drop app/xdnd_drop.cpp)
@@ -80,6 +91,7 @@ if(MORPHOTEX_BUILD_VIEWER)
   target_include_directories(render_tests PRIVATE ${PROJECT_BINARY_DIR}/src/render/generated)
   target_link_libraries(render_tests PRIVATE morphotex::render morphotex::core morphotex::gtest)
   add_test(NAME render_tests COMMAND xvfb-run -a -s "-screen 0 640x480x24" $<TARGET_FILE:render_tests>)
+  set_tests_properties(render_tests PROPERTIES RESOURCE_LOCK ${xvfb_lock})
   target_compile_definitions(viewer_tests PRIVATE MORPHOTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(viewer_tests morphotex)
 
