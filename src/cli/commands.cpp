@@ -105,6 +105,12 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     record.steps.push_back(io::StepRecord::of(*snap));
     last_step = std::move(snap);
   }
+  // Warnings that only the solve could find (a system that needed a stronger anchor).
+  for (const std::string& warning : solver.warnings())
+    if (std::find(record.warnings.begin(), record.warnings.end(), warning) == record.warnings.end()) {
+      record.warnings.push_back(warning);
+      print("warning: " + warning);
+    }
   record.converged = solver.converged();
   const core::Snapshot& last = *last_step;
   std::size_t textured = 0;

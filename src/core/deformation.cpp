@@ -459,7 +459,7 @@ struct Deformer::Impl {
   std::vector<std::vector<int>> colours; // no two neighbours share a colour
   SpMat detail;                          // the detail term's matrix (ARAP Laplacian [+ bending] or K M^-1 K)
   Eigen::MatrixXd rest_laplacian;        // K M^-1 K V0 (Laplacian mode)
-  SpMat cotan;                           // K, the true cotangent matrix
+  SpMat cotan;                           // K of the curvature normals (degenerate faces left out, but in Laplacian mode)
   Eigen::VectorXd inv_mass;
   Eigen::MatrixXd rest_edge_sum;         // sum over i's edges of w_ij (v0_i - v0_j)
   Eigen::MatrixXd rest_normals;          // M^-1 K V0: rest mean-curvature normals (Arap bending)
@@ -732,7 +732,9 @@ Deformer::Deformer(const Eigen::MatrixXd& V0, const ShapeOperators& operators,
     d.colours[c].push_back(static_cast<int>(i));
   }
 
-  d.cotan = operators.curvature.size() ? operators.curvature : K;
+  // Laplacian mode's detail term is K M^-1 K alone: without the degenerate
+  // faces a vertex of only such faces would be held by nothing but the anchor.
+  d.cotan = operators.curvature.size() && settings.mode != DeformMode::Laplacian ? operators.curvature : K;
   d.inv_mass = d.mass.cwiseInverse();
   if (settings.mode == DeformMode::Laplacian) {
     d.detail = d.cotan * d.inv_mass.asDiagonal() * d.cotan;

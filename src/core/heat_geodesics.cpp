@@ -104,7 +104,7 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
   for (Eigen::Index begin = 0; begin < ns; begin += chunk) {
     throw_if_cancelled(stop);
     const Eigen::Index cols = std::min(chunk, ns - begin);
-    // Each #V-tall temporary lives only until the next is made: two at a time at most.
+    // Each #V-tall temporary is freed once the next is made (a solve's input and output are alive together).
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     RowMajor heat;
     {

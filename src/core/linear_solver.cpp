@@ -5,6 +5,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
+#include <new>
 #include <string>
 
 namespace morphotex::core {
@@ -23,17 +24,22 @@ public:
     // indefinite matrix without a word: LL^T stops at the first bad pivot.
     cholmod().final_ll = 1;
   }
+  /// Eigen reads only L->minor: an allocation that failed inside CHOLMOD would pass for success.
+  void throw_if_out_of_memory() {
+    if (cholmod().status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
+  }
   /// L->minor is the first column of the permuted matrix that failed; Perm maps it back.
   [[nodiscard]] Eigen::Index failed_row() const {
     const cholmod_factor* L = m_cholmodFactor;
     if (!L || L->minor >= L->n) return -1;
-    return L->Perm ? static_cast<const int*>(L->Perm)[L->minor] : static_cast<Eigen::Index>(L->minor);
+    return L->Perm ? static_cast<const StorageIndex*>(L->Perm)[L->minor] : static_cast<Eigen::Index>(L->minor);
   }
 };
 
 /// Eigen's LDL^T: the first pivot that is not positive, in A's own numbering.
 class EigenLdlt : public Eigen::SimplicialLDLT<SpMat, Eigen::Lower> {
 public:
+  void throw_if_out_of_memory() {}
   [[nodiscard]] Eigen::Index failed_row() const {
     const Eigen::VectorXd D = vectorD();
     for (Eigen::Index k = 0; k < D.size(); ++k)
@@ -52,6 +58,7 @@ protected:
   void analyze(const SpMat& A) override { decomposition_.analyzePattern(A); }
   bool factorize(const SpMat& A) override {
     decomposition_.factorize(A);
+    decomposition_.throw_if_out_of_memory();
     // LDL^T takes a negative pivot without complaint: A is not positive definite all the same.
     return decomposition_.info() == Eigen::Success && decomposition_.failed_row() < 0;
   }

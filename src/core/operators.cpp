@@ -22,9 +22,10 @@ Eigen::SparseMatrix<double> cotan_stiffness(const Eigen::MatrixXd& V, const Eige
       const int i = F(f, k), j = F(f, (k + 1) % 3), l = F(f, (k + 2) % 3);
       const Eigen::Vector3d a = V.row(j) - V.row(i), b = V.row(l) - V.row(i);
       const double sine = a.cross(b).norm();
-      double cot = sine > 0 ? a.dot(b) / sine : std::numeric_limits<double>::infinity();
+      // A zero sine: +inf at a 0-degree corner, -inf at a 180-degree one.
+      double cot = sine > 0 ? a.dot(b) / sine : std::copysign(std::numeric_limits<double>::infinity(), a.dot(b));
       if (!(std::abs(cot) <= max_cot)) { // a zero sine (a face of collinear corners) included
-        cot = std::clamp(std::isfinite(cot) ? cot : max_cot, -max_cot, max_cot);
+        cot = std::clamp(std::isnan(cot) ? max_cot : cot, -max_cot, max_cot);
         face_clamped = true;
       }
       cots[k] = cot;

@@ -28,7 +28,8 @@ ShapeFrame ShapeFrame::build(const Mesh& mesh) {
 
   if (s.operators.clamped_faces > 0)
     s.warnings.push_back(std::to_string(s.operators.clamped_faces) +
-                         " degenerate or sliver faces: their cotangent weights were clamped");
+                         " degenerate or sliver faces: their cotangent weights were clamped, and the "
+                         "bending term leaves them out");
   // Vertices of no face: pinned where they are (every system gives them an
   // identity row) and kept in the result's order, named so they can be found.
   std::vector<std::uint8_t> used(n, 0);

@@ -1,7 +1,13 @@
 // Drives the real `morphotex` executable: bad input gets one clear line on
 // stderr, a non-zero exit and no output folder; good input writes the contract.
 #include "cli/cli_harness.h"
+#include "core/operators.h"
+#include "core/shapes.h"
+#include "core/solver.h"
+#include "core/test_meshes.h"
 #include "io/image.h"
+#include "io/mesh_io.h"
+#include "io/scene.h"
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
@@ -463,4 +469,49 @@ TEST_F(SolveCommand, FillColoursWhatThePhotoDoesNotReach) {
   EXPECT_GT(filled_faces, 0);
   EXPECT_EQ(texcoords, vertices + 3 * filled_faces);
   EXPECT_EQ(slurp(out / "result.glb").substr(0, 4), "glTF");
+}
+
+// The deformation's anchor raise is found by the solve, not before it: the
+// command printed and recorded only the warnings it had before the first step.
+TEST_F(SolveCommand, AWarningTheSolveFindsIsPrintedAndRecorded) {
+  // Needles (as in core/slivers_test.cpp) under a bending weight 1000 times the default, whose rows outweigh the anchor.
+  morphotex::core::Mesh mesh = morphotex::testing::capped_sphere(1, 7, 1e-3);
+  for (int k = 0; k < 3; ++k) mesh = morphotex::core::midpoint_subdivide(mesh);
+  morphotex::io::save_mesh((work_ / "scene" / "needles.off").string(), mesh);
+  json doc = json::parse(slurp(work_ / "scene" / "scene.json"));
+  doc["mesh"] = "needles.off";
+  doc["features"] = json::array();
+  const Eigen::MatrixXd N = morphotex::core::vertex_normals(mesh.V, mesh.F);
+  std::vector<int> front;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (N(v, 2) > 0.3) front.push_back(static_cast<int>(v));
+  for (int v : morphotex::core::farthest_point_samples(mesh.V, front, 24)) {
+    const Eigen::Vector3d p = mesh.V.row(v).transpose();
+    doc["features"].push_back({{"vertex", v},
+                               {"pixel", {400 + 200 * (p.x() + 0.05 * std::sin(3 * p.y())),
+                                          300 - 200 * (p.y() + 0.05 * std::cos(2 * p.x()))}}});
+  }
+  std::ofstream(work_ / "scene" / "needles.json") << doc.dump(2);
+  const fs::path out = work_ / "out";
+  const std::string scene = (work_ / "scene" / "needles.json").string();
+  // Whether this machine's factorisation needs the raise at all depends on rounding: ask the solver itself.
+  {
+    const morphotex::io::Scene loaded = morphotex::io::load_scene(scene);
+    morphotex::core::SolverParams params;
+    morphotex::io::apply_scene_params(loaded, params);
+    params.bending = 10;
+    morphotex::core::Solver solver(morphotex::io::to_problem(loaded), params);
+    (void)solver.step();
+    bool raised = false;
+    for (const std::string& w : solver.warnings()) raised |= w.find("anchor was raised") != std::string::npos;
+    if (!raised) GTEST_SKIP() << "the factorisation held without a raise on this machine";
+  }
+  const Outcome r = run("solve " + scene + " --out " + out.string() + " --iterations 3 --bending 10", work_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(out / "report.json"));
+  std::string recorded;
+  for (const auto& w : report["warnings"]) recorded += w.get<std::string>() + "\n";
+  EXPECT_NE(recorded.find("its anchor was raised"), std::string::npos) << recorded;
+  EXPECT_NE(r.out.find("warning: the deformation's system was not positive definite at vertex "), std::string::npos)
+      << r.out;
 }
