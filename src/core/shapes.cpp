@@ -190,17 +190,46 @@ std::vector<int> farthest_point_samples(const Eigen::MatrixXd& V, const std::vec
   return picked;
 }
 
+namespace {
+
+/// A mesh's undirected edges, each with the index of the vertex that splits
+/// it in a subdivision: vertex_count + its row in E.
+struct EdgeSplit {
+  Eigen::MatrixXi E;
+  std::map<std::pair<int, int>, int> id;
+
+  explicit EdgeSplit(const Eigen::MatrixXi& F) : E(unique_edges(F)) {
+    for (Eigen::Index e = 0; e < E.rows(); ++e) id[{E(e, 0), E(e, 1)}] = static_cast<int>(e);
+  }
+  [[nodiscard]] int of(int a, int b) const { return id.at(std::minmax(a, b)); }
+
+  /// Each face into four at its edges' new vertices (numbered from nv).
+  [[nodiscard]] Eigen::MatrixXi four_way(const Eigen::MatrixXi& F, int nv) const {
+    Eigen::MatrixXi out(4 * F.rows(), 3);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+      const int ab = nv + of(a, b), bc = nv + of(b, c), ca = nv + of(c, a);
+      out.row(4 * f + 0) << a, ab, ca;
+      out.row(4 * f + 1) << b, bc, ab;
+      out.row(4 * f + 2) << c, ca, bc;
+      out.row(4 * f + 3) << ab, bc, ca;
+    }
+    return out;
+  }
+};
+
+} // namespace
+
 Mesh loop_subdivide(const Mesh& mesh) {
   const int nv = mesh.vertex_count();
-  const Eigen::MatrixXi E = unique_edges(mesh.F);
-  std::map<std::pair<int, int>, int> edge_id;
-  for (Eigen::Index e = 0; e < E.rows(); ++e) edge_id[{E(e, 0), E(e, 1)}] = static_cast<int>(e);
+  const EdgeSplit edges(mesh.F);
+  const Eigen::MatrixXi& E = edges.E;
   // Opposite vertices of each edge, and neighbours of each vertex.
   std::vector<std::vector<int>> opposite(E.rows()), neighbours(nv);
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3), c = mesh.F(f, (k + 2) % 3);
-      opposite[edge_id[std::minmax(a, b)]].push_back(c);
+      opposite[edges.of(a, b)].push_back(c);
     }
   for (Eigen::Index e = 0; e < E.rows(); ++e) {
     neighbours[E(e, 0)].push_back(E(e, 1));
@@ -224,38 +253,19 @@ Mesh loop_subdivide(const Mesh& mesh) {
     else
       out.V.row(nv + e) = 0.5 * (mesh.V.row(E(e, 0)) + mesh.V.row(E(e, 1)));
   }
-  out.F.resize(4 * mesh.F.rows(), 3);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    const int ab = nv + edge_id[std::minmax(a, b)], bc = nv + edge_id[std::minmax(b, c)],
-              ca = nv + edge_id[std::minmax(c, a)];
-    out.F.row(4 * f + 0) << a, ab, ca;
-    out.F.row(4 * f + 1) << b, bc, ab;
-    out.F.row(4 * f + 2) << c, ca, bc;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
+  out.F = edges.four_way(mesh.F, nv);
   return out;
 }
 
 Mesh midpoint_subdivide(const Mesh& mesh) {
   const int nv = mesh.vertex_count();
-  const Eigen::MatrixXi E = unique_edges(mesh.F);
-  std::map<std::pair<int, int>, int> edge_id;
-  for (Eigen::Index e = 0; e < E.rows(); ++e) edge_id[{E(e, 0), E(e, 1)}] = static_cast<int>(e);
+  const EdgeSplit edges(mesh.F);
   Mesh out;
-  out.V.resize(nv + E.rows(), 3);
+  out.V.resize(nv + edges.E.rows(), 3);
   out.V.topRows(nv) = mesh.V;
-  for (Eigen::Index e = 0; e < E.rows(); ++e) out.V.row(nv + e) = 0.5 * (mesh.V.row(E(e, 0)) + mesh.V.row(E(e, 1)));
-  out.F.resize(4 * mesh.F.rows(), 3);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    const int ab = nv + edge_id[std::minmax(a, b)], bc = nv + edge_id[std::minmax(b, c)],
-              ca = nv + edge_id[std::minmax(c, a)];
-    out.F.row(4 * f + 0) << a, ab, ca;
-    out.F.row(4 * f + 1) << b, bc, ab;
-    out.F.row(4 * f + 2) << c, ca, bc;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
+  for (Eigen::Index e = 0; e < edges.E.rows(); ++e)
+    out.V.row(nv + e) = 0.5 * (mesh.V.row(edges.E(e, 0)) + mesh.V.row(edges.E(e, 1)));
+  out.F = edges.four_way(mesh.F, nv);
   return out;
 }
 

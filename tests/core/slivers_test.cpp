@@ -53,6 +53,25 @@ Problem problem_on(const Mesh& mesh) {
   return problem;
 }
 
+/// One deformation round of `mesh` with a pull of 0.05 on vertex 0.
+struct Deformed {
+  Eigen::MatrixXd V0, V;          ///< the normalised rest shape and the result
+  Deformer::AnchorRaise raise;
+};
+Deformed deform_once(const Mesh& mesh, const DeformSettings& settings) {
+  const ShapeFrame frame = ShapeFrame::build(mesh);
+  const Deformer deformer(frame.V0, frame.operators, std::vector<std::uint8_t>(mesh.V.rows(), 1), settings);
+  ConstraintSet photo;
+  ProjectionConstraint pull;
+  pull.point = SurfacePoint::at_vertex(0);
+  pull.camera.M << 1, 0, 0, 0, 1, 0;
+  pull.target = frame.V0.row(0).head<2>().transpose() + Eigen::Vector2d(0.05, 0);
+  photo.add(pull);
+  const Deformer::Result result = deformer.deform(frame.V0, {}, photo);
+  EXPECT_TRUE(result.V.allFinite());
+  return {frame.V0, result.V, deformer.anchor_raise()};
+}
+
 } // namespace
 
 TEST(Slivers, MidpointSubdivisionKeepsTheSurfaceAndEveryFaceShape) {
@@ -100,18 +119,10 @@ TEST(Slivers, ADensifiedMeshWithZeroAreaCapsDeforms) {
   settings.mode = DeformMode::Asap;
   for (const LinearSolverKind kind : {LinearSolverKind::Cholmod, LinearSolverKind::SimplicialLdlt}) {
     settings.linear_solver = kind;
-    const Deformer deformer(frame.V0, frame.operators, std::vector<std::uint8_t>(mesh.V.rows(), 1), settings);
-    ConstraintSet photo;
-    ProjectionConstraint pull;
-    pull.point = SurfacePoint::at_vertex(0);
-    pull.camera.M << 1, 0, 0, 0, 1, 0;
-    pull.target = frame.V0.row(0).head<2>().transpose() + Eigen::Vector2d(0.05, 0);
-    photo.add(pull);
-    Deformer::Result result;
-    ASSERT_NO_THROW(result = deformer.deform(frame.V0, {}, photo)) << to_string(kind);
-    EXPECT_EQ(deformer.anchor_raise().factor, 1.0) << to_string(kind) << ": the caps' faces are left out, not outweighed";
-    EXPECT_TRUE(result.V.allFinite());
-    EXPECT_GT((result.V.row(0) - frame.V0.row(0)).norm(), 0.01) << "the pull moved nothing";
+    Deformed deformed;
+    ASSERT_NO_THROW(deformed = deform_once(mesh, settings)) << to_string(kind);
+    EXPECT_EQ(deformed.raise.factor, 1.0) << to_string(kind) << ": the caps' faces are left out, not outweighed";
+    EXPECT_GT((deformed.V.row(0) - deformed.V0.row(0)).norm(), 0.01) << "the pull moved nothing";
   }
 
   // And the whole solve, to convergence, with its features on their pixels.
@@ -125,24 +136,6 @@ TEST(Slivers, ADensifiedMeshWithZeroAreaCapsDeforms) {
   EXPECT_LT(last->photo_term, 1e-2);
 }
 
-namespace {
-
-/// One deformation round of `mesh` with a pull on vertex 0; the deformer's anchor raise.
-Deformer::AnchorRaise deform_once(const Mesh& mesh, const DeformSettings& settings) {
-  const ShapeFrame frame = ShapeFrame::build(mesh);
-  const Deformer deformer(frame.V0, frame.operators, std::vector<std::uint8_t>(mesh.V.rows(), 1), settings);
-  ConstraintSet photo;
-  ProjectionConstraint pull;
-  pull.point = SurfacePoint::at_vertex(0);
-  pull.camera.M << 1, 0, 0, 0, 1, 0;
-  pull.target = frame.V0.row(0).head<2>().transpose() + Eigen::Vector2d(0.05, 0);
-  photo.add(pull);
-  const Deformer::Result result = deformer.deform(frame.V0, {}, photo);
-  EXPECT_TRUE(result.V.allFinite());
-  return deformer.anchor_raise();
-}
-
-} // namespace
 
 // Needles of true but tiny area (cotangents near 900, areas 7e-4 of the mean),
 // densified to 13k vertices: the curvature normals divide by those areas, the
@@ -154,10 +147,10 @@ TEST(Slivers, NeedlesThatOutweighTheAnchorRaiseItAndTheWarningSaysWhere) {
   for (int k = 0; k < 3; ++k) mesh = midpoint_subdivide(mesh);
   DeformSettings settings;
   settings.mode = DeformMode::Asap;
-  Deformer::AnchorRaise raise;
   // The raise depends on rounding (this BLAS, this CHOLMOD): on a machine whose
   // factorisation holds at raise 1 there is nothing to test but that it solves.
-  ASSERT_NO_THROW(raise = deform_once(mesh, settings));
+  Deformer::AnchorRaise raise;
+  ASSERT_NO_THROW(raise = deform_once(mesh, settings).raise);
   if (raise.factor == 1.0) GTEST_SKIP() << "the factorisation held without a raise here";
   EXPECT_GE(raise.factor, 100.0);
   EXPECT_GE(raise.vertex, 0);
@@ -178,8 +171,7 @@ TEST(Slivers, AHugeBendingWeightOnNeedlesIsSolvedWithAStrongerAnchor) {
   DeformSettings settings;
   settings.mode = DeformMode::Asap;
   settings.bending = 10;
-  Deformer::AnchorRaise raise;
-  ASSERT_NO_THROW(raise = deform_once(mesh, settings)); // the raise itself depends on rounding
+  ASSERT_NO_THROW((void)deform_once(mesh, settings)); // the raise itself depends on rounding
 }
 
 TEST(Slivers, AMatrixThatIsNotPositiveDefiniteIsNamedByTheVertexWhereItBrokeDown) {
