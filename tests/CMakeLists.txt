@@ -45,6 +45,7 @@ morphotex_test(io_tests
   io/scene_test.cpp
   io/result_writer_test.cpp
   io/atomic_output_test.cpp
+  io/texture_atlas_test.cpp
 )
 target_link_libraries(io_tests PRIVATE morphotex::stb) # RGB test photos
 morphotex_test(cli_tests

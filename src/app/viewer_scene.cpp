@@ -9,6 +9,7 @@
 #include "io/image.h"
 #include "io/mesh_io.h"
 #include "io/read_file.h"
+#include "io/result_colours.h"
 #include "io/result_writer.h"
 
 #include <algorithm>
@@ -317,10 +318,12 @@ void Viewer::export_obj(const std::string& dir) {
       if (step.iteration <= snapshot_->iteration) record.steps.push_back(step);
     if (record.steps.empty() || record.steps.back().iteration != snapshot_->iteration)
       record.steps = {io::StepRecord::of(*snapshot_)};
-    std::vector<io::ResultPhoto> photos;
-    for (int k = 0; k < scene_.photo_count(); ++k)
-      photos.push_back({scene_.photo_at(k).image_path, &scene_.photo_at(k).image});
-    io::write_result(dir, scene_.mesh.F, *snapshot_, photos, io::make_report(record, *snapshot_), nullptr);
+    // What the model wears on screen: the photos levelled, the fill where it is shown.
+    const io::ResultColours colours = io::colour_result(scene_, *snapshot_, display_.draw.fill);
+    const core::SurfaceFill* fill = colours.fill ? &*colours.fill : nullptr;
+    nlohmann::json report = io::make_report(record, *snapshot_, fill);
+    if (!colours.levels.is_null()) report["colour_levels"] = colours.levels;
+    io::write_result(dir, scene_.mesh.F, *snapshot_, colours.photos(scene_), report, nullptr, false, fill);
     say("exported " + (fs::path(dir) / "result.obj").string());
   } catch (const std::exception& e) {
     say(describe(e));
@@ -334,9 +337,11 @@ void Viewer::export_glb(const std::string& path) {
   }
   try {
     io::check_output_file(path, input_files(true));
+    const io::ResultColours colours = io::colour_result(scene_, *snapshot_, display_.draw.fill);
     std::vector<const io::Image*> photos;
-    for (int k = 0; k < scene_.photo_count(); ++k) photos.push_back(&scene_.photo_at(k).image);
-    io::write_glb(path, scene_.mesh.F, *snapshot_, photos);
+    for (const io::ResultPhoto& photo : colours.photos(scene_)) photos.push_back(photo.image);
+    const io::FillTexture fill = colours.fill ? io::bake_fill_texture(scene_.mesh.F, *colours.fill) : io::FillTexture{};
+    io::write_glb(path, scene_.mesh.F, *snapshot_, photos, fill.empty() ? nullptr : &fill);
     say("exported " + path);
   } catch (const std::exception& e) {
     say(describe(e));

@@ -1,11 +1,11 @@
 #include "cli/commands.h"
 
 #include "core/error.h"
-#include "core/levelling.h"
 #include "core/parallel.h"
 #include "core/param_table.h"
 #include "io/default_scene.h"
 #include "io/preview.h"
+#include "io/result_colours.h"
 #include "io/result_writer.h"
 #include "io/scene.h"
 
@@ -122,51 +122,11 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     record.warnings.push_back("no face is textured: no visible face of the mesh lands on the photo's subject");
     print("warning: " + record.warnings.back());
   }
-  std::vector<const Eigen::MatrixXd*> uvs;
-  std::vector<core::PhotoPixels> pixels;
-  std::vector<std::int8_t> face_photo = last.face_photo;
-  if (scene.photo_count() == 1)
-    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
-  for (int k = 0; k < scene.photo_count(); ++k) {
-    uvs.push_back(&last.uv_of(k));
-    const io::Image& image = scene.photo_at(k).image;
-    pixels.push_back({image.width, image.height, image.rgba.data()});
-  }
-  // Several photos meet at seams: a gain and offset per photo level their
-  // colours there (core::level_photos); the photos written are the levelled ones.
-  std::vector<core::ColourLevels> levels(static_cast<std::size_t>(scene.photo_count()));
-  std::vector<io::Image> levelled;
-  nlohmann::json levelling;
-  if (scene.photo_count() > 1) {
-    const auto seams = core::seam_samples(scene.mesh.F, face_photo, uvs, pixels);
-    std::vector<int> same_exposure; // a mirror shares its source's
-    for (int k = 0; k < scene.photo_count(); ++k) same_exposure.push_back(scene.photo_at(k).mirror_of.value_or(k));
-    levels = core::level_photos(seams, scene.photo_count(), same_exposure);
-    levelling = {{"seam_difference_before", core::seam_difference(seams, {})},
-                 {"seam_difference_after", core::seam_difference(seams, levels)},
-                 {"photos", nlohmann::json::array()}};
-    for (int k = 0; k < scene.photo_count(); ++k) {
-      const core::ColourLevels& l = levels[static_cast<std::size_t>(k)];
-      levelling["photos"].push_back({{"gain", {l.gain(0), l.gain(1), l.gain(2)}},
-                                     {"offset", {l.offset(0), l.offset(1), l.offset(2)}}});
-      io::Image image = scene.photo_at(k).image;
-      if (!l.identity()) {
-        image.file_bytes.clear(); // not the file's picture any more
-        for (std::size_t p = 0; p + 3 < image.rgba.size(); p += 4) {
-          const Eigen::Vector3f c = l.apply(Eigen::Vector3f(image.rgba[p], image.rgba[p + 1], image.rgba[p + 2]) / 255.0f);
-          for (int ch = 0; ch < 3; ++ch) image.rgba[p + ch] = static_cast<std::uint8_t>(std::lround(c(ch) * 255.0f));
-        }
-      }
-      levelled.push_back(std::move(image));
-    }
-    for (int k = 0; k < scene.photo_count(); ++k)
-      pixels[static_cast<std::size_t>(k)].rgba = levelled[static_cast<std::size_t>(k)].rgba.data();
-  }
-  // The fill: the (levelled) photos' colours diffused over what no photo textures.
-  std::optional<core::SurfaceFill> fill;
-  if (options.fill) fill = core::fill_surface(scene.mesh.F, last.V.rows(), face_photo, uvs, pixels);
-  nlohmann::json report = io::make_report(record, last, fill ? &*fill : nullptr);
-  if (!levelling.is_null()) report["colour_levels"] = levelling;
+  // Several photos levelled where they meet, and the fill (io::colour_result).
+  const io::ResultColours colours = io::colour_result(scene, last, options.fill);
+  const core::SurfaceFill* fill = colours.fill ? &*colours.fill : nullptr;
+  nlohmann::json report = io::make_report(record, last, fill);
+  if (!colours.levels.is_null()) report["colour_levels"] = colours.levels;
   io::Image preview;
   if (options.preview) {
     Eigen::MatrixXd pixels(scene.features.size(), 2);
@@ -174,12 +134,8 @@ int run_solve(const SolveOptions& options, const std::function<void(const std::s
     preview = io::render_preview(scene.mesh.V, last.V, scene.mesh.F, last.uv, last.textured, scene.image,
                                  last.global_camera, pixels, options.preview_width, options.preview_height);
   }
-  std::vector<io::ResultPhoto> result_photos;
-  for (int k = 0; k < scene.photo_count(); ++k)
-    result_photos.push_back({scene.photo_at(k).image_path,
-                             levelled.empty() ? &scene.photo_at(k).image : &levelled[static_cast<std::size_t>(k)]});
-  io::write_result(options.out, scene.mesh.F, last, result_photos, report, options.preview ? &preview : nullptr,
-                   options.glb, fill ? &*fill : nullptr);
+  io::write_result(options.out, scene.mesh.F, last, colours.photos(scene), report,
+                   options.preview ? &preview : nullptr, options.glb, fill);
   std::snprintf(line, sizeof line, "%s after %d iterations; %zu of %zu faces textured; wrote %s/result.obj",
                 record.converged ? "converged" : "stopped (iteration limit)", solver.iteration(), textured,
                 last.textured.size(), options.out.c_str());

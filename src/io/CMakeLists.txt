@@ -2,12 +2,14 @@ add_library(morphotex_io
   atomic_output.cpp
   default_scene.cpp
   fill_texture.cpp
+  texture_atlas.cpp
   gltf_writer.cpp
   image.cpp
   text_mesh_readers.cpp
   mesh_io.cpp
   read_file.cpp
   preview.cpp
+  result_colours.cpp
   result_writer.cpp
   scene.cpp
   subject_mask.cpp

@@ -3,6 +3,7 @@
 #include "core/solver.h"
 #include "io/fill_texture.h"
 #include "io/image.h"
+#include "io/texture_atlas.h"
 
 #include <string>
 #include <vector>
@@ -17,11 +18,16 @@ namespace morphotex::io {
 /// \throw IoError naming the file
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result, const Image& photo);
 
-/// The same for a result of several photos (photos[k] is photo k): a primitive
-/// per photo with the faces it textures (Snapshot::face_photo), each with
-/// that photo's texture coordinates and embedded photo, then the filled faces
-/// (with `fill`: their own corners on the fill's picture), then the untextured faces.
+/// The same for a result of several photos (photos[k] is photo k, levelled)
+/// or with a fill: everything on one atlas (bake_atlas of Snapshot::face_photo),
+/// as the overload below writes it. One photo without a fill: the overload above.
 void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Snapshot& result,
                const std::vector<const Image*>& photos, const FillTexture* fill = nullptr);
+
+/// A result on its atlas: a glTF vertex per mesh vertex and atlas coordinate,
+/// a primitive per source (`photo0`, `photo1`, ... or `photo` for one,
+/// `fill`, `untextured`), every textured one on the atlas, embedded as PNG.
+void write_glb(const std::string& path, const Eigen::MatrixXi& F, const Eigen::MatrixXd& V, const TextureAtlas& atlas,
+               int photo_count);
 
 } // namespace morphotex::io

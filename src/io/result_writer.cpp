@@ -2,6 +2,7 @@
 
 #include "io/fill_texture.h"
 #include "io/gltf_writer.h"
+#include "io/texture_atlas.h"
 
 #include "core/param_table.h"
 #include "core/operators.h"
@@ -21,6 +22,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string_view>
 
@@ -265,86 +268,87 @@ json make_report(const SolveRecord& r, const core::Snapshot& last, const core::S
 
 namespace {
 
-/// The OBJ of a result: v and vn per vertex, a block of vt per vertex for each
-/// photo (photo k's of vertex v is k * #V + v + 1), faces in input order under
-/// the material of the photo that textures them. One photo: `usemtl photo`,
-/// and untextured faces keep their (unused) vt, as results always had them.
-void write_obj_text(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                    const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
-                    const std::vector<std::int8_t>& face_photo, const std::string& mtllib,
-                    const FillTexture* fill = nullptr) {
-  if (fill && fill->empty()) fill = nullptr;
-  const bool several = uvs.size() > 1;
-  char line[160];
-  const auto n = V.rows();
-  out << "# morphotex result: " << n << " vertices, " << F.rows() << " faces";
-  if (several) out << ", " << uvs.size() << " photos";
-  out << "\nmtllib " << mtllib << "\n";
-  for (Eigen::Index v = 0; v < n; ++v) {
-    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
+/// The v lines, one per vertex in input order.
+void write_vertices(std::ostream& out, const Eigen::MatrixXd& V, char* line, std::size_t size) {
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    std::snprintf(line, size, "v %.9g %.9g %.9g\n", V(v, 0), V(v, 1), V(v, 2));
     out << line;
   }
-  for (std::size_t k = 0; k < uvs.size(); ++k)
-    for (Eigen::Index v = 0; v < n; ++v) {
-      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", (*uvs[k])(v, 0) / sizes[k][0],
-                    1.0 - (*uvs[k])(v, 1) / sizes[k][1]);
-      out << line;
-    }
-  // The filled faces' corners in the fill's picture, three per filled face after the photos' blocks.
-  if (fill)
-    for (const Eigen::Vector2d& t : fill->uv) {
-      std::snprintf(line, sizeof line, "vt %.9g %.9g\n", t.x(), 1.0 - t.y());
-      out << line;
-    }
-  // One normal per vertex, in the same order, so that Blender and MeshLab shade it smooth.
+}
+
+/// The vn lines, area-weighted, one per vertex: Blender and MeshLab shade it smooth.
+void write_normals(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, char* line, std::size_t size) {
   const Eigen::MatrixXd N = core::vertex_normals(V, F);
   for (Eigen::Index v = 0; v < N.rows(); ++v) {
-    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
+    std::snprintf(line, size, "vn %.6g %.6g %.6g\n", N(v, 0), N(v, 1), N(v, 2));
     out << line;
   }
-  // Faces keep the input order; the material switches where it changes. One
-  // smoothing group: importers that go by groups, not normals (Blender's), shade it smooth too.
-  out << "s 1\n";
-  int current = -3;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int photo = face_photo[static_cast<std::size_t>(f)];
-    const int slot = fill && photo < 0 ? fill->slot[static_cast<std::size_t>(f)] : -1;
-    const int material = slot >= 0 ? -1 : photo < 0 ? -2 : photo; // -1 fill, -2 untextured
-    if (material != current) {
-      out << "usemtl "
-          << (material == -1 ? "fill" : material == -2 ? "untextured" : several ? "photo" + std::to_string(photo) : "photo")
-          << "\n";
-      current = material;
-    }
-    const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
-    if (slot >= 0) {
-      const long long t = static_cast<long long>(uvs.size()) * n + 3LL * slot + 1;
-      std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, t, a, b, t + 1, b, c,
-                    t + 2, c);
-    } else if (photo < 0 && several) {
-      std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
-    } else {
-      const long long o = static_cast<long long>(std::max(photo, 0)) * n;
-      std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, a + o, a, b, b + o, b, c,
-                    c + o, c);
-    }
-    out << line;
-  }
+}
+
+std::string material_name(int source, int photo_count) {
+  if (source == kFillSource) return "fill";
+  if (source < 0) return "untextured";
+  return photo_count == 1 ? std::string("photo") : "photo" + std::to_string(source);
 }
 
 } // namespace
 
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib) {
-  std::vector<std::int8_t> face_photo(textured.size());
-  for (std::size_t f = 0; f < textured.size(); ++f) face_photo[f] = textured[f] ? 0 : -1;
-  write_obj_text(out, V, F, {&uv}, {{width, height}}, face_photo, mtllib);
+  char line[160];
+  out << "# morphotex result: " << V.rows() << " vertices, " << F.rows() << " faces\nmtllib " << mtllib << "\n";
+  write_vertices(out, V, line, sizeof line);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    std::snprintf(line, sizeof line, "vt %.9g %.9g\n", uv(v, 0) / width, 1.0 - uv(v, 1) / height);
+    out << line;
+  }
+  write_normals(out, V, F, line, sizeof line);
+  // Faces keep the input order; the material switches where it changes, and
+  // untextured faces keep their (unused) vt, as results always had them. One
+  // smoothing group: importers that go by groups, not normals (Blender's), shade it smooth too.
+  out << "s 1\n";
+  int current = -1;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int material = textured[static_cast<std::size_t>(f)] ? 1 : 0;
+    if (material != current) {
+      out << (material ? "usemtl photo\n" : "usemtl untextured\n");
+      current = material;
+    }
+    const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
+    std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, a, a, b, b, b, c, c, c);
+    out << line;
+  }
 }
 
-void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
-               const std::vector<std::int8_t>& face_photo, const std::string& mtllib) {
-  write_obj_text(out, V, F, uvs, sizes, face_photo, mtllib);
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TextureAtlas& atlas,
+               int photo_count, const std::string& mtllib) {
+  char line[160];
+  out << "# morphotex result: " << V.rows() << " vertices, " << F.rows() << " faces";
+  if (photo_count > 1) out << ", " << photo_count << " photos";
+  out << ", on one texture atlas\nmtllib " << mtllib << "\n";
+  write_vertices(out, V, line, sizeof line);
+  for (const Eigen::Vector2d& t : atlas.uv) {
+    std::snprintf(line, sizeof line, "vt %.9g %.9g\n", t.x(), 1.0 - t.y());
+    out << line;
+  }
+  write_normals(out, V, F, line, sizeof line);
+  out << "s 1\n";
+  int current = std::numeric_limits<int>::min();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int source = atlas.source[static_cast<std::size_t>(f)];
+    if (source != current) {
+      out << "usemtl " << material_name(source, photo_count) << "\n";
+      current = source;
+    }
+    const long long a = F(f, 0) + 1, b = F(f, 1) + 1, c = F(f, 2) + 1;
+    if (atlas.corner(f, 0) < 0) {
+      std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
+    } else {
+      const long long ta = atlas.corner(f, 0) + 1, tb = atlas.corner(f, 1) + 1, tc = atlas.corner(f, 2) + 1;
+      std::snprintf(line, sizeof line, "f %lld/%lld/%lld %lld/%lld/%lld %lld/%lld/%lld\n", a, ta, a, b, tb, b, c, tc, c);
+    }
+    out << line;
+  }
 }
 
 void check_result_folder(const std::string& dir, const std::vector<std::string>& inputs) {
@@ -405,28 +409,31 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
     if (ext.empty()) bytes.back().clear();
     names.push_back((several ? "photo" + std::to_string(k) : std::string("photo")) + (ext.empty() ? ".png" : ext));
   }
-  // The fill baked into a picture of its own (fill.png, material "fill").
+  // Several photos or a fill: everything on one atlas (atlas.png), a material per source on it.
   const FillTexture fill = surface_fill ? bake_fill_texture(F, *surface_fill) : FillTexture{};
+  std::optional<TextureAtlas> atlas;
   std::ostringstream obj;
+  std::string mtl = "# morphotex materials\n";
+  const auto add_material = [&](const std::string& name, const std::string& map) {
+    mtl += "newmtl " + name + "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + map + "\n\n";
+  };
   if (!several && fill.empty()) {
     write_obj(obj, last.V, F, last.uv, last.textured, photos[0].image->width, photos[0].image->height, "result.mtl");
-  } else if (!several) {
-    std::vector<std::int8_t> face_photo(last.textured.size());
-    for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
-    write_obj_text(obj, last.V, F, {&last.uv}, {{photos[0].image->width, photos[0].image->height}}, face_photo,
-                   "result.mtl", &fill);
+    add_material("photo", names[0]);
   } else {
-    std::vector<const Eigen::MatrixXd*> uvs{&last.uv};
-    for (const auto& view : last.more_photos) uvs.push_back(&view.uv);
-    std::vector<std::array<int, 2>> sizes;
-    for (const auto& p : photos) sizes.push_back({p.image->width, p.image->height});
-    write_obj_text(obj, last.V, F, uvs, sizes, last.face_photo, "result.mtl", &fill);
+    std::vector<AtlasPhoto> sources;
+    for (std::size_t k = 0; k < photos.size(); ++k) sources.push_back({photos[k].image, &last.uv_of(static_cast<int>(k))});
+    std::vector<std::int8_t> face_photo = last.face_photo;
+    if (!several || face_photo.size() != static_cast<std::size_t>(F.rows())) {
+      face_photo.assign(last.textured.size(), -1);
+      for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
+    }
+    atlas = bake_atlas(F, face_photo, sources, &fill);
+    const int count = static_cast<int>(photos.size());
+    write_obj(obj, last.V, F, *atlas, count, "result.mtl");
+    for (int k = 0; k < count; ++k) add_material(material_name(k, count), "atlas.png");
+    if (!fill.empty()) add_material("fill", "atlas.png");
   }
-  std::string mtl = "# morphotex materials\n";
-  for (std::size_t k = 0; k < photos.size(); ++k)
-    mtl += "newmtl " + (several ? "photo" + std::to_string(k) : std::string("photo")) +
-           "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + names[k] + "\n\n";
-  if (!fill.empty()) mtl += "newmtl fill\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd fill.png\n\n";
   mtl += "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n";
   const std::string report_text = report.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   write_folder_atomically(dir, [&](const std::string& tmp) {
@@ -439,14 +446,11 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
       else
         write_text(folder / names[k], bytes[k]);
     }
-    if (!fill.empty()) save_png((folder / "fill.png").string(), fill.image);
+    if (atlas && !atlas->empty()) save_png((folder / "atlas.png").string(), atlas->image);
     write_text(folder / "report.json", report_text);
     if (preview) save_png((folder / "preview.png").string(), *preview);
-    if (glb) {
-      std::vector<const Image*> images;
-      for (const auto& p : photos) images.push_back(p.image);
-      write_glb((folder / "result.glb").string(), F, last, images, fill.empty() ? nullptr : &fill);
-    }
+    if (glb && atlas) write_glb((folder / "result.glb").string(), F, last.V, *atlas, static_cast<int>(photos.size()));
+    else if (glb) write_glb((folder / "result.glb").string(), F, last, *photos[0].image);
   });
 }
 

@@ -4,6 +4,7 @@
 #include "core/solver.h"
 #include "io/image.h"
 #include "io/scene.h"
+#include "io/texture_atlas.h"
 
 #include <nlohmann/json.hpp>
 
@@ -76,13 +77,15 @@ struct ResultPhoto {
   const Image* image = nullptr;
 };
 
-/// The same for a result of several photos (photos[k] is photo k): result.obj
-/// with a vt per vertex and photo, each face's corners under the photo that
-/// textures it (`usemtl photo0`, `photo1`, ..., `untextured`), result.mtl with
-/// a map_Kd per photo, the photos as photo0.*, photo1.*, ... With one photo,
+/// The same for a result of several photos (photos[k] is photo k, as
+/// levelled): everything the model wears baked into one picture, atlas.png
+/// (bake_atlas), result.obj with the atlas's vt and each face under its
+/// source's material (`usemtl photo0`, `photo1`, ..., `fill`, `untextured`),
+/// result.mtl with every textured material on the atlas; the photos are
+/// copied too, as photo0.*, photo1.*, ... With one photo and no fill,
 /// exactly the single-photo result.
-/// \param fill where given, the faces it fills go under material "fill", on
-///        its picture (fill.png, io::bake_fill_texture) with their own corners
+/// \param fill where given, the faces it fills are baked (io::bake_fill_texture)
+///        into the atlas under material "fill"
 void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::Snapshot& last,
                   const std::vector<ResultPhoto>& photos, const nlohmann::json& report, const Image* preview,
                   bool glb = false, const core::SurfaceFill* fill = nullptr);
@@ -104,11 +107,10 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib);
 
-/// The OBJ text of a result of several photos: v and vn per vertex, a vt per
-/// vertex and photo (photo k's of vertex v is k * #V + v + 1), each face's
-/// corners under the photo that textures it, `f a//a ...` where none does.
-void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-               const std::vector<const Eigen::MatrixXd*>& uvs, const std::vector<std::array<int, 2>>& sizes,
-               const std::vector<std::int8_t>& face_photo, const std::string& mtllib);
+/// The OBJ text of a result on its atlas (bake_atlas): v and vn per vertex,
+/// the atlas's vt, each face under its source's material (`photo0`, `photo1`,
+/// ... or `photo` for one photo, `fill`, `untextured`), `f a//a ...` where none colours it.
+void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TextureAtlas& atlas,
+               int photo_count, const std::string& mtllib);
 
 } // namespace morphotex::io

@@ -13,12 +13,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -354,42 +356,44 @@ TEST_F(SolveCommand, AScenesSeveralPhotosGiveAMaterialAndTextureCoordinatesEachA
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("24 features in 2 photos (12 + 12)"), std::string::npos) << r.out;
 
+  // Everything on one atlas: a face's corners take the atlas's vt, each photo's faces under its material.
   const std::string obj = slurp(out / "result.obj");
   std::istringstream lines(obj);
   std::string line;
   long vertices = 0, coordinates = 0;
   std::string material;
   std::map<std::string, int> faces_under;
+  std::vector<std::array<long, 3>> photo_corners;
   while (std::getline(lines, line)) {
     if (line.rfind("v ", 0) == 0) ++vertices;
     if (line.rfind("vt ", 0) == 0) ++coordinates;
     if (line.rfind("usemtl ", 0) == 0) material = line.substr(7);
     if (line.rfind("f ", 0) == 0) {
       ++faces_under[material];
-      // Each corner's vt is the vertex's in the block of its face's photo.
       std::istringstream corners(line.substr(2));
       std::string corner;
       while (corners >> corner) {
         const auto slash = corner.find('/'), second = corner.find('/', slash + 1);
-        const long v = std::stol(corner.substr(0, slash));
         if (material == "untextured") {
           EXPECT_EQ(second, slash + 1) << line;
           continue;
         }
-        const long t = std::stol(corner.substr(slash + 1, second - slash - 1));
-        const long photo = std::stol(material.substr(5));
-        EXPECT_EQ(t, photo * vertices + v) << line;
+        const long v = std::stol(corner.substr(0, slash)), t = std::stol(corner.substr(slash + 1, second - slash - 1));
+        photo_corners.push_back({v, t, std::stol(material.substr(5))});
       }
     }
   }
-  EXPECT_EQ(coordinates, 2 * vertices);
   EXPECT_GT(faces_under["photo0"], 0);
   for (const auto& [name, count] : faces_under)
     EXPECT_TRUE(name == "photo0" || name == "photo1" || name == "untextured") << name;
+  for (const auto& [v, t, photo] : photo_corners) EXPECT_TRUE(t >= 1 && t <= coordinates) << v << "/" << t;
+  EXPECT_GT(coordinates, 0);
   const std::string mtl = slurp(out / "result.mtl");
   EXPECT_NE(mtl.find("newmtl photo0\n"), std::string::npos) << mtl;
   EXPECT_NE(mtl.find("newmtl photo1\n"), std::string::npos) << mtl;
-  EXPECT_NE(mtl.find("map_Kd photo1.png"), std::string::npos) << mtl;
+  EXPECT_EQ(mtl.find("map_Kd photo"), std::string::npos) << "every material on the atlas: " << mtl;
+  EXPECT_NE(mtl.find("map_Kd atlas.png"), std::string::npos) << mtl;
+  EXPECT_GT(morphotex::io::load_image((out / "atlas.png").string()).width, 0);
   EXPECT_TRUE(fs::exists(out / "photo0.png"));
   EXPECT_TRUE(fs::exists(out / "photo1.png"));
   EXPECT_TRUE(fs::exists(out / "result.glb"));
@@ -431,7 +435,7 @@ TEST_F(SolveCommand, APhotosOwnCameraIsUsedUnlessGlobalCameraSaysFitIt) {
   EXPECT_EQ(b["photos"][1]["global_camera"], b["photos"][0]["global_camera"]) << "the same photo, fitted alike";
 }
 
-// --fill colours what the photo does not reach: material "fill" on fill.png,
+// --fill colours what the photo does not reach: material "fill" on the atlas,
 // each filled face with corners of its own there; the report says how much.
 TEST_F(SolveCommand, FillColoursWhatThePhotoDoesNotReach) {
   const fs::path out = work_ / "out";
@@ -440,34 +444,40 @@ TEST_F(SolveCommand, FillColoursWhatThePhotoDoesNotReach) {
   const json plain = json::parse(slurp(out / "report.json"));
   EXPECT_FALSE(plain.contains("filled_area")) << "a single-photo report without --fill is as it was";
   EXPECT_FALSE(plain.contains("untextured_area"));
-  EXPECT_FALSE(fs::exists(out / "fill.png"));
+  EXPECT_FALSE(fs::exists(out / "atlas.png")) << "one photo without a fill: no atlas";
+  EXPECT_NE(slurp(out / "result.mtl").find("map_Kd photo.png"), std::string::npos);
 
   const Outcome r = run("solve " + scene + " --out " + out.string() + " --iterations 2 --no-preview --fill --glb", work_);
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(out / "report.json"));
   EXPECT_GT(report["filled_area"].get<double>(), 0.3) << "one photo leaves the far side to the fill";
   EXPECT_LT(report["untextured_area"].get<double>(), 1e-9);
-  const morphotex::io::Image fill = morphotex::io::load_image((out / "fill.png").string());
-  EXPECT_GT(fill.width, 0);
-  EXPECT_NE(slurp(out / "result.mtl").find("newmtl fill"), std::string::npos);
-  EXPECT_NE(slurp(out / "result.mtl").find("map_Kd fill.png"), std::string::npos);
-  // The filled faces follow "usemtl fill" and index texture coordinates past the photo's #V.
+  const morphotex::io::Image atlas = morphotex::io::load_image((out / "atlas.png").string());
+  EXPECT_GT(atlas.width, 0);
+  EXPECT_FALSE(fs::exists(out / "fill.png")) << "the fill is on the atlas";
+  const std::string mtl = slurp(out / "result.mtl");
+  EXPECT_NE(mtl.find("newmtl fill\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd atlas.png"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("newmtl photo\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd atlas.png"), std::string::npos) << mtl;
+  // The filled faces follow "usemtl fill" with three texture coordinates of their own each.
   std::istringstream obj(slurp(out / "result.obj"));
   std::string line, material;
-  long long vertices = 0, texcoords = 0, filled_faces = 0;
+  long long texcoords = 0, filled_faces = 0;
+  std::set<long long> fill_coordinates, photo_coordinates;
   while (std::getline(obj, line)) {
-    if (line.rfind("v ", 0) == 0) ++vertices;
     if (line.rfind("vt ", 0) == 0) ++texcoords;
     if (line.rfind("usemtl ", 0) == 0) material = line.substr(7);
-    if (line.rfind("f ", 0) == 0 && material == "fill") {
-      ++filled_faces;
-      long long a = 0, ta = 0;
-      ASSERT_EQ(std::sscanf(line.c_str(), "f %lld/%lld/", &a, &ta), 2) << line;
-      EXPECT_GT(ta, vertices) << line;
+    if (line.rfind("f ", 0) == 0 && material != "untextured") {
+      long long a = 0, ta = 0, b = 0, tb = 0, c = 0, tc = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "f %lld/%lld/%*d %lld/%lld/%*d %lld/%lld/", &a, &ta, &b, &tb, &c, &tc), 6) << line;
+      auto& set = material == "fill" ? fill_coordinates : photo_coordinates;
+      filled_faces += material == "fill";
+      set.insert({ta, tb, tc});
     }
   }
   EXPECT_GT(filled_faces, 0);
-  EXPECT_EQ(texcoords, vertices + 3 * filled_faces);
+  EXPECT_EQ(static_cast<long long>(fill_coordinates.size()), 3 * filled_faces);
+  for (long long t : fill_coordinates) EXPECT_EQ(photo_coordinates.count(t), 0u) << "vt " << t << " shared";
+  EXPECT_EQ(texcoords, static_cast<long long>(fill_coordinates.size() + photo_coordinates.size()));
   EXPECT_EQ(slurp(out / "result.glb").substr(0, 4), "glTF");
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # result.glb (solve --glb) on the generated default scene, on a photo
-# without alpha and on a scene of two photos (a primitive each) passes the Khronos glTF validator with no error and no warning.
+# without alpha, with --fill and on a scene of two photos (both on one atlas) passes the Khronos glTF validator with no error and no warning.
 # Needs the validator in $GLTF_VALIDATOR (a folder with node_modules/gltf-validator,
 # installed by scripts/test.sh); without it the test is skipped (exit 77),
 # unless MORPHOTEX_REQUIRE_VALIDATOR=1.
@@ -18,6 +18,7 @@ trap 'rm -rf "$work"' EXIT
 "$bin" demo "$work/scene" >/dev/null
 "$bin" solve "$work/scene/scene.json" --out "$work/result" --glb --iterations 3 --no-preview >/dev/null
 "$bin" solve "$work/scene/scene.json" --out "$work/texture-only" --glb --no-deform --no-preview >/dev/null
+"$bin" solve "$work/scene/scene.json" --out "$work/filled" --glb --fill --iterations 3 --no-preview >/dev/null
 # Two photos: the scene's photo, and a copy of it with every other feature.
 cp "$work/scene/photo.png" "$work/scene/again.png"
 node -e '
@@ -27,4 +28,4 @@ const two = {mesh: s.mesh, photos: [{image: s.image, features: s.features},
 fs.writeFileSync(process.argv[2], JSON.stringify(two));' "$work/scene/scene.json" "$work/scene/two.json"
 "$bin" solve "$work/scene/two.json" --out "$work/two" --glb --iterations 3 --no-preview >/dev/null
 cp "$here/validate.mjs" "$validator/validate.mjs"
-node "$validator/validate.mjs" "$work/result/result.glb" "$work/texture-only/result.glb" "$work/two/result.glb"
+node "$validator/validate.mjs" "$work/result/result.glb" "$work/texture-only/result.glb" "$work/filled/result.glb" "$work/two/result.glb"
