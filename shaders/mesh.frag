@@ -4,9 +4,13 @@ in vec3 v_normal;
 in vec3 v_view_position;
 in vec2 v_uv;
 in vec4 v_fill;
+in vec3 v_model_normal;
+in vec3 v_camera_view;
+in vec3 v_photo_depth;
 
 uniform sampler2D u_photo;
-uniform usamplerBuffer u_face_textured; // 1 per face: gets the photo
+uniform usamplerBuffer u_face_textured; // per face: 1 gets the photo, 2 may where a fragment is seen
+                                        // (beside a face that does), 0 never
 uniform samplerBuffer u_face_stretch;   // log2 area stretch per face
 uniform int u_mode;                     // 0 textured, 1 stretch heat map, 2 flat colour (wireframe pass),
                                         // 3 a further photo: only the faces it textures
@@ -19,12 +23,28 @@ uniform vec3 u_offset;
 uniform sampler2D u_outside;            // distance in photo pixels to the photo's subject (0 inside)
 uniform float u_outline_band;           // photo pixels over which a textured fragment fades out past it; 0: off
 uniform vec3 u_flat_colour;
+// Where the textured region ends per fragment, not per face (a face flagged 1
+// or 2 takes the photo where the photo sees the fragment): the photo's view
+// within the grazing angle of the interpolated normal, and the nearest
+// surface in the photo's depth map (like a shadow map).
+uniform bool u_fragment_edges;
+uniform float u_cos_grazing;
+uniform sampler2D u_photo_depth_map;
+uniform bool u_has_depth_map;
+uniform float u_depth_tolerance;       // in the depth map's units
 
 out vec4 frag_colour;
 
 vec3 heat(float t) { // blue (compressed) - white - red (stretched)
   t = clamp(t, -1.0, 1.0);
   return t < 0.0 ? mix(vec3(1.0), vec3(0.15, 0.35, 0.95), -t) : mix(vec3(1.0), vec3(0.9, 0.15, 0.1), t);
+}
+
+bool photo_sees() {
+  if (-dot(normalize(v_model_normal), normalize(v_camera_view)) < u_cos_grazing) return false;
+  if (!u_has_depth_map) return true;
+  if (any(lessThan(v_photo_depth.xy, vec2(0.0))) || any(greaterThan(v_photo_depth.xy, vec2(1.0)))) return false;
+  return v_photo_depth.z <= texture(u_photo_depth_map, v_photo_depth.xy).r + u_depth_tolerance;
 }
 
 void main() {
@@ -35,7 +55,8 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 to_eye = normalize(-v_view_position);
   if (!gl_FrontFacing) n = -n;
-  bool textured = texelFetch(u_face_textured, gl_PrimitiveID).r != 0u;
+  uint flag = texelFetch(u_face_textured, gl_PrimitiveID).r;
+  bool textured = u_fragment_edges ? flag != 0u && photo_sees() : flag == 1u;
   // Where no photo reaches: the fill where every corner has its colour, grey elsewhere.
   vec3 bare = u_fill && v_fill.a > 0.999 ? v_fill.rgb : u_untextured_colour;
   if (u_mode == 3 && (!textured || !gl_FrontFacing)) discard;

@@ -22,6 +22,7 @@ set(xvfb_lock xvfb)
 
 morphotex_test(core_tests
   core/cameras_test.cpp
+  core/draw_arrays_test.cpp
   core/few_pairs_test.cpp
   core/fill_test.cpp
   core/labelling_test.cpp

@@ -27,6 +27,10 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("The photo stops where its subject does (its alpha), per pixel, and the mesh beyond it is grey.\n"
        "Off: whole faces take the photo, the background past the outline filled with the subject's colours\n"
        "(as the exported OBJ and glTF are textured).");
+  const bool edges_toggled = ImGui::Checkbox("texture ends where the photo stops seeing", &display.draw.fragment_edges);
+  hint("Per pixel, not per face: the photo reaches where it sees the surface (not hidden, not grazing past\n"
+       "the grazing angle), into the faces beside its own, so the edge is a smooth curve on a coarse mesh.\n"
+       "Off: whole faces, as the solver's visibility decides them.");
   ImGui::Checkbox("texture stretch heat map", &display.draw.stretch);
   hint("How large each face is on the photo against the global camera's scale:\n"
        "blue squeezed (1/2), white even, red stretched (x2); the legend is in the view's corner");
@@ -42,7 +46,7 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &display.screenshot_transparent);
   hint("F12 leaves the background transparent (straight alpha: clean edges on any page)");
-  return original_toggled || photos_toggled || fill_toggled;
+  return original_toggled || photos_toggled || fill_toggled || edges_toggled;
 }
 
 } // namespace morphotex::app

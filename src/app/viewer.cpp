@@ -157,6 +157,7 @@ int run_view(const ViewerOptions& options) {
       if (options.solve) viewer.solve_now(viewer.params().iterations);
       if (options.photo_in_front > 0) viewer.set_active_photo(options.photo_in_front);
       if (options.no_fill) viewer.set_fill_shown(false);
+      if (options.face_edges) viewer.set_fragment_edges(false);
       if (options.photo_regions) viewer.set_photo_regions_shown(true);
       const float aspect = float(shot_w) / float(shot_h);
       viewer.set_scripted_view(options.view, options.orbit_degrees, options.elevation_degrees, aspect);

@@ -20,6 +20,7 @@ struct ViewerOptions {
   bool no_deform = false;      ///< texture only, the shape kept (as `solve --no-deform`)
   bool no_fill = false;        ///< scripted capture: what no photo textures stays grey (the fill off)
   bool photo_regions = false;  ///< scripted capture: each face tinted with its photo's colour
+  bool face_edges = false;     ///< scripted capture: the textured region ends at whole faces, not per fragment
   double orbit_degrees = 0;    ///< scripted capture: turn the view this far about the vertical
   std::optional<double> elevation_degrees; ///< scripted capture: look from this far above the horizon
   int photo_in_front = 0;      ///< scripted capture: the photo in front (its global view with view "global")

@@ -1,6 +1,7 @@
 #include "app/viewer_window.h"
 
 #include "app/new_scene.h"
+#include "core/draw_arrays.h"
 #include "core/error.h"
 #include "core/nearest_pixel.h"
 #include "core/operators.h"
@@ -18,6 +19,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <filesystem>
+#include <numbers>
 
 namespace fs = std::filesystem;
 
@@ -273,16 +275,42 @@ void Viewer::upload() {
     for (std::size_t f = 0; f < flags.size(); ++f) flags[f] = snapshot_->face_photo[f] == photo;
     return std::make_shared<const std::vector<std::uint8_t>>(std::move(flags));
   };
+  // Per-fragment edges: each photo may also reach into the free faces beside
+  // its own, up to where it stops seeing the surface (its depth map and grazing angle).
+  const bool edges = display_.draw.fragment_edges && !original;
+  std::vector<std::uint8_t> free(static_cast<std::size_t>(scene_.mesh.F.rows()), 0);
+  if (edges)
+    for (std::size_t f = 0; f < free.size(); ++f)
+      free[f] = every ? snapshot_->face_photo[f] < 0 : !(*draw.textured)[f];
+  const auto flags_of = [&](std::shared_ptr<const std::vector<std::uint8_t>> wears) {
+    if (!edges) return wears;
+    return std::make_shared<const std::vector<std::uint8_t>>(core::fragment_edge_flags(scene_.mesh.F, *wears, free));
+  };
+  const double edge_length = edges ? core::mean_edge_length(snapshot_->V, scene_.mesh.F) : 0.0;
+  const auto photo_camera = [&](int pass, int photo) {
+    // The solver's visibility test, per fragment: its grazing angle and depth tolerance.
+    const core::AffineCamera& camera = snapshot_->global_camera_of(photo);
+    const double grazing = params_.photo(photo).grazing_angle_degrees * std::numbers::pi / 180.0;
+    const double tolerance = 2.0 * edge_length + 2.0 * std::tan(grazing) / std::max(1e-12, camera.scale());
+    const auto packed = camera.packed();
+    std::array<float, 8> rows{};
+    for (int c = 0; c < 8; ++c) rows[static_cast<std::size_t>(c)] = static_cast<float>(packed(c));
+    const io::Image& image = scene_.photo_at(photo).image;
+    view_->set_photo_camera(pass, rows, edges ? image.width : 0, image.height, static_cast<float>(std::cos(grazing)),
+                            static_cast<float>(tolerance));
+  };
   view_->set_shape(original ? original_draw_.positions : draw.positions,
                    original ? original_draw_.normals : draw.normals, draw.cameras,
-                   every ? faces_of(k) : draw.textured, draw.stretch);
+                   flags_of(every ? faces_of(k) : draw.textured), draw.stretch);
+  photo_camera(0, k);
   if (!every) hide_other_photos();
   int i = 0;
   for (int j = 0; every && j < snapshot_->photo_count(); ++j) {
     if (j == k) continue;
     const core::DrawArrays other = core::DrawArrays::make(snapshot_->V, snapshot_->normals, snapshot_->photo(j).cameras,
                                                           {}, {}, nullptr);
-    view_->set_other_photo_shape(i++, other.cameras, faces_of(j));
+    photo_camera(i + 1, j);
+    view_->set_other_photo_shape(i++, other.cameras, flags_of(faces_of(j)));
   }
   upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   update_global_bounds();

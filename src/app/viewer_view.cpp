@@ -131,12 +131,18 @@ std::optional<Eigen::Vector2d> Viewer::feature_uv(const io::FeatureSpec& f) cons
                          f.bary(2) * snapshot_->uv_of(active_photo_index()).row(face(2)).transpose());
 }
 
+render::DrawOptions Viewer::draw_options() const {
+  render::DrawOptions options = display_.draw;
+  options.fragment_edges = options.fragment_edges && !display_.show_original;
+  return options;
+}
+
 void Viewer::draw_3d(int fb_width, int fb_height, float scale_x, float scale_y) {
   glViewport(int(view_rect_.x * scale_x), int(fb_height - (view_rect_.y + view_rect_.w) * scale_y),
              int(view_rect_.z * scale_x), int(view_rect_.w * scale_y));
   glm::mat4 mv, proj;
   matrices(int(view_rect_.z), int(view_rect_.w), mv, proj);
-  view_->draw(mv, proj, display_.draw);
+  view_->draw(mv, proj, draw_options());
   probe_marker_depths(fb_height, scale_x, scale_y);
 }
 
@@ -176,7 +182,7 @@ void Viewer::render_to(render::OffscreenTarget& target, bool transparent) const 
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glm::mat4 mv, proj;
   matrices(target.width(), target.height(), mv, proj);
-  view_->draw(mv, proj, display_.draw);
+  view_->draw(mv, proj, draw_options());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

@@ -106,6 +106,11 @@ public:
     display_.draw.fill = on;
     upload();
   }
+  /// The textured region ends per fragment (on) or at whole faces (Display > "texture ends where the photo stops seeing").
+  void set_fragment_edges(bool on) {
+    display_.draw.fragment_edges = on;
+    upload();
+  }
   /// Each face tinted with its photo's colour (Display > "photo regions").
   void set_photo_regions_shown(bool on) { display_.draw.photo_regions = on; }
 
@@ -171,6 +176,9 @@ private:
   /// The feature's photo coordinate under the current cameras.
   [[nodiscard]] std::optional<Eigen::Vector2d> feature_uv(const io::FeatureSpec& f) const;
   void render_to(render::OffscreenTarget& target, bool transparent) const;
+  /// Display's drawing options as the shape shown allows: the mesh as loaded
+  /// (Show original) has no per-fragment edges, its normals not the cameras' shape.
+  [[nodiscard]] render::DrawOptions draw_options() const;
   void screenshot();
   /// `frames` screenshots around the model (as `view --turntable`), from the
   /// view shown, into the screenshots folder; the view is put back after.

@@ -31,6 +31,9 @@ CLI::App* add_view_command(CLI::App& app, app::ViewerOptions& options) {
                  "Screenshot: each face tinted with its photo's colour (photo 0 orange, 1 blue, ...)");
   view->add_flag("--no-fill", options.no_fill,
                  "Screenshot: leave what no photo textures grey (the viewer fills it from the colours around)");
+  view->add_flag("--face-edges", options.face_edges,
+                 "Screenshot: the textured region ends at whole faces (as the solver's visibility decides them), "
+                 "not per pixel where the photo stops seeing the surface");
   view->add_option("--orbit", options.orbit_degrees,
                    "Screenshot: turn the view this many degrees about the vertical (from the photo's view with "
                    "--view global: the model seen from another side)")

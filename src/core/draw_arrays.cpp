@@ -34,4 +34,23 @@ DrawArrays DrawArrays::make(const Eigen::MatrixXd& V, const Eigen::MatrixXd& nor
   return out;
 }
 
+std::vector<std::uint8_t> fragment_edge_flags(const Eigen::MatrixXi& F, const std::vector<std::uint8_t>& wears,
+                                              const std::vector<std::uint8_t>& free) {
+  const auto faces = static_cast<std::size_t>(F.rows());
+  std::vector<std::uint8_t> flags(faces, 0), beside(F.size() > 0 ? static_cast<std::size_t>(F.maxCoeff()) + 1 : 0, 0);
+  for (std::size_t f = 0; f < faces && f < wears.size(); ++f)
+    if (wears[f]) {
+      flags[f] = 1;
+      for (int k = 0; k < 3; ++k) beside[static_cast<std::size_t>(F(static_cast<Eigen::Index>(f), k))] = 1;
+    }
+  for (std::size_t f = 0; f < faces && f < free.size(); ++f) {
+    if (flags[f] || !free[f]) continue;
+    const auto face = static_cast<Eigen::Index>(f);
+    if (beside[static_cast<std::size_t>(F(face, 0))] || beside[static_cast<std::size_t>(F(face, 1))] ||
+        beside[static_cast<std::size_t>(F(face, 2))])
+      flags[f] = 2;
+  }
+  return flags;
+}
+
 } // namespace morphotex::core

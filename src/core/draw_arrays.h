@@ -29,4 +29,14 @@ struct DrawArrays {
                                        const std::vector<float>& stretch, const DrawArrays* previous);
 };
 
+/// A photo's face flags for drawing with per-fragment edges: 1 where the face
+/// wears the photo, 2 where it is free (`free`: no photo textures it) and
+/// shares a vertex with one that does, so that the photo may reach into it
+/// per fragment up to where the photo stops seeing the surface; 0 elsewhere.
+/// \param wears #F, nonzero where the face wears the photo
+/// \param free #F, nonzero where no photo textures the face
+[[nodiscard]] std::vector<std::uint8_t> fragment_edge_flags(const Eigen::MatrixXi& F,
+                                                            const std::vector<std::uint8_t>& wears,
+                                                            const std::vector<std::uint8_t>& free);
+
 } // namespace morphotex::core

@@ -2,6 +2,9 @@
 
 #include "render/embedded_shaders.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace morphotex::render {
 
 namespace {
@@ -19,7 +22,9 @@ MeshView::MeshView()
           shaders::mesh_vert, shaders::mesh_frag,
           std::vector<std::string>{"u_model_view", "u_projection", "u_photo_size", "u_photo", "u_face_textured",
                                    "u_face_stretch", "u_mode", "u_untextured_colour", "u_flat_colour", "u_outside",
-                                   "u_outline_band", "u_fill", "u_tint", "u_tint_amount", "u_gain", "u_offset"},
+                                   "u_outline_band", "u_fill", "u_tint", "u_tint_amount", "u_gain", "u_offset",
+                                   "u_photo_view", "u_fragment_edges", "u_cos_grazing", "u_photo_depth_map",
+                                   "u_has_depth_map", "u_depth_tolerance"},
           std::vector<GlProgram::Attribute>{
               {"a_position", 0}, {"a_normal", 1}, {"a_camera_row0", 2}, {"a_camera_row1", 3}, {"a_fill", 4}})) {
   glGenVertexArrays(1, &vao_);
@@ -75,6 +80,7 @@ void MeshView::set_fill(const std::vector<float>& rgba) {
 
 MeshView::~MeshView() {
   set_other_photo_count(0);
+  release(front_depth_);
   glDeleteBuffers(1, &fill_);
   unsigned buffers[] = {positions_, normals_, cameras_, indices_, textured_buffer_, stretch_buffer_};
   glDeleteBuffers(6, buffers);
@@ -109,7 +115,11 @@ void MeshView::set_shape(SharedArray<float> positions, SharedArray<float> normal
     last_uploads_.bytes += static_cast<std::size_t>(bytes);
     return true;
   };
-  send(GL_ARRAY_BUFFER, positions_, positions_sent_, positions);
+  if (send(GL_ARRAY_BUFFER, positions_, positions_sent_, positions)) {
+    // A new shape: every photo's depth map is drawn again before it is read.
+    front_depth_.stale = true;
+    for (OtherPhoto& o : others_) o.depth.stale = true;
+  }
   send(GL_ARRAY_BUFFER, normals_, normals_sent_, normals);
   send(GL_ARRAY_BUFFER, cameras_, cameras_sent_, cameras);
   // A texture buffer's view is bound to the buffer object, which orphaning keeps.
@@ -186,6 +196,7 @@ void MeshView::set_other_photo_count(int count) {
     glDeleteBuffers(2, buffers);
     unsigned textures[] = {o.textured_texture, o.photo, o.outside};
     glDeleteTextures(3, textures);
+    release(o.depth);
     others_.pop_back();
   }
   while (static_cast<int>(others_.size()) < count) {
@@ -230,6 +241,128 @@ void MeshView::set_other_photo_shape(int i, SharedArray<float> cameras, SharedAr
   }
 }
 
+void MeshView::release(PhotoDepth& depth) {
+  if (depth.framebuffer) glDeleteFramebuffers(1, &depth.framebuffer);
+  if (depth.texture) glDeleteTextures(1, &depth.texture);
+  depth.framebuffer = depth.texture = 0;
+}
+
+void MeshView::set_photo_camera(int pass, const std::array<float, 8>& packed, int width, int height,
+                                float cos_grazing, float depth_tolerance) {
+  PhotoDepth& depth = pass == 0 ? front_depth_ : others_.at(static_cast<std::size_t>(pass - 1)).depth;
+  depth.given = width > 0 && height > 0;
+  depth.camera = packed;
+  depth.size = glm::vec2(std::max(width, 1), std::max(height, 1));
+  depth.cos_grazing = cos_grazing;
+  depth.tolerance = depth_tolerance;
+  depth.stale = true;
+}
+
+void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
+  program_->use();
+  const bool drawn = on && depth.given && positions_sent_ && !positions_sent_->empty();
+  if (drawn && depth.stale) {
+    // The camera's depth runs along its viewing direction, over the shape's extent.
+    const glm::vec3 row0(depth.camera[0], depth.camera[1], depth.camera[2]);
+    const glm::vec3 row1(depth.camera[4], depth.camera[5], depth.camera[6]);
+    glm::vec3 view = glm::cross(row0, row1);
+    view = glm::length(view) > 0 ? glm::normalize(view) : glm::vec3(0, 0, 1);
+    float near = std::numeric_limits<float>::infinity(), far = -near;
+    const std::vector<float>& p = *positions_sent_;
+    for (std::size_t i = 0; i + 2 < p.size(); i += 3) {
+      const float z = view.x * p[i] + view.y * p[i + 1] + view.z * p[i + 2];
+      near = std::min(near, z), far = std::max(far, z);
+    }
+    const float pad = std::max(1e-6f, 0.01f * (far - near)), range = far - near + 2 * pad;
+    near -= pad;
+    // Rows: pixel x over the width to [-1, 1], y over the height to [1, -1]
+    // (the photo's rows top first), depth over the range to [-1, 1].
+    glm::mat4 clip(0.0f);
+    const float sx = 2.0f / depth.size.x, sy = -2.0f / depth.size.y, sz = 2.0f / range;
+    for (int c = 0; c < 3; ++c) {
+      clip[c][0] = sx * row0[c];
+      clip[c][1] = sy * row1[c];
+      clip[c][2] = sz * view[c];
+    }
+    clip[3] = glm::vec4(sx * depth.camera[3] - 1.0f, sy * depth.camera[7] + 1.0f, -sz * near - 1.0f, 1.0f);
+    depth.clip = clip;
+    depth.clip_tolerance = depth.tolerance / range;
+    // The map at the photo's aspect, kDepthMapSide on its long side: finer
+    // than a small photo's pixels, so that a hidden part's edge is no pixel staircase.
+    const float zoom = static_cast<float>(kDepthMapSide) / std::max(depth.size.x, depth.size.y);
+    const int w = std::max(1, static_cast<int>(depth.size.x * zoom)), h = std::max(1, static_cast<int>(depth.size.y * zoom));
+    auto& mutable_depth = const_cast<PhotoDepth&>(depth);
+    if (!depth.texture) {
+      glGenTextures(1, &mutable_depth.texture);
+      glGenFramebuffers(1, &mutable_depth.framebuffer);
+    }
+    glBindTexture(GL_TEXTURE_2D, depth.texture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_NONE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    // Drawn into its own framebuffer; the caller's framebuffer, viewport and masks come back.
+    GLint draw_fb = 0, read_fb = 0, viewport[4];
+    GLboolean colour_mask[4], depth_mask = GL_TRUE;
+    GLint depth_func = GL_LESS;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
+    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    glGetBooleanv(GL_COLOR_WRITEMASK, colour_mask);
+    glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask);
+    glGetIntegerv(GL_DEPTH_FUNC, &depth_func);
+    const GLboolean depth_test = glIsEnabled(GL_DEPTH_TEST), cull = glIsEnabled(GL_CULL_FACE);
+    glBindFramebuffer(GL_FRAMEBUFFER, depth.framebuffer);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth.texture, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    glViewport(0, 0, w, h);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // Every sampler on its own unit (two kinds on one unit make the draw
+    // fail), and none on the map being drawn.
+    program_->set("u_photo", 0);
+    program_->set("u_face_textured", 1);
+    program_->set("u_face_stretch", 2);
+    program_->set("u_outside", 3);
+    program_->set("u_photo_depth_map", 4);
+    glActiveTexture(GL_TEXTURE4);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glActiveTexture(GL_TEXTURE0);
+    program_->set("u_model_view", clip);
+    program_->set("u_projection", glm::mat4(1.0f));
+    program_->set("u_mode", 2);
+    glBindVertexArray(vao_);
+    glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    glColorMask(colour_mask[0], colour_mask[1], colour_mask[2], colour_mask[3]);
+    glDepthMask(depth_mask);
+    glDepthFunc(static_cast<GLenum>(depth_func));
+    if (!depth_test) glDisable(GL_DEPTH_TEST);
+    if (cull) glEnable(GL_CULL_FACE);
+    depth.stale = false;
+  }
+  program_->set("u_fragment_edges", on ? 1 : 0);
+  program_->set("u_cos_grazing", depth.cos_grazing);
+  program_->set("u_has_depth_map", drawn ? 1 : 0);
+  program_->set("u_photo_view", depth.clip);
+  program_->set("u_depth_tolerance", depth.clip_tolerance);
+  glActiveTexture(GL_TEXTURE4);
+  glBindTexture(GL_TEXTURE_2D, drawn ? depth.texture : 0);
+  program_->set("u_photo_depth_map", 4);
+  glActiveTexture(GL_TEXTURE0);
+}
+
 void MeshView::set_levels(std::size_t i) const {
   const bool given = i < levels_.size();
   program_->set("u_gain", given ? levels_[i].first : glm::vec3(1.0f));
@@ -245,7 +378,10 @@ void MeshView::bind_cameras(unsigned buffer) const {
 
 void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const {
   if (index_count_ == 0) return;
-  program_->use();
+  // The photos' depth maps first: each is drawn with this program, before its uniforms are set for the view.
+  const bool edges = options.fragment_edges && !options.stretch;
+  for (const OtherPhoto& o : others_) use_depth(o.depth, edges);
+  use_depth(front_depth_, edges);
   program_->set("u_model_view", model_view);
   program_->set("u_projection", projection);
   program_->set("u_photo_size", photo_size_);
@@ -298,10 +434,12 @@ void MeshView::draw(const glm::mat4& model_view, const glm::mat4& projection, co
       glActiveTexture(GL_TEXTURE3);
       glBindTexture(GL_TEXTURE_2D, o.outside);
       glActiveTexture(GL_TEXTURE0);
+      use_depth(o.depth, edges);
       glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
     }
     // The front photo's state back, as the first pass had it.
     bind_cameras(cameras_);
+    use_depth(front_depth_, edges);
     program_->set("u_tint", tint(0));
     set_levels(0);
     program_->set("u_photo_size", photo_size_);

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -18,6 +19,9 @@ struct DrawOptions {
   /// The textured region ends where the photo's subject does, per fragment
   /// (see set_subject_distance), not at whole faces.
   bool fragment_outline = true;
+  /// The textured region also ends per fragment where the photo stops seeing
+  /// the surface (grazing, or hidden: set_photo_camera), not at whole faces.
+  bool fragment_edges = true;
   glm::vec3 untextured_colour{0.62f, 0.62f, 0.66f};
   /// Faces no photo textures take the fill's colours (set_fill) where it has them.
   bool fill = true;
@@ -79,6 +83,16 @@ public:
   /// Photo i's #V x 8 packed cameras and #F flags (1: the face wears it).
   void set_other_photo_shape(int i, SharedArray<float> cameras, SharedArray<std::uint8_t> textured);
 
+  /// The global camera of the front photo (pass 0) or of further photo
+  /// pass - 1: its packed rows (m00 m01 m02 c0 m10 m11 m12 c1), the photo's
+  /// size, the grazing angle's cosine and the depth within which a fragment
+  /// counts as the nearest surface (the mesh's units). Its depth map is
+  /// drawn, kDepthMapSide on its long side, at the next draw after this or a
+  /// new shape. No camera (a size of 0): per-fragment edges see only the grazing angle.
+  void set_photo_camera(int pass, const std::array<float, 8>& packed, int width, int height, float cos_grazing,
+                        float depth_tolerance);
+  static constexpr int kDepthMapSide = 1536;
+
   /// #V x 4 colours of the fill (core::fill_surface), alpha 1 where a vertex
   /// has one; empty: none (the untextured colour everywhere).
   void set_fill(const std::vector<float>& rgba);
@@ -91,12 +105,30 @@ public:
   void draw(const glm::mat4& model_view, const glm::mat4& projection, const DrawOptions& options) const;
 
 private:
+  /// A photo's view for the per-fragment edges: its depth map and how the shader reads it.
+  struct PhotoDepth {
+    unsigned framebuffer = 0, texture = 0;
+    std::array<float, 8> camera{};
+    glm::vec2 size{1, 1};
+    float cos_grazing = 0.17364818f; // 80 degrees
+    float tolerance = 0;             ///< the mesh's units
+    bool given = false;
+    mutable bool stale = true;
+    mutable glm::mat4 clip{1.0f};    ///< the camera as a clip transform, depth over the shape's extent
+    mutable float clip_tolerance = 0;
+  };
+  PhotoDepth front_depth_;
+  void release(PhotoDepth& depth);
+  /// Draws `depth`'s map if it is stale, and sets the shader's uniforms for it.
+  void use_depth(const PhotoDepth& depth, bool on) const;
+
   struct OtherPhoto {
     unsigned cameras = 0, textured_buffer = 0, textured_texture = 0, photo = 0, outside = 0;
     SharedArray<float> cameras_sent;
     SharedArray<std::uint8_t> textured_sent;
     glm::vec2 size{1, 1};
     float outline_band = 0;
+    PhotoDepth depth;
   };
   std::vector<OtherPhoto> others_;
   void bind_cameras(unsigned buffer) const;

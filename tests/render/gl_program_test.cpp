@@ -225,3 +225,129 @@ TEST_F(GlContext, OnlyTheArraysThatChangedAreUploaded) {
   left = draw_and_read_left();
   EXPECT_GT(left[1], left[0] + 100) << "the square's left now shows the photo's right half (green)";
 }
+
+#include "core/operators.h"
+#include "core/shapes.h"
+#include "core/visibility.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace {
+
+/// A coarse sphere under a photo that looks at it along -z (every vertex's
+/// camera the global one), seen from the side (+x): where the photo stops
+/// seeing the sphere, textured (red) meets untextured (grey). Half of it (y >
+/// 0) may be hidden from the photo by a square in front of it, edge-on from
+/// the side. Returns, per picture row, the column of the rightmost red pixel
+/// (-1 for none), and the column the grazing angle puts it at.
+struct SideView {
+  std::vector<int> edge;
+  double expected_column = 0;
+  int size = 0;
+};
+
+SideView draw_sphere_from_the_side(bool fragment_edges, bool hide_upper_half) {
+  core::Mesh mesh = core::icosphere(2);
+  if (hide_upper_half) {
+    const auto n = mesh.V.rows();
+    mesh.V.conservativeResize(n + 4, 3);
+    mesh.V.bottomRows(4) << -1.5, 0.0, 4.0, 1.5, 0.0, 4.0, 1.5, 1.5, 4.0, -1.5, 1.5, 4.0; // beyond the depth tolerance
+    mesh.F.conservativeResize(mesh.F.rows() + 2, 3);
+    mesh.F.bottomRows(2) << n, n + 1, n + 2, n, n + 2, n + 3;
+  }
+  const int photo = 64;
+  core::AffineCamera camera;
+  camera.M << 20, 0, 0, 0, -20, 0; // 20 pixels per unit, looking along -z
+  camera.c << photo / 2.0, photo / 2.0;
+  Eigen::MatrixXd cameras(mesh.V.rows(), 8), uv(mesh.V.rows(), 2);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    cameras.row(v) = camera.packed();
+    uv.row(v) = camera.project(mesh.V.row(v).transpose()).transpose();
+  }
+  const Eigen::MatrixXd N = core::vertex_normals(mesh.V, mesh.F);
+  const core::VisibilitySettings settings;
+  std::vector<std::uint8_t> textured =
+      core::textured_faces(mesh.V, mesh.F, cameras, uv, camera, photo, photo, settings);
+  std::vector<std::uint8_t> free(textured.size());
+  for (std::size_t f = 0; f < free.size(); ++f) free[f] = !textured[f];
+  if (fragment_edges) textured = core::fragment_edge_flags(mesh.F, textured, free);
+
+  render::MeshView view;
+  std::vector<std::uint8_t> red(static_cast<std::size_t>(photo) * photo * 4, 0);
+  for (std::size_t p = 0; p < red.size(); p += 4) red[p] = 255, red[p + 3] = 255;
+  view.set_photo(photo, photo, red);
+  view.set_faces(mesh.F);
+  const core::DrawArrays arrays =
+      core::DrawArrays::make(mesh.V, N, cameras, textured, std::vector<float>(textured.size(), 0.0f), nullptr);
+  view.set_shape(arrays.positions, arrays.normals, arrays.cameras, arrays.textured, arrays.stretch);
+  std::array<float, 8> rows{};
+  for (int c = 0; c < 8; ++c) rows[static_cast<std::size_t>(c)] = static_cast<float>(camera.packed()(c));
+  const double grazing = settings.grazing_angle_degrees * std::numbers::pi / 180.0;
+  view.set_photo_camera(0, rows, photo, photo, static_cast<float>(std::cos(grazing)),
+                        static_cast<float>(2 * core::mean_edge_length(mesh.V, mesh.F) + 2 * std::tan(grazing) / 20));
+
+  SideView out;
+  out.size = 256;
+  render::OffscreenTarget target(out.size, out.size);
+  target.bind();
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // From +x: the picture's x runs along -z, its y along +y.
+  const glm::mat4 mv = glm::lookAt(glm::vec3(3, 0, 0), glm::vec3(0, 0, 0), glm::vec3(0, 1, 0));
+  const glm::mat4 proj = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, 0.1f, 10.0f);
+  render::DrawOptions options;
+  options.fragment_edges = fragment_edges;
+  options.fill = false;
+  view.draw(mv, proj, options);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const std::vector<std::uint8_t> shot = target.read_rgba(); // rows top first
+  out.edge.assign(static_cast<std::size_t>(out.size), -1);
+  for (int y = 0; y < out.size; ++y)
+    for (int x = 0; x < out.size; ++x) {
+      const std::uint8_t* p = &shot[4 * (static_cast<std::size_t>(y) * out.size + x)];
+      if (p[0] > p[1] + 60) out.edge[static_cast<std::size_t>(y)] = x;
+    }
+  // The photo sees the sphere up to z = cos(grazing angle), at picture x = (1.2 - z) / 2.4 * size.
+  out.expected_column = (1.2 - std::cos(grazing)) / 2.4 * out.size;
+  return out;
+}
+
+/// The row of picture y for a height on the sphere.
+int row_of(double height, int size) { return static_cast<int>((1.2 - height) / 2.4 * size); }
+
+} // namespace
+
+// Per fragment, the textured region ends where the photo stops seeing the
+// surface: on a coarse sphere its edge, seen from the side, is the straight
+// line the grazing angle draws, not the faces' staircase.
+TEST_F(GlContext, TheTexturedRegionEndsPerFragmentWhereThePhotoStopsSeeing) {
+  const auto spread = [](const SideView& view) {
+    double worst = 0;
+    int rows = 0;
+    for (int y = row_of(0.7, view.size); y <= row_of(-0.7, view.size); ++y) {
+      if (view.edge[static_cast<std::size_t>(y)] < 0) continue;
+      ++rows;
+      worst = std::max(worst, std::abs(view.edge[static_cast<std::size_t>(y)] - view.expected_column));
+    }
+    return std::pair(worst, rows);
+  };
+  const auto [per_face, face_rows] = spread(draw_sphere_from_the_side(false, false));
+  const auto [per_fragment, fragment_rows] = spread(draw_sphere_from_the_side(true, false));
+  EXPECT_GT(face_rows, 100);
+  EXPECT_GT(fragment_rows, 100);
+  std::printf("edge off the grazing line: per face %.1f px, per fragment %.1f px\n", per_face, per_fragment);
+  EXPECT_GT(per_face, 8.0) << "the faces' staircase";
+  EXPECT_LT(per_fragment, 3.0) << "a straight edge, to the interpolated normals' error";
+}
+
+// The photo's depth map: where something nearer hides the surface from the
+// photo, a fragment beside a textured face does not take the photo.
+TEST_F(GlContext, AFragmentThePhotoDoesNotSeeStaysUntextured) {
+  const SideView view = draw_sphere_from_the_side(true, true);
+  int red_above = 0, red_below = 0;
+  for (int y = row_of(0.7, view.size); y <= row_of(0.05, view.size); ++y) red_above += view.edge[static_cast<std::size_t>(y)] >= 0;
+  for (int y = row_of(-0.05, view.size); y <= row_of(-0.7, view.size); ++y) red_below += view.edge[static_cast<std::size_t>(y)] >= 0;
+  EXPECT_EQ(red_above, 0) << "the half behind the square";
+  EXPECT_GT(red_below, 60) << "the half the photo sees";
+}
