@@ -5,6 +5,7 @@
 // scripts/bench.sh runs each size in its own process and prints the tables.
 #include "core/fill.h"
 #include "core/labelling.h"
+#include "core/levelling.h"
 #include "core/operators.h"
 #include "core/parallel.h"
 #include "core/raster.h"
@@ -13,6 +14,7 @@
 #include "io/fill_texture.h"
 #include "io/mesh_io.h"
 #include "io/scene.h"
+#include "io/texture_atlas.h"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -238,7 +240,7 @@ void BM_StepKeepingDistances(benchmark::State& state) {
   report(state, steps);
 }
 
-const std::vector<std::string> demos = {"elephant", "bull", "camel", "bottle"};
+const std::vector<std::string> demos = {"elephant", "bull", "camel", "bottle", "man"};
 
 /// A demo scene solved to convergence with its own parameters, as
 /// `morphotex solve` does: in a fresh solver, first step included.
@@ -269,8 +271,9 @@ void BM_DemoSolve(benchmark::State& state) {
 }
 
 /// What textures the whole model once a demo has converged: the labelling of
-/// the faces by photo (core::label_faces), the fill (core::fill_surface) and
-/// its picture for the export (io::bake_fill_texture), on one thread.
+/// the faces by photo (core::label_faces), the photos' colour levels
+/// (core::level_photos), the fill (core::fill_surface), its picture for the
+/// export (io::bake_fill_texture) and the export's atlas (io::bake_atlas), on one thread.
 void BM_WholeModel(benchmark::State& state) {
   core::set_thread_count(1);
   const std::string name = demos.at(static_cast<std::size_t>(state.range(0)));
@@ -292,19 +295,30 @@ void BM_WholeModel(benchmark::State& state) {
     const io::Image& image = scene.photo_at(k).image;
     pixels.push_back({image.width, image.height, image.rgba.data()});
   }
-  double label_ms = 0, fill_ms = 0, bake_ms = 0;
+  std::vector<int> same_exposure;
+  std::vector<io::AtlasPhoto> sources;
+  for (int k = 0; k < last->photo_count(); ++k) {
+    same_exposure.push_back(scene.photo_at(k).mirror_of.value_or(k));
+    sources.push_back({&scene.photo_at(k).image, uvs[static_cast<std::size_t>(k)]});
+  }
+  double label_ms = 0, level_ms = 0, fill_ms = 0, bake_ms = 0, atlas_ms = 0;
+  const auto ms = [](auto from, auto to) { return std::chrono::duration<double, std::milli>(to - from).count(); };
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto labels = core::label_faces(last->V, scene.mesh.F, photos);
     const auto t1 = std::chrono::steady_clock::now();
-    const core::SurfaceFill fill = core::fill_surface(scene.mesh.F, last->V.rows(), labels, uvs, pixels);
+    const auto levels = core::level_photos(core::seam_samples(scene.mesh.F, labels, uvs, pixels), last->photo_count(),
+                                           same_exposure);
     const auto t2 = std::chrono::steady_clock::now();
-    const io::FillTexture texture = io::bake_fill_texture(scene.mesh.F, fill);
+    const core::SurfaceFill fill = core::fill_surface(scene.mesh.F, last->V.rows(), labels, uvs, pixels);
     const auto t3 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(texture.image.rgba.data());
-    label_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    fill_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-    bake_ms = std::chrono::duration<double, std::milli>(t3 - t2).count();
+    const io::FillTexture texture = io::bake_fill_texture(scene.mesh.F, fill);
+    const auto t4 = std::chrono::steady_clock::now();
+    const io::TextureAtlas atlas = io::bake_atlas(scene.mesh.F, labels, sources, &texture);
+    const auto t5 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(levels.data());
+    benchmark::DoNotOptimize(atlas.image.rgba.data());
+    label_ms = ms(t0, t1), level_ms = ms(t1, t2), fill_ms = ms(t2, t3), bake_ms = ms(t3, t4), atlas_ms = ms(t4, t5);
   }
   state.SetLabel(name);
   state.counters["photos"] = last->photo_count();
@@ -312,6 +326,8 @@ void BM_WholeModel(benchmark::State& state) {
   state.counters["label_ms"] = label_ms;
   state.counters["fill_ms"] = fill_ms;
   state.counters["bake_ms"] = bake_ms;
+  state.counters["level_ms"] = level_ms;
+  state.counters["atlas_ms"] = atlas_ms;
 }
 
 /// A solver of the lion that has made its first step (factorisations and distances done), kept per size.
@@ -429,8 +445,8 @@ BENCHMARK(BM_PhotosStep)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::k
 BENCHMARK(BM_FeatureEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_WeightEditRestart)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_CancelLatency)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_DemoSolve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_WholeModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_DemoSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WholeModel)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   core::keep_freed_memory(); // as the morphotex executable does

@@ -19,6 +19,7 @@
 //                      without alpha), written as the scene's "mask"
 //   mirror             optional: a second photo, the first's mirror image ({"mirror_of": 0})
 //   symmetry NX NY NZ D optional with mirror: the mesh's mirror plane (n . x = d), else detected at load
+//   vertical X Y Z     optional: the model's vertical, the scene's "up" (the viewer orbits about it; +y if not given)
 //   NAME  RX RY  PX PY one landmark: render pixel, photo pixel
 //   NAME  vI    PX PY  one landmark on mesh vertex I (for generated meshes)
 #include "core/mesh.h"
@@ -62,6 +63,7 @@ struct Spec {
   io::SubjectMask mask;
   bool mirror = false;
   std::optional<Eigen::Vector4d> symmetry;
+  std::optional<Eigen::Vector3d> vertical;
   std::vector<Landmark> landmarks;
 };
 
@@ -109,6 +111,10 @@ Spec read_spec(const fs::path& file) {
       Eigen::Vector4d plane;
       if (!(words >> plane(0) >> plane(1) >> plane(2) >> plane(3))) fail();
       spec.symmetry = plane;
+    } else if (key == "vertical") {
+      Eigen::Vector3d d;
+      if (!(words >> d.x() >> d.y() >> d.z())) fail();
+      spec.vertical = d;
     } else if (key == "param") {
       std::string name;
       double value = 0;
@@ -312,6 +318,7 @@ int scene(const Spec& spec, const fs::path& out) {
     doc["photos"] = {photo, {{"mirror_of", 0}}};
     if (spec.symmetry) doc["symmetry"] = {{"plane", {(*spec.symmetry)(0), (*spec.symmetry)(1), (*spec.symmetry)(2), (*spec.symmetry)(3)}}};
   }
+  if (spec.vertical) doc["up"] = {spec.vertical->x(), spec.vertical->y(), spec.vertical->z()};
   const fs::path tmp = out.string() + ".tmp";
   std::ofstream(tmp) << doc.dump(1) << "\n";
   fs::rename(tmp, out);

@@ -26,19 +26,35 @@ struct ViewAxes {
   Eigen::Vector3d right, up, toward;
 };
 
-ViewAxes view_axes(float yaw, float pitch) {
+/// As glm::lookAt with `up` the world's vertical.
+ViewAxes view_axes(const Eigen::Vector3d& toward, const Eigen::Vector3d& up) {
   ViewAxes a;
-  a.toward = Eigen::Vector3d(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
-  // As glm::lookAt with world y up.
-  a.right = Eigen::Vector3d::UnitY().cross(a.toward).normalized();
+  a.toward = toward;
+  a.right = up.cross(a.toward).normalized();
   a.up = a.toward.cross(a.right);
   return a;
 }
 
 } // namespace
 
+void CameraController::set_up(const Eigen::Vector3d& up) {
+  if (!(up.norm() > 0) || !up.allFinite()) return;
+  Frame f;
+  f.up = up.normalized();
+  // The front: +z, or -y where the vertical is near z (Blender's front view).
+  const Eigen::Vector3d preferred = std::abs(f.up.z()) > 0.9 ? Eigen::Vector3d(0, -1, 0) : Eigen::Vector3d(0, 0, 1);
+  f.front = (preferred - preferred.dot(f.up) * f.up).normalized();
+  f.side = f.up.cross(f.front); // side x up = front: right-handed, as x, y, z
+  frame_ = f;
+}
+
+Eigen::Vector3d CameraController::toward_eye() const {
+  return std::sin(yaw_) * std::cos(pitch_) * frame_.side + std::sin(pitch_) * frame_.up +
+         std::cos(yaw_) * std::cos(pitch_) * frame_.front;
+}
+
 float CameraController::fitting_distance(const Eigen::MatrixXd& V, float aspect, float margin) const {
-  const ViewAxes axes = view_axes(yaw_, pitch_);
+  const ViewAxes axes = view_axes(toward_eye(), frame_.up);
   const double fill = std::max(0.05, 1.0 - 2.0 * margin);
   const double ty = std::tan(kFieldOfView / 2) * fill, tx = ty * std::max(1e-3f, aspect);
   const Eigen::Vector3d target(target_.x, target_.y, target_.z);
@@ -56,7 +72,7 @@ float CameraController::fitting_distance(const Eigen::MatrixXd& V, float aspect,
 
 void CameraController::frame(const Eigen::MatrixXd& V, float aspect, float margin) {
   if (V.rows() == 0) return;
-  const ViewAxes axes = view_axes(yaw_, pitch_);
+  const ViewAxes axes = view_axes(toward_eye(), frame_.up);
   const double fill = std::max(0.05, 1.0 - 2.0 * margin);
   const double ty = std::tan(kFieldOfView / 2) * fill, tx = ty * std::max(1e-3f, aspect);
   // In the view's axes about the bounding-box centre O: with the eye at
@@ -105,9 +121,9 @@ void CameraController::frame_turntable(const Eigen::MatrixXd& V, float aspect, i
 }
 
 void CameraController::look_along(const Eigen::Vector3d& view) {
-  // eye() puts the eye at offset (sin yaw cos pitch, sin pitch, cos yaw cos pitch): the opposite of view.
-  pitch_ = std::clamp(static_cast<float>(std::asin(std::clamp(-view.y(), -1.0, 1.0))), -1.55f, 1.55f);
-  yaw_ = static_cast<float>(std::atan2(-view.x(), -view.z()));
+  // The eye's offset (toward_eye) is the opposite of view.
+  pitch_ = std::clamp(static_cast<float>(std::asin(std::clamp(-view.dot(frame_.up), -1.0, 1.0))), -1.55f, 1.55f);
+  yaw_ = static_cast<float>(std::atan2(-view.dot(frame_.side), -view.dot(frame_.front)));
 }
 
 void CameraController::orbit(float dx, float dy) {
@@ -128,11 +144,13 @@ void CameraController::zoom(float wheel_steps) {
 }
 
 glm::vec3 CameraController::eye() const {
-  const glm::vec3 offset(std::sin(yaw_) * std::cos(pitch_), std::sin(pitch_), std::cos(yaw_) * std::cos(pitch_));
-  return target_ + distance_ * offset;
+  const Eigen::Vector3d offset = toward_eye();
+  return target_ + distance_ * glm::vec3(offset.x(), offset.y(), offset.z());
 }
 
-glm::mat4 CameraController::model_view() const { return glm::lookAt(eye(), target_, glm::vec3(0, 1, 0)); }
+glm::mat4 CameraController::model_view() const {
+  return glm::lookAt(eye(), target_, glm::vec3(frame_.up.x(), frame_.up.y(), frame_.up.z()));
+}
 
 glm::mat4 CameraController::projection(float aspect) const {
   return glm::perspective(kFieldOfView, aspect, 0.01f * radius_, distance_ + 10.0f * radius_);

@@ -34,8 +34,12 @@ public:
   void turn(float radians) { yaw_ += radians; }
   void set_yaw_pitch(float yaw, float pitch) { yaw_ = yaw; pitch_ = pitch; }
   void set_pitch(float pitch) { pitch_ = std::clamp(pitch, -1.55f, 1.55f); }
-  /// Orbits to look along `view` (unit, from the eye into the scene), world y up.
+  /// Orbits to look along `view` (unit, from the eye into the scene).
   void look_along(const Eigen::Vector3d& view);
+  /// The model's vertical (a scene's "up"; +y unless said): the orbit turns
+  /// about it and keeps it up on the screen. With yaw and pitch 0 the eye is
+  /// on +z for +y up (looking along -z), on -y for +z up (Blender's front).
+  void set_up(const Eigen::Vector3d& up);
 
   /// The model-view and projection for a viewport of the given aspect.
   [[nodiscard]] glm::mat4 model_view() const;
@@ -57,6 +61,13 @@ public:
 private:
   /// The least distance from the target at which V fits the viewport, margin included.
   [[nodiscard]] float fitting_distance(const Eigen::MatrixXd& V, float aspect, float margin) const;
+
+  /// The orbit's frame: the eye is at sin(yaw) cos(pitch) side + sin(pitch) up + cos(yaw) cos(pitch) front.
+  struct Frame {
+    Eigen::Vector3d side = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitY(), front = Eigen::Vector3d::UnitZ();
+  };
+  Frame frame_;
+  [[nodiscard]] Eigen::Vector3d toward_eye() const;
 
   glm::vec3 target_{0.0f};
   float distance_ = 3.0f, radius_ = 1.0f;

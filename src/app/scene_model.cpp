@@ -73,6 +73,7 @@ io::Scene SceneModel::scene_file() const {
   file.mesh_path = scene_.mesh_path;
   file.params = scene_.params;
   file.symmetry_plane = scene_.symmetry_plane;
+  file.up = scene_.up;
   copy_photo_entries(scene_, file);
   for (const io::ScenePhoto& photo : scene_.more_photos) copy_photo_entries(photo, file.more_photos.emplace_back());
   // The edits as they stand, every photo's.

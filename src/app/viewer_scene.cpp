@@ -74,6 +74,7 @@ void Viewer::on_scene_adopted() {
   view_ = std::make_unique<render::MeshView>();
   view_->set_faces(scene_.mesh.F);
   upload_photo();
+  camera_.set_up(scene_.up.value_or(Eigen::Vector3d::UnitY()));
   camera_.reset(scene_.mesh.V);
   if (view_rect_.z > 1 && view_rect_.w > 1) camera_.frame(scene_.mesh.V, view_rect_.z / view_rect_.w);
   pending_.reset();

@@ -318,6 +318,12 @@ Scene parse_scene(const std::string& path, std::string_view text) {
       throw InputError(name + "symmetry.plane: its offset is too large against its normal to be a plane");
     scene.symmetry_plane = core::SymmetryPlane{plane.head<3>(), plane(3)};
   }
+  if (doc.contains("up")) {
+    Eigen::Vector3d up = vector_of<3>(doc["up"], name + "up");
+    const double largest = up.cwiseAbs().maxCoeff(); // scaled first, as the plane's normal
+    if (!(largest > 0)) throw InputError(name + "up: the model's vertical [x, y, z] is zero");
+    scene.up = (up / largest).normalized();
+  }
   scene.params.camera = scene.camera; // photo 0's camera is the scene's
   scene.camera.reset();
 
@@ -503,6 +509,7 @@ json scene_to_json(const Scene& scene) {
   doc["mesh"] = scene.mesh_entry;
   if (const auto& plane = scene.symmetry_plane)
     doc["symmetry"] = {{"plane", {plane->normal.x(), plane->normal.y(), plane->normal.z(), plane->offset}}};
+  if (const auto& up = scene.up) doc["up"] = {up->x(), up->y(), up->z()};
   ParamValues values = scene.params.values;
   // With one photo, its own settings are the scene's: written in the single-photo form's "params".
   if (scene.more_photos.empty())

@@ -105,6 +105,8 @@ struct Scene : ScenePhoto {
   std::optional<core::SymmetryPlane> symmetry_plane;
   /// With a mirrored photo: the symmetry its features were mirrored through (update_mirrors).
   std::optional<SceneSymmetry> symmetry;
+  /// "up": [x, y, z], the model's vertical (unit): the viewer orbits about it. None: +y.
+  std::optional<Eigen::Vector3d> up;
 
   [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
   [[nodiscard]] const ScenePhoto& photo_at(int k) const {

@@ -102,3 +102,30 @@ TEST(CameraController, ATurntableFitsEveryViewAtOneDistance) {
   }
   EXPECT_NEAR(widest, limit, 1e-2f) << "the tightest view touches the margin";
 }
+
+// A model whose vertical is z (a scene's "up": [0, 0, 1]): the front view
+// looks from -y with z up on the screen, the turn keeps the eye's height in
+// z, and look_along still puts the eye opposite the view.
+TEST(CameraController, TheOrbitTurnsAboutTheModelsVertical) {
+  CameraController camera;
+  camera.set_up(Eigen::Vector3d(0, 0, 1));
+  camera.reset(unit_box());
+  glm::vec3 eye = glm::normalize(camera.eye());
+  EXPECT_NEAR(eye.y, -1.0f, 1e-5) << "Blender's front: the eye on -y";
+  const glm::mat4 view = camera.model_view();
+  const glm::vec3 screen_up(view[0][1], view[1][1], view[2][1]);
+  EXPECT_NEAR(screen_up.z, 1.0f, 1e-5) << "z up on the screen";
+  const Eigen::Vector3d along = Eigen::Vector3d(0.4, 0.7, -0.3).normalized();
+  camera.look_along(along);
+  eye = glm::normalize(camera.eye());
+  EXPECT_NEAR(eye.x, -along.x(), 1e-5);
+  EXPECT_NEAR(eye.y, -along.y(), 1e-5);
+  EXPECT_NEAR(eye.z, -along.z(), 1e-5);
+  const float height = camera.eye().z;
+  camera.turn(1.3f);
+  EXPECT_NEAR(camera.eye().z, height, 1e-5);
+  // +y (the default) again: the front from +z, as before.
+  camera.set_up(Eigen::Vector3d(0, 1, 0));
+  camera.set_yaw_pitch(0, 0);
+  EXPECT_NEAR(glm::normalize(camera.eye()).z, 1.0f, 1e-5);
+}

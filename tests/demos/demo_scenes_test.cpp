@@ -128,7 +128,7 @@ TEST_P(DemoScene, TheResultSitsWhereTheInputSat) {
   fs::remove(out.string() + ".log");
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, DemoScene, ::testing::Values("elephant", "bull", "camel", "bottle"),
+INSTANTIATE_TEST_SUITE_P(Examples, DemoScene, ::testing::Values("elephant", "bull", "camel", "bottle", "man"),
                          [](const auto& info) { return info.param; });
 
 } // namespace
@@ -169,5 +169,5 @@ TEST_P(DemoLandmarks, SceneIsGeneratedFromItsLandmarkFile) {
   EXPECT_LT(difference(fresh, committed), 1e-9) << "regenerate examples/" << GetParam() << ".json from its landmarks";
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, DemoLandmarks, ::testing::Values("elephant", "bull", "camel", "bottle"),
+INSTANTIATE_TEST_SUITE_P(Examples, DemoLandmarks, ::testing::Values("elephant", "bull", "camel", "bottle", "man"),
                          [](const auto& info) { return info.param; });

@@ -63,7 +63,7 @@ TEST_P(DemoInViewer, ConvergesAndShowsTheModel) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, DemoInViewer, ::testing::Values("elephant", "bull", "camel", "bottle"),
+INSTANTIATE_TEST_SUITE_P(Examples, DemoInViewer, ::testing::Values("elephant", "bull", "camel", "bottle", "man"),
                          [](const auto& info) { return info.param; });
 
 TEST(DefaultScene, NoSceneOpensTheElephantOrFallsBackWithAHint) {

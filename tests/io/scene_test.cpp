@@ -548,3 +548,26 @@ TEST(SceneIo, AMirrorThatCannotBeIsRefusedSayingWhy) {
           "the mesh is not symmetric enough: the scene's symmetry plane maps");
   fs::remove_all(dir);
 }
+
+// "up", the model's vertical, is read (any length, rounded numbers), written
+// back as a unit vector, absent where not given; a zero vertical is refused.
+TEST(SceneIo, TheModelsVerticalIsReadAndWrittenBack) {
+  const std::string base = R"({"mesh": "m.off", "image": "p.png", "features": [])";
+  const io::Scene plain = io::parse_scene("/tmp/s.json", base + "}");
+  EXPECT_FALSE(plain.up);
+  EXPECT_FALSE(io::scene_to_json(plain).contains("up"));
+  const io::Scene tall = io::parse_scene("/tmp/s.json", base + R"(, "up": [0, 0.0, 2.5]})");
+  ASSERT_TRUE(tall.up);
+  EXPECT_NEAR((*tall.up - Eigen::Vector3d::UnitZ()).norm(), 0, 1e-12);
+  EXPECT_EQ(io::scene_to_json(tall)["up"], nlohmann::json({0.0, 0.0, 1.0}));
+  const io::Scene huge = io::parse_scene("/tmp/s.json", base + R"(, "up": [1e300, 1e300, 0]})");
+  ASSERT_TRUE(huge.up);
+  EXPECT_NEAR(huge.up->x(), std::sqrt(0.5), 1e-12);
+  try {
+    (void)io::parse_scene("/tmp/s.json", base + R"(, "up": [0, 0, 0]})");
+    FAIL() << "a zero vertical was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("up"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)io::parse_scene("/tmp/s.json", base + R"(, "up": [0, 1]})"), InputError);
+}
