@@ -295,10 +295,9 @@ void BM_WholeModel(benchmark::State& state) {
     const io::Image& image = scene.photo_at(k).image;
     pixels.push_back({image.width, image.height, image.rgba.data()});
   }
-  std::vector<int> same_exposure;
+  const std::vector<int> same_exposure = scene.exposure_groups();
   std::vector<io::AtlasPhoto> sources;
   for (int k = 0; k < last->photo_count(); ++k) {
-    same_exposure.push_back(scene.photo_at(k).mirror_of.value_or(k));
     sources.push_back({&scene.photo_at(k).image, uvs[static_cast<std::size_t>(k)]});
   }
   double label_ms = 0, level_ms = 0, fill_ms = 0, bake_ms = 0, atlas_ms = 0;

@@ -42,6 +42,8 @@ vec3 heat(float t) { // blue (compressed) - white - red (stretched)
 
 bool photo_sees() {
   if (-dot(normalize(v_model_normal), normalize(v_camera_view)) < u_cos_grazing) return false;
+  // On the photo, where the fragment reads it (its own cameras' coordinate).
+  if (any(lessThan(v_uv, vec2(0.0))) || any(greaterThan(v_uv, vec2(1.0)))) return false;
   if (!u_has_depth_map) return true;
   if (any(lessThan(v_photo_depth.xy, vec2(0.0))) || any(greaterThan(v_photo_depth.xy, vec2(1.0)))) return false;
   return v_photo_depth.z <= texture(u_photo_depth_map, v_photo_depth.xy).r + u_depth_tolerance;
@@ -57,6 +59,8 @@ void main() {
   if (!gl_FrontFacing) n = -n;
   uint flag = texelFetch(u_face_textured, gl_PrimitiveID).r;
   bool textured = u_fragment_edges ? flag != 0u && photo_sees() : flag == 1u;
+  // A face beside the photo's own takes it only on the subject, whether or not the outline fades.
+  if (textured && flag == 2u && texture(u_outside, v_uv).r > u_outline_band) textured = false;
   // Where no photo reaches: the fill where every corner has its colour, grey elsewhere.
   vec3 bare = u_fill && v_fill.a > 0.999 ? v_fill.rgb : u_untextured_colour;
   if (u_mode == 3 && (!textured || !gl_FrontFacing)) discard;

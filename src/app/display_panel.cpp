@@ -42,6 +42,9 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("The photo over the view from the global camera, this opaque");
   ImGui::Checkbox("global camera frustum", &display.show_frustum);
   hint("The global camera's viewing box, in the orbit view");
+  ImGui::Checkbox("mirror plane", &display.show_symmetry);
+  hint("With a mirrored photo: the plane its features are mirrored through, where it cuts the mesh's box\n"
+       "(the scene's \"symmetry\", or the one found at load; it is the mesh as loaded that it mirrors)");
   ImGui::SliderInt("screenshot scale", &display.screenshot_scale, 1, 4);
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &display.screenshot_transparent);

@@ -16,6 +16,7 @@ struct DisplaySettings {
   bool global_view = false;    ///< the 3D view from the global camera
   float onion_opacity = 0.0f;  ///< the photo over the global view
   bool show_frustum = false;
+  bool show_symmetry = false; ///< the mirror plane (scenes with a mirrored photo)
   int screenshot_scale = 1;
   bool screenshot_transparent = false;
 };

@@ -138,12 +138,6 @@ void Viewer::cancel_fill() {
   fill_stale_ = false;
 }
 
-std::vector<int> Viewer::same_exposure() const {
-  std::vector<int> out; // a mirror shares its source's exposure
-  for (int k = 0; k < scene_.photo_count(); ++k) out.push_back(scene_.photo_at(k).mirror_of.value_or(k));
-  return out;
-}
-
 void Viewer::request_fill() {
   const bool several = snapshot_ && snapshot_->photo_count() > 1;
   if ((!display_.draw.fill && !several) || !snapshot_ || !view_) return;
@@ -165,7 +159,7 @@ void Viewer::request_fill() {
     uvs.push_back(snapshot_->uv_of(k));
   fill_job_ = std::async(std::launch::async, [F = scene_.mesh.F, n = snapshot_->V.rows(), face_photo = std::move(face_photo),
                                               uvs = std::move(uvs), photos = &fill_photos_, fill = display_.draw.fill,
-                                              same_exposure = same_exposure()] {
+                                              same_exposure = scene_.exposure_groups()] {
     std::vector<const Eigen::MatrixXd*> uv_of;
     std::vector<core::PhotoPixels> pixels;
     for (std::size_t k = 0; k < uvs.size(); ++k) {
@@ -347,7 +341,7 @@ void Viewer::export_obj(const std::string& dir) {
       if (step.iteration <= snapshot_->iteration) record.steps.push_back(step);
     if (record.steps.empty() || record.steps.back().iteration != snapshot_->iteration)
       record.steps = {io::StepRecord::of(*snapshot_)};
-    // What the model wears on screen: the photos levelled, the fill where it is shown.
+    // The photos levelled, each face the labelling's photo, and the fill where the view shows it.
     const io::ResultColours colours = io::colour_result(scene_, *snapshot_, display_.draw.fill);
     const core::SurfaceFill* fill = colours.fill ? &*colours.fill : nullptr;
     nlohmann::json report = io::make_report(record, *snapshot_, fill);

@@ -390,6 +390,7 @@ void Viewer::draw_overlays() {
     }
   }
   if (display_.show_frustum && snapshot_ && !display_.global_view) draw_frustum(draw);
+  if (display_.show_symmetry && scene_.symmetry) draw_symmetry_plane(draw);
   if (display_.draw.stretch) draw_stretch_legend(draw);
   if (loading()) {
     // Over the scene still shown: what is being read, with a turning arc.
@@ -447,6 +448,42 @@ void Viewer::draw_frustum(ImDrawList* draw) {
     auto a = to_screen(c[e[0]]), b = to_screen(c[e[1]]);
     if (a && b) draw->AddLine(*a, *b, IM_COL32(255, 210, 80, 200), e[0] < 4 && e[1] < 4 ? 2.0f : 1.0f);
   }
+}
+
+void Viewer::draw_symmetry_plane(ImDrawList* draw) {
+  // The polygon where n . x = d cuts the input mesh's bounding box: the
+  // plane's crossings of the box's 12 edges, in order about their centre.
+  const core::SymmetryPlane& plane = scene_.symmetry->symmetry.plane;
+  const Eigen::MatrixXd& V = scene_.mesh.V;
+  if (V.rows() == 0) return;
+  const Eigen::Vector3d lo = V.colwise().minCoeff().transpose(), hi = V.colwise().maxCoeff().transpose();
+  const auto corner = [&](int i) {
+    return Eigen::Vector3d(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  };
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 8; ++i)
+    for (int bit = 1; bit < 8; bit <<= 1) {
+      if (i & bit) continue; // each edge once, from its lower corner
+      const Eigen::Vector3d a = corner(i), b = corner(i | bit);
+      const double fa = plane.normal.dot(a) - plane.offset, fb = plane.normal.dot(b) - plane.offset;
+      if ((fa < 0) == (fb < 0) || fa == fb) continue;
+      points.push_back(a + fa / (fa - fb) * (b - a));
+    }
+  if (points.size() < 3) return;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centre += p / static_cast<double>(points.size());
+  const Eigen::Vector3d u = (points[0] - centre).normalized(), w = plane.normal.cross(u);
+  std::sort(points.begin(), points.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::atan2((a - centre).dot(w), (a - centre).dot(u)) < std::atan2((b - centre).dot(w), (b - centre).dot(u));
+  });
+  std::vector<ImVec2> screen;
+  for (const auto& p : points) {
+    const auto s = to_screen(p);
+    if (!s) return; // behind the eye: not drawn rather than drawn wrong
+    screen.push_back(*s);
+  }
+  draw->AddConvexPolyFilled(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 40));
+  draw->AddPolyline(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 220), ImDrawFlags_Closed, 2.0f);
 }
 
 void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees,

@@ -197,6 +197,8 @@ private:
   /// The pair is made or cancelled: the solver runs again if it was running.
   void end_pair();
   void draw_frustum(ImDrawList* draw);
+  /// The mirror plane of a scene with a mirrored photo, where it cuts the mesh's bounding box.
+  void draw_symmetry_plane(ImDrawList* draw);
 
   // The file dialogs (viewer_dialogs.cpp).
   /// Where dialogs that write start: beside the scene, for a demo the
@@ -259,7 +261,6 @@ private:
   std::future<SurfaceColours> fill_job_;
   bool fill_stale_ = false;
   void request_fill();
-  [[nodiscard]] std::vector<int> same_exposure() const;
   /// Uploads a finished job's colours (waiting for it with `wait`); true when it did.
   bool take_fill(bool wait = false);
   void cancel_fill();

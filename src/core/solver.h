@@ -226,6 +226,13 @@ struct Snapshot {
   std::string shape_held;
   /// #F: the photo that textures each face (-1: none), the best-seen of those that texture it.
   std::vector<std::int8_t> face_photo;
+  /// face_photo, or for a solve of one photo (which leaves it empty) 0 where `textured`, -1 elsewhere.
+  [[nodiscard]] std::vector<std::int8_t> faces_by_photo() const {
+    if (photo_count() > 1 && face_photo.size() == textured.size()) return face_photo;
+    std::vector<std::int8_t> out(textured.size());
+    for (std::size_t f = 0; f < out.size(); ++f) out[f] = textured[f] ? 0 : -1;
+    return out;
+  }
 
   [[nodiscard]] int photo_count() const { return 1 + static_cast<int>(more_photos.size()); }
   /// Photo k's view (k = 0: a copy of the snapshot's own fields).

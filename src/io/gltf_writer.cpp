@@ -15,6 +15,7 @@
 #include <stb_image_write.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
@@ -138,12 +139,7 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const core::Sn
   if (photos.size() > 1 || (fill && !fill->empty())) {
     std::vector<AtlasPhoto> sources;
     for (std::size_t k = 0; k < photos.size(); ++k) sources.push_back({photos[k], &result.uv_of(static_cast<int>(k))});
-    std::vector<std::int8_t> face_photo = result.face_photo;
-    if (photos.size() == 1 || face_photo.size() != static_cast<std::size_t>(F.rows())) {
-      face_photo.assign(result.textured.size(), -1);
-      for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = result.textured[f] ? 0 : -1;
-    }
-    write_glb(path, F, result.V, bake_atlas(F, face_photo, sources, fill), static_cast<int>(photos.size()));
+    write_glb(path, F, result.V, bake_atlas(F, result.faces_by_photo(), sources, fill), static_cast<int>(photos.size()));
     return;
   }
   const Image& photo = *photos.at(0);
@@ -208,9 +204,10 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const Eigen::M
     uvs.push_back(static_cast<float>(uv.y()));
     return static_cast<unsigned>(slot);
   };
-  // A primitive per source: photo 0, 1, ..., the fill, the faces of none.
-  const int materials = photo_count + 2;
-  const auto material_of = [&](int source) { return source >= 0 ? source : source == kFillSource ? photo_count : photo_count + 1; };
+  // A primitive per source: photo 0, 1, ..., the fill (where a face is filled), the faces of none.
+  const bool filled = std::find(atlas.source.begin(), atlas.source.end(), kFillSource) != atlas.source.end();
+  const int grey = photo_count + (filled ? 1 : 0), materials = grey + 1;
+  const auto material_of = [&](int source) { return source >= 0 ? source : source == kFillSource ? photo_count : grey; };
   std::vector<std::vector<unsigned>> indices(static_cast<std::size_t>(materials));
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     auto& list = indices[static_cast<std::size_t>(material_of(atlas.source[static_cast<std::size_t>(f)]))];
@@ -226,16 +223,16 @@ void write_glb(const std::string& path, const Eigen::MatrixXi& F, const Eigen::M
                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, count);
   // One picture, and a material per source on it (the grey one without).
   const int texture = atlas.image.width > 0 ? add_texture(model, atlas.image, path) : -1;
-  for (int k = 0; k < photo_count; ++k) add_material(model, photo_count == 1 ? "photo" : "photo" + std::to_string(k), texture);
-  add_material(model, "fill", texture);
-  add_material(model, "untextured", -1);
+  for (int k = 0; k < photo_count; ++k) add_material(model, material_name(k, photo_count), texture);
+  if (filled) add_material(model, material_name(kFillSource, photo_count), texture);
+  add_material(model, material_name(kNoSource, photo_count), -1);
   tinygltf::Mesh mesh;
   mesh.name = "morphotex result";
   for (int material = 0; material < materials; ++material) {
     if (indices[static_cast<std::size_t>(material)].empty()) continue;
     tinygltf::Primitive primitive = triangles(model, indices[static_cast<std::size_t>(material)], material);
     primitive.attributes = {{"POSITION", pos}, {"NORMAL", nor}};
-    if (material != photo_count + 1) primitive.attributes["TEXCOORD_0"] = tex;
+    if (material != grey) primitive.attributes["TEXCOORD_0"] = tex;
     mesh.primitives.push_back(primitive);
   }
   finish_and_write(path, model, std::move(mesh));

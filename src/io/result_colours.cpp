@@ -16,11 +16,7 @@ std::vector<ResultPhoto> ResultColours::photos(const Scene& scene) const {
 
 ResultColours colour_result(const Scene& scene, const core::Snapshot& last, bool fill) {
   ResultColours out;
-  out.face_photo = last.face_photo;
-  if (scene.photo_count() == 1 || out.face_photo.size() != last.textured.size()) {
-    out.face_photo.assign(last.textured.size(), -1);
-    for (std::size_t f = 0; f < out.face_photo.size(); ++f) out.face_photo[f] = last.textured[f] ? 0 : -1;
-  }
+  out.face_photo = last.faces_by_photo();
   std::vector<const Eigen::MatrixXd*> uvs;
   std::vector<core::PhotoPixels> pixels;
   for (int k = 0; k < scene.photo_count(); ++k) {
@@ -31,9 +27,7 @@ ResultColours colour_result(const Scene& scene, const core::Snapshot& last, bool
   // Several photos meet at seams: a gain and offset per photo level their colours there.
   if (scene.photo_count() > 1) {
     const auto seams = core::seam_samples(scene.mesh.F, out.face_photo, uvs, pixels);
-    std::vector<int> same_exposure; // a mirror shares its source's
-    for (int k = 0; k < scene.photo_count(); ++k) same_exposure.push_back(scene.photo_at(k).mirror_of.value_or(k));
-    const std::vector<core::ColourLevels> levels = core::level_photos(seams, scene.photo_count(), same_exposure);
+    const std::vector<core::ColourLevels> levels = core::level_photos(seams, scene.photo_count(), scene.exposure_groups());
     out.levels = {{"seam_difference_before", core::seam_difference(seams, {})},
                   {"seam_difference_after", core::seam_difference(seams, levels)},
                   {"photos", nlohmann::json::array()}};

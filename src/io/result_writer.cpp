@@ -285,13 +285,13 @@ void write_normals(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::Mat
   }
 }
 
+} // namespace
+
 std::string material_name(int source, int photo_count) {
   if (source == kFillSource) return "fill";
   if (source < 0) return "untextured";
   return photo_count == 1 ? std::string("photo") : "photo" + std::to_string(source);
 }
-
-} // namespace
 
 void write_obj(std::ostream& out, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& uv,
                const std::vector<std::uint8_t>& textured, int width, int height, const std::string& mtllib) {
@@ -415,7 +415,7 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
   std::ostringstream obj;
   std::string mtl = "# morphotex materials\n";
   const auto add_material = [&](const std::string& name, const std::string& map) {
-    mtl += "newmtl " + name + "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + map + "\n\n";
+    mtl += "newmtl " + name + "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\n" + (map.empty() ? "" : "map_Kd " + map + "\n") + "\n";
   };
   if (!several && fill.empty()) {
     write_obj(obj, last.V, F, last.uv, last.textured, photos[0].image->width, photos[0].image->height, "result.mtl");
@@ -423,15 +423,11 @@ void write_result(const std::string& dir, const Eigen::MatrixXi& F, const core::
   } else {
     std::vector<AtlasPhoto> sources;
     for (std::size_t k = 0; k < photos.size(); ++k) sources.push_back({photos[k].image, &last.uv_of(static_cast<int>(k))});
-    std::vector<std::int8_t> face_photo = last.face_photo;
-    if (!several || face_photo.size() != static_cast<std::size_t>(F.rows())) {
-      face_photo.assign(last.textured.size(), -1);
-      for (std::size_t f = 0; f < face_photo.size(); ++f) face_photo[f] = last.textured[f] ? 0 : -1;
-    }
-    atlas = bake_atlas(F, face_photo, sources, &fill);
+    atlas = bake_atlas(F, last.faces_by_photo(), sources, &fill);
     const int count = static_cast<int>(photos.size());
     write_obj(obj, last.V, F, *atlas, count, "result.mtl");
-    for (int k = 0; k < count; ++k) add_material(material_name(k, count), "atlas.png");
+    // Every textured material on the atlas; where nothing is textured there is no atlas to name.
+    for (int k = 0; k < count; ++k) add_material(material_name(k, count), atlas->empty() ? "" : "atlas.png");
     if (!fill.empty()) add_material("fill", "atlas.png");
   }
   mtl += "newmtl untextured\nKa 0.55 0.55 0.58\nKd 0.55 0.55 0.58\nKs 0 0 0\nillum 1\n";

@@ -113,6 +113,12 @@ struct Scene : ScenePhoto {
     return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)];
   }
   [[nodiscard]] ScenePhoto& photo_at(int k) { return k == 0 ? *this : more_photos[static_cast<std::size_t>(k - 1)]; }
+  /// Per photo, the photo whose exposure it shares: its own index, or its source's for a mirror.
+  [[nodiscard]] std::vector<int> exposure_groups() const {
+    std::vector<int> out;
+    for (int k = 0; k < photo_count(); ++k) out.push_back(photo_at(k).mirror_of.value_or(k));
+    return out;
+  }
   /// Every file the scene reads: the scene, the mesh, each photo and mask.
   [[nodiscard]] std::vector<std::string> input_files() const;
 };

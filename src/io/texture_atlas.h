@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace morphotex::io {
@@ -34,6 +35,10 @@ inline constexpr int kNoSource = -2;   ///< of a face that neither a photo nor t
 inline constexpr int kAtlasMargin = 4;
 /// The atlas's largest side: beyond it every chart is scaled down alike.
 inline constexpr int kMaxAtlasSide = 8192;
+
+/// A source's material in result.obj and result.glb: `photo` (one photo) or
+/// `photo0`, `photo1`, ...; `fill`; `untextured` (kNoSource).
+[[nodiscard]] std::string material_name(int source, int photo_count);
 
 /// One photo as the atlas cuts it: its (levelled) picture and the vertices'
 /// photo coordinates in pixels (the top-left pixel's centre at 0.5, 0.5).

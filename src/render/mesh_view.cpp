@@ -250,12 +250,16 @@ void MeshView::release(PhotoDepth& depth) {
 void MeshView::set_photo_camera(int pass, const std::array<float, 8>& packed, int width, int height,
                                 float cos_grazing, float depth_tolerance) {
   PhotoDepth& depth = pass == 0 ? front_depth_ : others_.at(static_cast<std::size_t>(pass - 1)).depth;
-  depth.given = width > 0 && height > 0;
+  const bool given = width > 0 && height > 0;
+  const glm::vec2 size(std::max(width, 1), std::max(height, 1));
+  // Drawn again only for a new camera (a new shape marks it too, in set_shape).
+  if (given != depth.given || packed != depth.camera || size != depth.size || depth_tolerance != depth.tolerance)
+    depth.stale = true;
+  depth.given = given;
   depth.camera = packed;
-  depth.size = glm::vec2(std::max(width, 1), std::max(height, 1));
+  depth.size = size;
   depth.cos_grazing = cos_grazing;
   depth.tolerance = depth_tolerance;
-  depth.stale = true;
 }
 
 void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
@@ -291,11 +295,13 @@ void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
     // than a small photo's pixels, so that a hidden part's edge is no pixel staircase.
     const float zoom = static_cast<float>(kDepthMapSide) / std::max(depth.size.x, depth.size.y);
     const int w = std::max(1, static_cast<int>(depth.size.x * zoom)), h = std::max(1, static_cast<int>(depth.size.y * zoom));
-    auto& mutable_depth = const_cast<PhotoDepth&>(depth);
     if (!depth.texture) {
-      glGenTextures(1, &mutable_depth.texture);
-      glGenFramebuffers(1, &mutable_depth.framebuffer);
+      glGenTextures(1, &depth.texture);
+      glGenFramebuffers(1, &depth.framebuffer);
     }
+    GLint active_unit = GL_TEXTURE0;
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active_unit);
+    glActiveTexture(GL_TEXTURE4); // the depth map's own unit: the caller's bindings stay
     glBindTexture(GL_TEXTURE_2D, depth.texture);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -314,7 +320,12 @@ void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
     glGetBooleanv(GL_COLOR_WRITEMASK, colour_mask);
     glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask);
     glGetIntegerv(GL_DEPTH_FUNC, &depth_func);
-    const GLboolean depth_test = glIsEnabled(GL_DEPTH_TEST), cull = glIsEnabled(GL_CULL_FACE);
+    const GLboolean depth_test = glIsEnabled(GL_DEPTH_TEST), cull = glIsEnabled(GL_CULL_FACE),
+                    scissor = glIsEnabled(GL_SCISSOR_TEST), offset = glIsEnabled(GL_POLYGON_OFFSET_FILL);
+    GLint polygon_mode[2] = {GL_FILL, GL_FILL};
+    glGetIntegerv(GL_POLYGON_MODE, polygon_mode);
+    GLint vertex_array = 0;
+    glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vertex_array);
     glBindFramebuffer(GL_FRAMEBUFFER, depth.framebuffer);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth.texture, 0);
     glDrawBuffer(GL_NONE);
@@ -325,6 +336,9 @@ void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glClear(GL_DEPTH_BUFFER_BIT);
     // Every sampler on its own unit (two kinds on one unit make the draw
     // fail), and none on the map being drawn.
@@ -350,6 +364,11 @@ void MeshView::use_depth(const PhotoDepth& depth, bool on) const {
     glDepthFunc(static_cast<GLenum>(depth_func));
     if (!depth_test) glDisable(GL_DEPTH_TEST);
     if (cull) glEnable(GL_CULL_FACE);
+    if (scissor) glEnable(GL_SCISSOR_TEST);
+    if (offset) glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(polygon_mode[0]));
+    glActiveTexture(static_cast<GLenum>(active_unit));
+    glBindVertexArray(static_cast<GLuint>(vertex_array));
     depth.stale = false;
   }
   program_->set("u_fragment_edges", on ? 1 : 0);

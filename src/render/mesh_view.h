@@ -107,7 +107,7 @@ public:
 private:
   /// A photo's view for the per-fragment edges: its depth map and how the shader reads it.
   struct PhotoDepth {
-    unsigned framebuffer = 0, texture = 0;
+    mutable unsigned framebuffer = 0, texture = 0; ///< made at its first draw
     std::array<float, 8> camera{};
     glm::vec2 size{1, 1};
     float cos_grazing = 0.17364818f; // 80 degrees

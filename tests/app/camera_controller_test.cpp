@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 using morphotex::app::CameraController;
 
 namespace {
@@ -113,8 +115,11 @@ TEST(CameraController, TheOrbitTurnsAboutTheModelsVertical) {
   glm::vec3 eye = glm::normalize(camera.eye());
   EXPECT_NEAR(eye.y, -1.0f, 1e-5) << "Blender's front: the eye on -y";
   const glm::mat4 view = camera.model_view();
-  const glm::vec3 screen_up(view[0][1], view[1][1], view[2][1]);
+  const glm::vec3 screen_up(view[0][1], view[1][1], view[2][1]), screen_right(view[0][0], view[1][0], view[2][0]);
   EXPECT_NEAR(screen_up.z, 1.0f, 1e-5) << "z up on the screen";
+  EXPECT_NEAR(screen_right.x, 1.0f, 1e-5) << "x to the right, as in Blender's front view";
+  camera.set_yaw_pitch(static_cast<float>(std::numbers::pi / 2), 0);
+  EXPECT_NEAR(glm::normalize(camera.eye()).x, 1.0f, 1e-5) << "a quarter turn: the eye on +x (a right-handed frame)";
   const Eigen::Vector3d along = Eigen::Vector3d(0.4, 0.7, -0.3).normalized();
   camera.look_along(along);
   eye = glm::normalize(camera.eye());
