@@ -72,6 +72,8 @@ public:
   [[nodiscard]] bool can_redo() const { return !redo_.empty(); }
   [[nodiscard]] bool dirty() const { return dirty_; }
   void mark_saved() { dirty_ = false; }
+  /// An edit of the scene outside the pairs and outlines (its mirror plane): unsaved, not in the history.
+  void mark_dirty() { dirty_ = true; }
   /// Increases with every change, so that views know when to refresh.
   [[nodiscard]] int revision() const { return revision_; }
 

@@ -184,7 +184,21 @@ bool SceneModel::restore_autosave() {
       saved.photo_at(k).image = scene_.photo_at(k).image;
     }
     io::check_scene_features(saved, false);
-    // Its mirrors' pairs are its sources' pairs mirrored, through the open scene's symmetry.
+    // Its mirrors' pairs are its sources' pairs mirrored, through its own mirror plane where it has another.
+    if (scene_.symmetry && saved.symmetry_plane && (!scene_.symmetry_plane || saved.symmetry_plane->normal != scene_.symmetry_plane->normal ||
+                                                    saved.symmetry_plane->offset != scene_.symmetry_plane->offset)) {
+      const auto kept_plane = scene_.symmetry_plane;
+      const auto kept = scene_.symmetry;
+      scene_.symmetry_plane = saved.symmetry_plane;
+      scene_.symmetry.reset();
+      try {
+        io::update_mirrors(scene_);
+      } catch (...) {
+        scene_.symmetry_plane = kept_plane; // the open scene as it was
+        scene_.symmetry = kept;
+        throw;
+      }
+    }
     saved.symmetry = scene_.symmetry;
     io::update_mirrors(saved);
     for (int k = 0; k < saved.photo_count(); ++k) {
@@ -218,6 +232,37 @@ void SceneModel::follow_mirrors(std::vector<int>& edited, bool photo_changed) {
     if (std::find(edited.begin(), edited.end(), k) == edited.end()) edited.push_back(k);
   }
   if (photo_changed) on_photo_changed(); // the mirrors' pictures follow the subject drawn
+}
+
+bool SceneModel::set_symmetry_plane(std::optional<core::SymmetryPlane> plane) {
+  if (!scene_.symmetry) {
+    say("mirror plane: the scene has no mirrored photo");
+    return false;
+  }
+  take_editor_features(); // the sources' pairs as edited
+  const auto kept_plane = scene_.symmetry_plane;
+  const auto kept = scene_.symmetry;
+  scene_.symmetry_plane = plane;
+  scene_.symmetry.reset(); // measured (or found) again, its map made again
+  try {
+    io::update_mirrors(scene_);
+  } catch (const std::exception& e) {
+    scene_.symmetry_plane = kept_plane;
+    scene_.symmetry = kept;
+    io::update_mirrors(scene_); // the pairs as they were
+    say("mirror plane: " + describe(e));
+    return false;
+  }
+  for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
+    if (scene_.photo_at(k).mirror_of) editor_.set_derived_features(k, scene_.photo_at(k).features);
+  editor_.mark_dirty();
+  const core::Symmetry& s = scene_.symmetry->symmetry;
+  char line[200];
+  std::snprintf(line, sizeof line, "mirror plane%s: maps %.1f %% of the surface (RMS gap %.4f of the diagonal)",
+                scene_.symmetry->detected ? " found" : "", 100 * s.matched, s.rms);
+  say(line);
+  restart(true);
+  return true;
 }
 
 void SceneModel::restart(bool from_original, bool photo_changed) {

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,12 @@ public:
   /// Takes the editor's subject outlines into the scene (its image composed
   /// again, the solver told) when they differ from it; true when they did.
   bool sync_mask();
+  /// The mirror plane of a scene with a mirrored photo: `plane`, or the one
+  /// core::detect_symmetry finds (nullopt). The mirrors' pairs are made again
+  /// through it (io::update_mirrors) and solved from the original shape. A
+  /// plane that maps too little of the mesh is refused (said) and the plane
+  /// before it kept. Unsaved until Save; not in the undo history. False when refused.
+  bool set_symmetry_plane(std::optional<core::SymmetryPlane> plane);
   /// Clears every feature pair, one undoable step.
   void clear_all_features();
   /// Names feature `index` ("left eye"), one undoable step; the solver is not

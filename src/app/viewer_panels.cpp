@@ -94,6 +94,7 @@ void Viewer::build_ui() {
   ImGui::PushItemWidth(-(ImGui::CalcTextSize("screenshot scale").x + ImGui::GetStyle().ItemInnerSpacing.x * 2));
   solver_panel_.build(*this, upload_ms_);
   if (DisplayPanel::build(display_)) upload();
+  build_mirror_plane_panel();
   {
     FeaturesPanel::Frame frame;
     frame.pair_pending = pending_.has_value();
@@ -265,6 +266,43 @@ void Viewer::build_quit_dialog() {
     if (ImGui::Button("Cancel (Esc)") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
+}
+
+void Viewer::build_mirror_plane_panel() {
+  if (!scene_.symmetry) return;
+  const core::SymmetryPlane& plane = scene_.symmetry->symmetry.plane;
+  const bool changed = !plane_shown_ || plane_shown_->normal != plane.normal || plane_shown_->offset != plane.offset;
+  if (changed) {
+    plane_draft_ = {static_cast<float>(plane.normal.x()), static_cast<float>(plane.normal.y()),
+                    static_cast<float>(plane.normal.z()), static_cast<float>(plane.offset)};
+    plane_shown_ = plane;
+  }
+  if (!ImGui::CollapsingHeader("Mirror plane")) return;
+  const core::Symmetry& s = scene_.symmetry->symmetry;
+  ImGui::TextWrapped("%s maps %.1f %% of the surface (RMS gap %.4f of the diagonal).",
+                     scene_.symmetry->detected ? "The plane found" : "The scene's plane", 100 * s.matched, s.rms);
+  ImGui::DragFloat3("normal", plane_draft_.data(), 0.005f, -1.0f, 1.0f, "%.3f");
+  hint("The plane's normal (any length: it is made unit); the mirrored photos' pairs go through the plane\n"
+       "n . x = d of the mesh as loaded. Display > mirror plane shows it.");
+  const float extent = static_cast<float>((scene_.mesh.V.colwise().maxCoeff() - scene_.mesh.V.colwise().minCoeff()).norm());
+  ImGui::DragFloat("offset d", &plane_draft_[3], 0.002f * extent, -extent, extent, "%.4f");
+  hint("Where the plane is along its normal, in the mesh's units");
+  if (ImGui::Button("apply")) {
+    const Eigen::Vector3d n(plane_draft_[0], plane_draft_[1], plane_draft_[2]);
+    if (!(n.norm() > 1e-9)) {
+      say("mirror plane: the normal is zero");
+    } else {
+      display_.show_symmetry = true; // see what was applied
+      (void)set_symmetry_plane(core::SymmetryPlane{n.normalized(), plane_draft_[3] / n.norm()});
+    }
+  }
+  hint("Mirror the pairs through this plane and solve again from the original shape (saved with the scene)");
+  ImGui::SameLine();
+  if (ImGui::Button("find")) (void)set_symmetry_plane(std::nullopt);
+  hint("The plane the mesh's own symmetry gives (core::detect_symmetry), instead of the scene's");
+  ImGui::SameLine();
+  if (ImGui::Button("revert")) plane_shown_.reset();
+  hint("The fields back to the plane in use");
 }
 
 } // namespace morphotex::app

@@ -42,6 +42,7 @@
 #include <Eigen/Core>
 #include <glm/glm.hpp>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -231,6 +232,11 @@ private:
   bool show_help_ = false;
   std::string title_, reported_progress_;
   double mean_feature_error_ = -1; ///< photo pixels, over the features the cameras place (this frame's list)
+  /// The mirror plane's controls (scenes with a mirrored photo): the plane as
+  /// typed (nx, ny, nz, d), taken from the scene's whenever that changes.
+  void build_mirror_plane_panel();
+  std::array<float, 4> plane_draft_{};
+  std::optional<core::SymmetryPlane> plane_shown_;
   std::optional<FileDialog> dialog_;
   PhotoPanel photo_panel_;
   SolverPanel solver_panel_;

@@ -600,3 +600,65 @@ TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
   again.flush_autosave();
   fs::remove_all(dir);
 }
+
+// The mirror plane is edited in the viewer: the mirror's pairs go through the
+// new plane, the scene is unsaved and saves it, the solve starts again; a
+// plane that maps too little of the mesh is refused and the plane before it
+// kept; "find" takes the plane the mesh's symmetry gives.
+TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
+  const fs::path dir = fresh("mirror_plane");
+  io::Scene made = scene_of(24, dir / "a.json");
+  io::save_mesh((dir / "mesh.off").string(), made.mesh);
+  io::save_png((dir / "photo.png").string(), made.photo);
+  made.more_photos.emplace_back().mirror_of = 0;
+  const Eigen::MatrixXd& V = made.mesh.V;
+  const double mid = (V.col(2).maxCoeff() + V.col(2).minCoeff()) / 2, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  made.symmetry_plane = core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid};
+  io::save_scene((dir / "a.json").string(), made);
+
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  const auto before = model.scene().photo_at(1).features;
+  const int generation = model.requested();
+
+  // Slightly off the middle: still a mirror of the mesh, the pairs' points move with it.
+  ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}))
+      << model.message();
+  EXPECT_NE(model.message().find("mirror plane: maps"), std::string::npos) << model.message();
+  EXPECT_TRUE(model.editor().dirty());
+  EXPECT_GT(model.requested(), generation) << "solved again";
+  const auto& after = model.scene().photo_at(1).features;
+  ASSERT_EQ(after.size(), before.size());
+  bool moved = false;
+  for (std::size_t j = 0; j < after.size(); ++j) moved |= after[j].bary != before[j].bary || after[j].face != before[j].face;
+  EXPECT_TRUE(moved) << "the mirror's points went through the new plane";
+  EXPECT_EQ(model.editor().features(1).size(), after.size());
+
+  // A plane across the tube's length maps too little: refused, the plane before kept.
+  const auto kept = model.scene().photo_at(1).features;
+  EXPECT_FALSE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d(1, 0, 0), V.col(0).maxCoeff() - 1e-3}));
+  EXPECT_NE(model.message().find("mirror plane:"), std::string::npos) << model.message();
+  ASSERT_TRUE(model.scene().symmetry_plane);
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-12);
+  ASSERT_EQ(model.scene().photo_at(1).features.size(), kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) EXPECT_EQ(model.scene().photo_at(1).features[j].face, kept[j].face);
+
+  // Saved with the scene.
+  ASSERT_TRUE(model.write_scene());
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(dir / "a.json"));
+  EXPECT_NEAR(saved["symmetry"]["plane"][3].get<double>(), mid + 0.02 * depth, 1e-9);
+
+  // Found instead of given.
+  ASSERT_TRUE(model.set_symmetry_plane(std::nullopt)) << model.message();
+  EXPECT_TRUE(model.scene().symmetry->detected);
+  EXPECT_FALSE(model.scene().symmetry_plane);
+  ASSERT_TRUE(wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  }));
+  EXPECT_EQ(model.worker().status().error, "");
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
