@@ -645,6 +645,19 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   ASSERT_EQ(model.scene().photo_at(1).features.size(), kept.size());
   for (std::size_t j = 0; j < kept.size(); ++j) EXPECT_EQ(model.scene().photo_at(1).features[j].face, kept[j].face);
 
+  // Unsaved, it comes back from the autosave.
+  model.flush_autosave();
+  {
+    TestModel again;
+    again.adopt_scene(io::load_scene((dir / "a.json").string()));
+    ASSERT_TRUE(again.restore_autosave()) << again.message();
+    ASSERT_TRUE(again.scene().symmetry_plane);
+    EXPECT_NEAR(again.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-9);
+    ASSERT_EQ(again.editor().features(1).size(), kept.size());
+    for (std::size_t j = 0; j < kept.size(); ++j) EXPECT_EQ(again.editor().features(1)[j].face, kept[j].face);
+    again.flush_autosave();
+  }
+
   // Saved with the scene.
   ASSERT_TRUE(model.write_scene());
   const nlohmann::json saved = nlohmann::json::parse(std::ifstream(dir / "a.json"));
