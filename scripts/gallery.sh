@@ -133,8 +133,12 @@ PY
   echo "\`filled_area\` and \`untextured_area\` with \`--fill\`): the photos (a mirrored photo counts"
   echo "as one), the fill, nothing; and what one photo alone leaves bare:"
   echo
-  echo "| demo | photos | textured by a photo | filled | untextured | untextured, first photo alone without fill |"
-  echo "|---|---:|---:|---:|---:|---:|"
+  echo "The seam columns: the mean colour difference across the edges between faces of two photos"
+  echo "(0 to 1 per channel, \`report.json\`'s \`colour_levels\`), before and after the levelling; a mirror"
+  echo "shares its photo's exposure, so its levels are the identity."
+  echo
+  echo "| demo | photos | textured by a photo | filled | untextured | untextured, first photo alone without fill | seam difference, before | after |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|"
   python3 - "$tmp" "${demos[@]%% *}" <<'PY'
 import json, os, sys
 tmp = sys.argv[1]
@@ -145,8 +149,11 @@ for name in sys.argv[2:]:
     first = r["photos"][0]["textured_area"] if "photos" in r else textured
     mirrors = sum(1 for p in r.get("photos", []) if "mirror_of" in p)
     label = f"{photos}" + (f" ({mirrors} mirrored)" if mirrors else "")
+    levels = r.get("colour_levels")
+    seams = (f"{levels['seam_difference_before']:.3f} | {levels['seam_difference_after']:.3f}" if levels
+             else "— | —") # one photo: no seams
     print(f"| {name} | {label} | {100 * textured:.1f} % | {100 * r['filled_area']:.1f} % "
-          f"| {100 * r['untextured_area']:.1f} % | {100 * (1 - first):.1f} % |")
+          f"| {100 * r['untextured_area']:.1f} % | {100 * (1 - first):.1f} % | {seams} |")
 PY
 } >"$table"
 python3 - "$root/README.md" "$table" <<'PY'

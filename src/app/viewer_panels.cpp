@@ -156,13 +156,19 @@ void Viewer::build_ui() {
   reported_progress_ = ended ? progress : std::string();
   char fps[32] = "";
   if (status.running || status.busy) std::snprintf(fps, sizeof fps, " | %.0f fps", io.Framerate); // idle frames sleep
-  char text[512];
+  char text[1024];
   char loading_text[300] = "";
   if (loading())
     std::snprintf(loading_text, sizeof loading_text, "loading %s, %.0f s | ", loading_what_.c_str(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - loading_since_).count());
   // Why the shape does not follow the pairs yet, while it does not.
-  const std::string held = snapshot_ && !snapshot_->shape_held.empty() ? snapshot_->shape_held + " | " : "";
+  std::string held = snapshot_ && !snapshot_->shape_held.empty() ? snapshot_->shape_held + " | " : "";
+  // What the solve survived (a sliver's raised anchor): the newest, and how many more.
+  if (snapshot_ && !snapshot_->warnings.empty()) {
+    held += "warning: " + snapshot_->warnings.back();
+    if (snapshot_->warnings.size() > 1) held += " (+" + std::to_string(snapshot_->warnings.size() - 1) + " more)";
+    held += " | ";
+  }
   std::snprintf(text, sizeof text, "%s%s%s | E %.4e | step %.1f ms%s | %s%s%s", loading_text,
                 pending_ ? "making a pair, solver paused | " : "", progress.c_str(), snapshot_ ? snapshot_->energy : 0.0,
                 snapshot_ ? snapshot_->ms.total : 0.0, fps, held.c_str(), editor_.dirty() ? "unsaved edits | " : "",

@@ -548,6 +548,7 @@ std::optional<Snapshot> Solver::step(std::stop_token stop, const PhaseObserver& 
                   (snap.energy == 0 && previous == 0);
   }
   snap.converged = s.converged;
+  snap.warnings = warnings(); // what the solve survived so far (a raised anchor), for the viewer's status bar
   snap.ms.total = ms_since(start);
   return snap;
 }

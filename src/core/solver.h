@@ -224,6 +224,8 @@ struct Snapshot {
   /// Why the shape does not follow the photos fully (their pairs nearly on
   /// one line: PhotoTerm::held), or empty; the status bar says it.
   std::string shape_held;
+  /// Solver::warnings() as of this step: problems survived (clamped slivers, a raised anchor, ...).
+  std::vector<std::string> warnings;
   /// #F: the photo that textures each face (-1: none), the best-seen of those that texture it.
   std::vector<std::int8_t> face_photo;
   /// face_photo, or for a solve of one photo (which leaves it empty) 0 where `textured`, -1 elsewhere.

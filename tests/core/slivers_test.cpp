@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -156,12 +158,16 @@ TEST(Slivers, NeedlesThatOutweighTheAnchorRaiseItAndTheWarningSaysWhere) {
   EXPECT_GE(raise.vertex, 0);
 
   Solver solver(problem_on(mesh), SolverParams{});
-  for (int k = 0; k < 3; ++k) ASSERT_NO_THROW((void)solver.step());
+  std::optional<Snapshot> last;
+  for (int k = 0; k < 3; ++k) ASSERT_NO_THROW(last = solver.step());
   std::string said;
   for (const std::string& w : solver.warnings()) said += w + "\n";
   EXPECT_NE(said.find("the deformation's system was not positive definite at vertex "), std::string::npos) << said;
   EXPECT_NE(said.find("(of faces "), std::string::npos) << said;
   EXPECT_NE(said.find("its anchor was raised 100-fold"), std::string::npos) << said;
+  // The step's snapshot carries them too: the viewer's status bar shows them.
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->warnings, solver.warnings());
 }
 
 // A bending weight 1000 times the default on the same needles: raised further, still solved.
