@@ -27,10 +27,10 @@ bool DisplayPanel::build(DisplaySettings& display) {
   hint("The photo stops where its subject does (its alpha), per pixel, and the mesh beyond it is grey.\n"
        "Off: whole faces take the photo, the background past the outline filled with the subject's colours\n"
        "(as the exported OBJ and glTF are textured).");
-  const bool edges_toggled = ImGui::Checkbox("texture ends where the photo stops seeing", &display.draw.fragment_edges);
-  hint("Per pixel, not per face: the photo reaches where it sees the surface (not hidden, not grazing past\n"
-       "the grazing angle), into the faces beside its own, so the edge is a smooth curve on a coarse mesh.\n"
-       "Off: whole faces, as the solver's visibility decides them.");
+  const bool edges_toggled = ImGui::Checkbox("texture ends where unseen", &display.draw.fragment_edges);
+  hint("Per pixel, not per face: the photo reaches as far as it sees the surface (not hidden, not beyond the\n"
+       "grazing angle), into the faces beside its own, so the edge is a smooth curve on a coarse mesh.\n"
+       "Off: whole faces, as the solver's visibility decides them (and as the exported OBJ and glTF are textured).");
   ImGui::Checkbox("texture stretch heat map", &display.draw.stretch);
   hint("How large each face is on the photo against the global camera's scale:\n"
        "blue squeezed (1/2), white even, red stretched (x2); the legend is in the view's corner");
@@ -43,8 +43,8 @@ bool DisplayPanel::build(DisplaySettings& display) {
   ImGui::Checkbox("global camera frustum", &display.show_frustum);
   hint("The global camera's viewing box, in the orbit view");
   ImGui::Checkbox("mirror plane", &display.show_symmetry);
-  hint("With a mirrored photo: the plane its features are mirrored through, where it cuts the mesh's box\n"
-       "(the scene's \"symmetry\", or the one found at load; it is the mesh as loaded that it mirrors)");
+  hint("With a mirrored photo: the plane its pairs are mirrored through, clipped to the mesh's box, and the line\n"
+       "where it cuts the mesh (as loaded; drawn on the shape shown). Controls > Mirror plane changes it.");
   ImGui::SliderInt("screenshot scale", &display.screenshot_scale, 1, 4);
   hint("F12 saves the 3D view at this multiple of its size on screen");
   ImGui::Checkbox("transparent screenshots", &display.screenshot_transparent);

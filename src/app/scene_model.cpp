@@ -239,27 +239,54 @@ bool SceneModel::set_symmetry_plane(std::optional<core::SymmetryPlane> plane) {
     say("mirror plane: the scene has no mirrored photo");
     return false;
   }
+  char line[240];
+  if (plane) {
+    // Measured first: a plane that maps too little is refused before anything changes.
+    const core::Symmetry measured = core::measure_symmetry(scene_.mesh, *plane);
+    if (!(measured.matched >= io::kMinMirrorMatch)) {
+      std::snprintf(line, sizeof line,
+                    "mirror plane refused: it maps %.1f %% of the surface (at least %.0f %% needed); the plane in use is kept",
+                    100 * measured.matched, 100 * io::kMinMirrorMatch);
+      say(line);
+      return false;
+    }
+  }
   take_editor_features(); // the sources' pairs as edited
+  bool solvable = true; // a scene still being authored (too few pairs) is not refused a plane for it
+  try {
+    io::check_scene_features(scene_, true);
+  } catch (const std::exception&) {
+    solvable = false;
+  }
   const auto kept_plane = scene_.symmetry_plane;
   const auto kept = scene_.symmetry;
+  const auto kept_features = [&] {
+    std::vector<std::vector<io::FeatureSpec>> out;
+    for (int k = 0; k < scene_.photo_count(); ++k) out.push_back(scene_.photo_at(k).features);
+    return out;
+  }();
   scene_.symmetry_plane = plane;
   scene_.symmetry.reset(); // measured (or found) again, its map made again
   try {
     io::update_mirrors(scene_);
+    // The mirrored pairs must make a solvable set (two pairs may land on one point).
+    if (solvable) io::check_scene_features(scene_, true);
   } catch (const std::exception& e) {
     scene_.symmetry_plane = kept_plane;
     scene_.symmetry = kept;
-    io::update_mirrors(scene_); // the pairs as they were
-    say("mirror plane: " + describe(e));
+    for (int k = 0; k < scene_.photo_count(); ++k) scene_.photo_at(k).features = kept_features[static_cast<std::size_t>(k)];
+    say("mirror plane refused, the plane in use is kept: " + describe(e));
     return false;
   }
+  // A plane found is kept as given from now on: the file, the autosave and its restore say which.
+  const bool found = !plane;
+  scene_.symmetry_plane = scene_.symmetry->symmetry.plane;
   for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
     if (scene_.photo_at(k).mirror_of) editor_.set_derived_features(k, scene_.photo_at(k).features);
   editor_.mark_dirty();
   const core::Symmetry& s = scene_.symmetry->symmetry;
-  char line[200];
   std::snprintf(line, sizeof line, "mirror plane%s: maps %.1f %% of the surface (RMS gap %.4f of the diagonal)",
-                scene_.symmetry->detected ? " found" : "", 100 * s.matched, s.rms);
+                found ? " found" : "", 100 * s.matched, s.rms);
   say(line);
   restart(true);
   return true;

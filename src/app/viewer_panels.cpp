@@ -285,11 +285,15 @@ void Viewer::build_mirror_plane_panel() {
   }
   if (!ImGui::CollapsingHeader("Mirror plane")) return;
   const core::Symmetry& s = scene_.symmetry->symmetry;
-  ImGui::TextWrapped("%s maps %.1f %% of the surface (RMS gap %.4f of the diagonal).",
-                     scene_.symmetry->detected ? "The plane found" : "The scene's plane", 100 * s.matched, s.rms);
+  ImGui::TextWrapped("%s maps %.1f %% of the surface onto itself (at least %.0f %% needed; RMS gap %.4f of the "
+                     "diagonal). A mirror textures, it does not shape.",
+                     scene_.symmetry->detected ? "The plane found" : "The scene's plane", 100 * s.matched,
+                     100 * io::kMinMirrorMatch, s.rms);
+  hint("Maps: the share of the surface whose reflection lands within 1 % of its diagonal of the surface.\n"
+       "A posed subject (a leg raised) maps less: the elephant demo's midline plane maps 18.5 %.");
   ImGui::DragFloat3("normal", plane_draft_.data(), 0.005f, -1.0f, 1.0f, "%.3f");
-  hint("The plane's normal (any length: it is made unit); the mirrored photos' pairs go through the plane\n"
-       "n . x = d of the mesh as loaded. Display > mirror plane shows it.");
+  hint("The plane's normal (any length: it is made unit): the mirrored photo's pairs are mirrored through\n"
+       "the plane n . x = d of the mesh as loaded. Display > mirror plane shows it.");
   const float extent = static_cast<float>((scene_.mesh.V.colwise().maxCoeff() - scene_.mesh.V.colwise().minCoeff()).norm());
   ImGui::DragFloat("offset d", &plane_draft_[3], 0.002f * extent, -extent, extent, "%.4f");
   hint("Where the plane is along its normal, in the mesh's units");
@@ -302,13 +306,14 @@ void Viewer::build_mirror_plane_panel() {
       (void)set_symmetry_plane(core::SymmetryPlane{n.normalized(), plane_draft_[3] / n.norm()});
     }
   }
-  hint("Mirror the pairs through this plane and solve again from the original shape (saved with the scene)");
+  hint("Mirror the pairs through this plane and solve again from the original shape: the mirrored photo's\n"
+       "texture follows (saved with the scene; Ctrl+Z does not take it back)");
   ImGui::SameLine();
   if (ImGui::Button("find")) (void)set_symmetry_plane(std::nullopt);
-  hint("The plane the mesh's own symmetry gives (core::detect_symmetry), instead of the scene's");
+  hint("Find the mesh's own mirror plane and use it at once (the solve starts again)");
   ImGui::SameLine();
   if (ImGui::Button("revert")) plane_shown_.reset();
-  hint("The fields back to the plane in use");
+  hint("Reset the fields to the plane in use (an applied plane stays)");
 }
 
 } // namespace morphotex::app

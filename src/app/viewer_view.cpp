@@ -482,8 +482,38 @@ void Viewer::draw_symmetry_plane(ImDrawList* draw) {
     if (!s) return; // behind the eye: not drawn rather than drawn wrong
     screen.push_back(*s);
   }
-  draw->AddConvexPolyFilled(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 40));
-  draw->AddPolyline(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 220), ImDrawFlags_Closed, 2.0f);
+  // Faint: it is drawn over the model, which shows through it.
+  draw->AddConvexPolyFilled(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 22));
+  draw->AddPolyline(screen.data(), static_cast<int>(screen.size()), IM_COL32(90, 200, 255, 160), ImDrawFlags_Closed, 1.5f);
+
+  // Where it cuts the mesh, found once per plane on the mesh as loaded, drawn on the shape shown.
+  const bool same = plane_cut_of_ && plane_cut_of_->normal == plane.normal && plane_cut_of_->offset == plane.offset;
+  if (!same) {
+    plane_cut_.clear();
+    const Eigen::MatrixXi& F = scene_.mesh.F;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      std::array<PlaneCut, 2> cut{};
+      int found = 0;
+      for (int k = 0; k < 3 && found < 2; ++k) {
+        const int a = F(f, k), b = F(f, (k + 1) % 3);
+        const double fa = plane.normal.dot(V.row(a).transpose()) - plane.offset;
+        const double fb = plane.normal.dot(V.row(b).transpose()) - plane.offset;
+        if ((fa < 0) == (fb < 0) || fa == fb) continue;
+        cut[static_cast<std::size_t>(found++)] = {a, b, fa / (fa - fb)};
+      }
+      if (found == 2) plane_cut_.push_back(cut);
+    }
+    plane_cut_of_ = plane;
+  }
+  const Eigen::MatrixXd& shown = shape();
+  if (shown.rows() != V.rows()) return;
+  const auto at = [&](const PlaneCut& c) {
+    return Eigen::Vector3d((1 - c.t) * shown.row(c.a) + c.t * shown.row(c.b));
+  };
+  for (const auto& [p, q] : plane_cut_) {
+    const auto sp = to_screen(at(p)), sq = to_screen(at(q));
+    if (sp && sq) draw->AddLine(*sp, *sq, IM_COL32(120, 220, 255, 255), 2.0f);
+  }
 }
 
 void Viewer::set_scripted_view(const std::string& view, double orbit_degrees, std::optional<double> elevation_degrees,

@@ -237,6 +237,15 @@ private:
   void build_mirror_plane_panel();
   std::array<float, 4> plane_draft_{};
   std::optional<core::SymmetryPlane> plane_shown_;
+  /// Where the mirror plane cuts the mesh as loaded: per crossed face, two
+  /// points, each on an edge (its two vertices and the share along it), so
+  /// that the line is drawn on whatever shape is shown.
+  struct PlaneCut {
+    int a, b;
+    double t;
+  };
+  std::vector<std::array<PlaneCut, 2>> plane_cut_;
+  std::optional<core::SymmetryPlane> plane_cut_of_;
   std::optional<FileDialog> dialog_;
   PhotoPanel photo_panel_;
   SolverPanel solver_panel_;

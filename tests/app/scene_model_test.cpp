@@ -639,7 +639,8 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   // A plane across the tube's length maps too little: refused, the plane before kept.
   const auto kept = model.scene().photo_at(1).features;
   EXPECT_FALSE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d(1, 0, 0), V.col(0).maxCoeff() - 1e-3}));
-  EXPECT_NE(model.message().find("mirror plane:"), std::string::npos) << model.message();
+  EXPECT_NE(model.message().find("mirror plane refused: it maps 0.8 % of the surface (at least 10 % needed)"), std::string::npos)
+      << model.message();
   ASSERT_TRUE(model.scene().symmetry_plane);
   EXPECT_NEAR(model.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-12);
   ASSERT_EQ(model.scene().photo_at(1).features.size(), kept.size());
@@ -666,7 +667,8 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   // Found instead of given.
   ASSERT_TRUE(model.set_symmetry_plane(std::nullopt)) << model.message();
   EXPECT_TRUE(model.scene().symmetry->detected);
-  EXPECT_FALSE(model.scene().symmetry_plane);
+  ASSERT_TRUE(model.scene().symmetry_plane) << "a plane found is kept as given: saved and autosaved so";
+  EXPECT_EQ(model.scene().symmetry_plane->normal, model.scene().symmetry->symmetry.plane.normal);
   ASSERT_TRUE(wait_for([&] {
     model.take_snapshot();
     return model.snapshot() && model.snapshot()->generation == model.requested();
