@@ -6,6 +6,7 @@
 #include "core/nearest_pixel.h"
 #include "core/operators.h"
 #include "core/raster.h"
+#include "core/visibility.h"
 #include "io/gltf_writer.h"
 #include "io/image.h"
 #include "io/mesh_io.h"
@@ -285,8 +286,10 @@ void Viewer::upload() {
   const auto photo_camera = [&](int pass, int photo) {
     // The solver's visibility test, per fragment: its grazing angle and depth tolerance.
     const core::AffineCamera& camera = snapshot_->global_camera_of(photo);
-    const double grazing = params_.photo(photo).grazing_angle_degrees * std::numbers::pi / 180.0;
-    const double tolerance = 2.0 * edge_length + 2.0 * std::tan(grazing) / std::max(1e-12, camera.scale());
+    core::VisibilitySettings settings;
+    settings.grazing_angle_degrees = params_.photo(photo).grazing_angle_degrees;
+    const double grazing = settings.grazing_angle_degrees * std::numbers::pi / 180.0;
+    const double tolerance = core::depth_tolerance(settings, edge_length, camera.scale());
     const auto packed = camera.packed();
     std::array<float, 8> rows{};
     for (int c = 0; c < 8; ++c) rows[static_cast<std::size_t>(c)] = static_cast<float>(packed(c));

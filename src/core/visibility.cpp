@@ -11,6 +11,11 @@
 
 namespace morphotex::core {
 
+double depth_tolerance(const VisibilitySettings& settings, double mean_edge_length, double camera_scale) {
+  return (settings.depth_tolerance > 0 ? settings.depth_tolerance : 2.0 * mean_edge_length) +
+         2.0 * std::tan(settings.grazing_angle_degrees * std::numbers::pi / 180.0) / std::max(1e-12, camera_scale);
+}
+
 std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                          const Eigen::MatrixXd& cameras, const Eigen::MatrixXd& uv,
                                          const AffineCamera& global, int width, int height,
@@ -30,10 +35,8 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
     depth.draw(projected.row(F(f, 0)), projected.row(F(f, 1)), projected.row(F(f, 2)),
                Eigen::Vector3d(vertex_depth(F(f, 0)), vertex_depth(F(f, 1)), vertex_depth(F(f, 2))));
 
-  const double scale = std::max(1e-12, global.scale());
-  // Two mean edge lengths, plus the depth change across a pixel at the grazing limit.
-  const double tolerance = (settings.depth_tolerance > 0 ? settings.depth_tolerance : 2.0 * mean_edge_length(V, F)) +
-                           2.0 * std::tan(settings.grazing_angle_degrees * std::numbers::pi / 180.0) / scale;
+  const double tolerance = depth_tolerance(settings, settings.depth_tolerance > 0 ? 0.0 : mean_edge_length(V, F),
+                                           global.scale());
 
   // Each vertex's own camera's viewing direction, once (a vertex is in about six faces).
   std::vector<Eigen::Vector3d> vertex_view(static_cast<std::size_t>(V.rows()));

@@ -14,6 +14,12 @@ struct VisibilitySettings {
   double depth_tolerance = 0.0;        ///< in the units of V; 0 picks 2 mean edge lengths
 };
 
+/// How far behind the nearest surface under the global camera a point still
+/// counts as seen: settings.depth_tolerance (or two mean edge lengths), plus
+/// the depth change across two photo pixels at the grazing limit.
+/// \param camera_scale AffineCamera::scale(), pixels per unit length
+[[nodiscard]] double depth_tolerance(const VisibilitySettings& settings, double mean_edge_length, double camera_scale);
+
 /// Which faces receive the photo (1) and which are untextured (0). A face gets
 /// the photo when (a) it faces the mean of its vertices' cameras within the
 /// grazing angle, (b) it is the nearest surface under the global camera (a

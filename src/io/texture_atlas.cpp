@@ -2,6 +2,7 @@
 
 #include "core/contour.h"
 #include "core/error.h"
+#include "core/fill.h"
 
 #include <stb_rect_pack.h>
 
@@ -33,20 +34,6 @@ int find(std::vector<int>& parent, int f) {
 
 /// A coordinate clamped into [0, side]; one that is not a number reads the border at 0.
 double clamp_to(double x, int side) { return std::isfinite(x) ? std::clamp(x, 0.0, static_cast<double>(side)) : 0.0; }
-
-/// A picture's RGB at a pixel position (the top-left pixel's centre at 0.5,
-/// 0.5), bilinear, clamped to its border.
-Eigen::Vector3f sample(const Image& image, double px, double py) {
-  const double x = std::clamp(px - 0.5, 0.0, image.width - 1.0), y = std::clamp(py - 0.5, 0.0, image.height - 1.0);
-  const int ix = static_cast<int>(x), iy = static_cast<int>(y);
-  const int jx = std::min(ix + 1, image.width - 1), jy = std::min(iy + 1, image.height - 1);
-  const float fx = static_cast<float>(x - ix), fy = static_cast<float>(y - iy);
-  const auto at = [&](int cx, int cy) -> Eigen::Vector3f {
-    const std::uint8_t* p = image.rgba.data() + (static_cast<std::size_t>(cy) * image.width + cx) * 4;
-    return {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
-  };
-  return (1 - fy) * ((1 - fx) * at(ix, iy) + fx * at(jx, iy)) + fy * ((1 - fx) * at(ix, jy) + fx * at(jx, jy));
-}
 
 /// Packs the charts at `scale` into a picture `side` wide; its height, or -1
 /// when a chart does not fit.
@@ -173,14 +160,15 @@ TextureAtlas bake_atlas(const Eigen::MatrixXi& F, const std::vector<std::int8_t>
   std::vector<int> vertex_uv(static_cast<std::size_t>(F.maxCoeff() + 1), -1);
   for (const Chart& chart : charts) {
     const Image& image = *chart.image;
+    const core::PhotoPixels pixels{image.width, image.height, image.rgba.data()};
     for (int y = 0; y < chart.height; ++y)
       for (int x = 0; x < chart.width; ++x) {
         Eigen::Vector3f colour = Eigen::Vector3f::Zero();
         for (int ty = 0; ty < taps; ++ty)
           for (int tx = 0; tx < taps; ++tx)
-            colour += sample(image, chart.x0 + (x + (tx + 0.5) / taps - kAtlasMargin) / s,
-                             chart.y0 + (y + (ty + 0.5) / taps - kAtlasMargin) / s);
-        colour /= static_cast<float>(taps * taps);
+            colour += core::sample_photo(pixels, {chart.x0 + (x + (tx + 0.5) / taps - kAtlasMargin) / s,
+                                                  chart.y0 + (y + (ty + 0.5) / taps - kAtlasMargin) / s});
+        colour *= 255.0f / static_cast<float>(taps * taps);
         std::uint8_t* out =
             atlas.image.rgba.data() + (static_cast<std::size_t>(chart.atlas_y + y) * width + chart.atlas_x + x) * 4;
         for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour(c), 0.0f, 255.0f)));

@@ -530,8 +530,11 @@ TEST(SceneModel, ASubjectOutlineDrawnOnTheSecondPhotoReachesTheRunningSolve) {
 // A mirrored photo's pairs are its source's, mirrored: an edit of the source
 // reaches them (and the solve), an edit on the mirror's tab changes nothing,
 // and the save keeps the mirror as the entry it is.
-TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
-  const fs::path dir = fresh("mirror");
+namespace {
+
+/// A scene of 24 pairs and photo 0's mirror image, the mesh's mid plane in z
+/// as its symmetry, saved as DIR/a.json with its mesh and photo.
+io::Scene save_mirrored_scene(const fs::path& dir) {
   io::Scene made = scene_of(24, dir / "a.json");
   io::save_mesh((dir / "mesh.off").string(), made.mesh);
   io::save_png((dir / "photo.png").string(), made.photo);
@@ -539,6 +542,14 @@ TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
   const Eigen::MatrixXd& V = made.mesh.V;
   made.symmetry_plane = core::SymmetryPlane{Eigen::Vector3d::UnitZ(), (V.col(2).maxCoeff() + V.col(2).minCoeff()) / 2};
   io::save_scene((dir / "a.json").string(), made);
+  return made;
+}
+
+} // namespace
+
+TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
+  const fs::path dir = fresh("mirror");
+  const io::Scene made = save_mirrored_scene(dir);
 
   TestModel model;
   model.adopt_scene(io::load_scene((dir / "a.json").string()));
@@ -607,14 +618,9 @@ TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
 // kept; "find" takes the plane the mesh's symmetry gives.
 TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   const fs::path dir = fresh("mirror_plane");
-  io::Scene made = scene_of(24, dir / "a.json");
-  io::save_mesh((dir / "mesh.off").string(), made.mesh);
-  io::save_png((dir / "photo.png").string(), made.photo);
-  made.more_photos.emplace_back().mirror_of = 0;
+  const io::Scene made = save_mirrored_scene(dir);
   const Eigen::MatrixXd& V = made.mesh.V;
-  const double mid = (V.col(2).maxCoeff() + V.col(2).minCoeff()) / 2, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
-  made.symmetry_plane = core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid};
-  io::save_scene((dir / "a.json").string(), made);
+  const double mid = made.symmetry_plane->offset, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
 
   TestModel model;
   model.adopt_scene(io::load_scene((dir / "a.json").string()));

@@ -285,7 +285,8 @@ SideView draw_sphere_from_the_side(bool fragment_edges, bool hide_upper_half) {
   for (int c = 0; c < 8; ++c) rows[static_cast<std::size_t>(c)] = static_cast<float>(camera.packed()(c));
   const double grazing = settings.grazing_angle_degrees * std::numbers::pi / 180.0;
   view.set_photo_camera(0, rows, photo, photo, static_cast<float>(std::cos(grazing)),
-                        static_cast<float>(2 * core::mean_edge_length(mesh.V, mesh.F) + 2 * std::tan(grazing) / 20));
+                        static_cast<float>(core::depth_tolerance(settings, core::mean_edge_length(mesh.V, mesh.F),
+                                                                 camera.scale())));
 
   SideView out;
   out.size = 256;
