@@ -13,6 +13,30 @@
 
 namespace morphotex::core {
 
+namespace {
+
+/// One face's share of the integrated divergence of X = -grad u / |grad u|,
+/// for `Lanes` sources side by side (SIMD where Lanes > 1). g: the face's
+/// three hat gradients (x0 y0 x1 y1 x2 y2), a: its area; u*: the heat at
+/// its corners, d*: their divergence sums. Corners are distinct vertices.
+template <int Lanes>
+void add_face_divergence(const double* g, double a, const double* u0, const double* u1, const double* u2,
+                         double* d0, double* d1, double* d2) {
+  using Lane = Eigen::Array<double, Lanes, 1>;
+  const Eigen::Map<const Lane> U0(u0), U1(u1), U2(u2);
+  const Lane gx = U0 * g[0] + U1 * g[2] + U2 * g[4];
+  const Lane gy = U0 * g[1] + U1 * g[3] + U2 * g[5];
+  const Lane len2 = gx * gx + gy * gy;
+  // Times the area; a flat heat (len2 = 0) adds nothing.
+  const Lane k = (len2 > 0).select(-a / (len2 > 0).select(len2, 1.0).sqrt(), 0.0);
+  const Lane X0 = k * gx, X1 = k * gy;
+  Eigen::Map<Lane>(d0) += X0 * g[0] + X1 * g[1];
+  Eigen::Map<Lane>(d1) += X0 * g[2] + X1 * g[3];
+  Eigen::Map<Lane>(d2) += X0 * g[4] + X1 * g[5];
+}
+
+} // namespace
+
 struct HeatGeodesics::Factors {
   std::unique_ptr<LinearSolver> heat;    // M + t K
   std::unique_ptr<LinearSolver> poisson; // K + tiny I
@@ -50,16 +74,20 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   // before asks for a new ordering; the union is dropped when it grows 25 %
   // past the pattern itself (fill the factor would pay for on every solve).
   auto& fac = *factors_;
+  // A grown union keeps the ordering too: a few more edges hardly change
+  // the fill, and the symbolic analysis alone is a quarter of the ordering's cost.
   Eigen::SparseMatrix<double> structure = K;
   structure.coeffs().setZero();
-  bool same_pattern = false;
+  bool same_pattern = false, keep_ordering = false;
   if (fac.pattern.rows() == nv) {
     Eigen::SparseMatrix<double> grown = fac.pattern + structure;
     same_pattern = grown.nonZeros() == fac.pattern.nonZeros();
-    if (!same_pattern) fac.pattern = grown.nonZeros() <= 1.25 * structure.nonZeros() ? grown : structure;
+    keep_ordering = grown.nonZeros() <= 1.25 * structure.nonZeros();
+    if (!same_pattern) fac.pattern = keep_ordering ? grown : structure;
   } else {
     fac.pattern = structure;
   }
+  if (!same_pattern && !keep_ordering) fac.heat->set_ordering({});
   Eigen::SparseMatrix<double> heat = fac.pattern + t * K;
   Eigen::SparseMatrix<double> poisson = fac.pattern + K;
   const double shift = 1e-10 * std::max(1e-300, K.diagonal().mean());
@@ -70,6 +98,11 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   }
   factored_ = false;
   fac.heat->factor(heat, same_pattern, "heat geodesics (heat flow)");
+  // Both systems have one pattern: one ordering serves them, and then every later one.
+  if (!same_pattern) {
+    fac.heat->set_ordering(fac.heat->ordering());
+    fac.poisson->set_ordering(fac.heat->ordering());
+  }
   fac.poisson->factor(poisson, same_pattern, "heat geodesics (the cotangent Laplacian)");
 
   // Gradients of the hat functions in each face's own plane (2D layout).
@@ -93,6 +126,7 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
 }
 
 int HeatGeodesics::pattern_analyses() const { return factors_->heat->analyses(); }
+int HeatGeodesics::orderings() const { return factors_->heat->orderings() + factors_->poisson->orderings(); }
 
 Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& sources, std::stop_token stop) const {
   assert(factored_);
@@ -100,7 +134,7 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
   const Eigen::Index ns = static_cast<Eigen::Index>(sources.size());
   Eigen::MatrixXd D(nv, ns);
   const auto& fac = *factors_;
-  constexpr Eigen::Index chunk = 32; // bounds the temporary memory to 32 columns
+  const Eigen::Index chunk = right_hand_sides_per_solve(nv); // bounds the temporaries' memory
   for (Eigen::Index begin = 0; begin < ns; begin += chunk) {
     throw_if_cancelled(stop);
     const Eigen::Index cols = std::min(chunk, ns - begin);
@@ -123,28 +157,18 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
     parallel_for(
         cols,
         [&](std::size_t c0, std::size_t c1) {
-          const Eigen::Index width = static_cast<Eigen::Index>(c1 - c0);
           for (Eigen::Index f = 0; f < nf; ++f) {
             const double a = fac.area(f);
             if (a <= 0) continue;
             const double* g = fac.grad.row(f).data();
-            const double* u0 = &heat(F_(f, 0), c0);
-            const double* u1 = &heat(F_(f, 1), c0);
-            const double* u2 = &heat(F_(f, 2), c0);
-            double* d0 = &div_rows(F_(f, 0), c0);
-            double* d1 = &div_rows(F_(f, 1), c0);
-            double* d2 = &div_rows(F_(f, 2), c0);
-            for (Eigen::Index s = 0; s < width; ++s) {
-              const double gx = u0[s] * g[0] + u1[s] * g[2] + u2[s] * g[4];
-              const double gy = u0[s] * g[1] + u1[s] * g[3] + u2[s] * g[5];
-              const double len2 = gx * gx + gy * gy;
-              if (len2 <= 0) continue;
-              const double k = -a / std::sqrt(len2); // X = -grad / |grad|, times the area
-              const double X0 = k * gx, X1 = k * gy;
-              d0[s] += X0 * g[0] + X1 * g[1];
-              d1[s] += X0 * g[2] + X1 * g[3];
-              d2[s] += X0 * g[4] + X1 * g[5];
-            }
+            const Eigen::Index r0 = F_(f, 0), r1 = F_(f, 1), r2 = F_(f, 2);
+            Eigen::Index s = c0;
+            for (; s + 4 <= static_cast<Eigen::Index>(c1); s += 4)
+              add_face_divergence<4>(g, a, &heat(r0, s), &heat(r1, s), &heat(r2, s), &div_rows(r0, s),
+                                     &div_rows(r1, s), &div_rows(r2, s));
+            for (; s < static_cast<Eigen::Index>(c1); ++s)
+              add_face_divergence<1>(g, a, &heat(r0, s), &heat(r1, s), &heat(r2, s), &div_rows(r0, s),
+                                     &div_rows(r1, s), &div_rows(r2, s));
           }
         },
         8);

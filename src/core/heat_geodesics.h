@@ -39,8 +39,11 @@ public:
                                           std::stop_token stop = {}) const;
 
   [[nodiscard]] bool is_factored() const { return factored_; }
-  /// How many times the heat system's sparsity pattern was ordered (see factor()).
+  /// How many times the heat system's sparsity pattern was analysed (see factor()).
   [[nodiscard]] int pattern_analyses() const;
+  /// How many fill-reducing orderings the two systems computed: the Poisson
+  /// system takes the heat system's, and a pattern grown by flips keeps it.
+  [[nodiscard]] int orderings() const;
 
 private:
   struct Factors;

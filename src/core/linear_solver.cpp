@@ -5,6 +5,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <new>
 #include <string>
 
@@ -23,6 +24,40 @@ public:
     // A small system takes the simplicial path, whose LDL^T factors an
     // indefinite matrix without a word: LL^T stops at the first bad pivot.
     cholmod().final_ll = 1;
+    // AMD alone: CHOLMOD's default also tries METIS on a matrix with much
+    // fill, which on the deformation's 2-ring pattern took 6.8 of the
+    // analysis's 7.5 s at 476 k vertices to save 1.4 s of factorisation.
+    cholmod().nmethods = 1;
+    cholmod().method[0].ordering = CHOLMOD_AMD;
+    // Simplicial below 100 flops per factor entry (CHOLMOD's default: 40):
+    // the lion's heat systems (51) factor and solve in half the time so, and
+    // the supernodal path wins from about 30 k vertices on.
+    cholmod().supernodal_switch = 100;
+  }
+  /// Eigen's analyzePattern, with an ordering given or computed.
+  void analyze(const SpMat& matrix, const std::vector<int>& order) {
+    if (order.empty()) {
+      analyzePattern(matrix);
+      return;
+    }
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &cholmod());
+    cholmod_sparse A = Eigen::viewAsCholmod(matrix.template selfadjointView<Eigen::Lower>());
+    cholmod().nmethods = 1;
+    cholmod().method[0].ordering = CHOLMOD_GIVEN;
+    m_cholmodFactor = cholmod_analyze_p(&A, const_cast<int*>(order.data()), nullptr, 0, &cholmod());
+    cholmod().method[0].ordering = CHOLMOD_AMD;
+    throw_if_out_of_memory();
+    if (!m_cholmodFactor) throw std::bad_alloc();
+    m_isInitialized = true;
+    m_info = Eigen::Success;
+    m_analysisIsOk = true;
+    m_factorizationIsOk = false;
+  }
+  [[nodiscard]] std::vector<int> ordering() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (!L || !L->Perm) return {};
+    const int* perm = static_cast<const int*>(L->Perm);
+    return {perm, perm + L->n};
   }
   /// Eigen reads only L->minor: an allocation that failed inside CHOLMOD would pass for success.
   void throw_if_out_of_memory() {
@@ -40,6 +75,9 @@ public:
 class EigenLdlt : public Eigen::SimplicialLDLT<SpMat, Eigen::Lower> {
 public:
   void throw_if_out_of_memory() {}
+  /// The fallback computes its own AMD ordering every time.
+  void analyze(const SpMat& matrix, const std::vector<int>&) { analyzePattern(matrix); }
+  [[nodiscard]] std::vector<int> ordering() const { return {}; }
   [[nodiscard]] Eigen::Index failed_row() const {
     const Eigen::VectorXd D = vectorD();
     for (Eigen::Index k = 0; k < D.size(); ++k)
@@ -53,9 +91,10 @@ template <typename Decomposition>
 class EigenSolver final : public LinearSolver {
 public:
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const override { return decomposition_.solve(B); }
+  [[nodiscard]] std::vector<int> ordering() const override { return decomposition_.ordering(); }
 
 protected:
-  void analyze(const SpMat& A) override { decomposition_.analyzePattern(A); }
+  void analyze(const SpMat& A, const std::vector<int>& order) override { decomposition_.analyze(A, order); }
   bool factorize(const SpMat& A) override {
     decomposition_.factorize(A);
     decomposition_.throw_if_out_of_memory();
@@ -84,8 +123,10 @@ const char* to_string(LinearSolverKind kind) {
 void LinearSolver::factor(const SpMat& A, bool same_pattern, const char* what) {
   factored_ = false;
   if (!analyzed_ || !same_pattern || A.rows() != rows_) {
-    analyze(A);
+    const bool given = given_order_.size() == static_cast<std::size_t>(A.rows());
+    analyze(A, given ? given_order_ : std::vector<int>{});
     ++analyses_;
+    if (!given || ordering().empty()) ++orderings_;
     analyzed_ = true;
     rows_ = A.rows();
   }
@@ -101,6 +142,12 @@ void LinearSolver::factor(const SpMat& A, bool same_pattern, const char* what) {
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
   if (kind == LinearSolverKind::SimplicialLdlt) return std::make_unique<EigenSolver<EigenLdlt>>();
   return std::make_unique<EigenSolver<CholmodCholesky>>();
+}
+
+Eigen::Index right_hand_sides_per_solve(Eigen::Index rows) {
+  constexpr double kTemporaryBytes = 32.0 * 1024 * 1024;
+  const double fit = kTemporaryBytes / (sizeof(double) * static_cast<double>(std::max<Eigen::Index>(rows, 1)));
+  return std::max<Eigen::Index>(32, static_cast<Eigen::Index>(fit));
 }
 
 } // namespace morphotex::core

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string_view>
+#include <vector>
 
 namespace morphotex::core {
 
@@ -33,11 +34,22 @@ public:
   [[nodiscard]] virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const = 0;
   [[nodiscard]] bool is_factored() const { return factored_; }
   [[nodiscard]] Eigen::Index rows() const { return rows_; }
-  /// How many times a sparsity pattern was ordered (analysed) so far.
+  /// How many times a sparsity pattern was analysed so far.
   [[nodiscard]] int analyses() const { return analyses_; }
+  /// How many of those analyses computed a fill-reducing ordering (the rest used one given).
+  [[nodiscard]] int orderings() const { return orderings_; }
+
+  /// The fill-reducing ordering of the last analysis (row k of the factor is
+  /// row order[k] of A); empty before one, or for a solver that keeps none.
+  [[nodiscard]] virtual std::vector<int> ordering() const = 0;
+  /// Later analyses use this ordering instead of computing one: a matrix on
+  /// the same vertices (another system of the mesh, a pattern grown by a few
+  /// edges) then costs only its symbolic analysis. Empty: compute one again.
+  void set_ordering(std::vector<int> order) { given_order_ = std::move(order); }
 
 protected:
-  virtual void analyze(const Eigen::SparseMatrix<double>& A) = 0;
+  /// \param order empty, or a permutation of A's rows to use instead of computing one
+  virtual void analyze(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order) = 0;
   /// Returns false when A is not positive definite.
   virtual bool factorize(const Eigen::SparseMatrix<double>& A) = 0;
   /// After a failed factorize: the row of A where it broke down, -1 if unknown.
@@ -45,10 +57,16 @@ protected:
 
 private:
   bool analyzed_ = false, factored_ = false;
-  int analyses_ = 0;
+  int analyses_ = 0, orderings_ = 0;
   Eigen::Index rows_ = 0;
+  std::vector<int> given_order_;
 };
 
 [[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
+
+/// How many right-hand sides of a system with `rows` rows to solve in one
+/// call: as many as keep a #rows-tall temporary under 32 MiB, and never fewer
+/// than 32, since each call reads the whole factor.
+[[nodiscard]] Eigen::Index right_hand_sides_per_solve(Eigen::Index rows);
 
 } // namespace morphotex::core

@@ -109,6 +109,9 @@ TEST(HeatGeodesics, ShapesThatFlipOtherEdgesKeepOneOrderingOnceSeen) {
       const Eigen::MatrixXd fresh = heat_geodesic_distances(*V, sphere.F, {SurfacePoint::at_vertex(5)});
       ASSERT_LT((D - fresh).cwiseAbs().maxCoeff(), 1e-9 * fresh.maxCoeff()) << "round " << round;
     }
-  // One ordering for the sphere, one for the union with the stretched one; none after.
+  // One analysis for the sphere, one for the union with the stretched one; none after.
   EXPECT_EQ(heat.pattern_analyses(), 2);
+  // And one fill-reducing ordering in all: the Poisson system takes the heat
+  // system's, and the union keeps the sphere's.
+  EXPECT_EQ(heat.orderings(), 1);
 }
