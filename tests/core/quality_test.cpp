@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 using namespace morphotex::core;
 
@@ -63,6 +64,38 @@ TEST(Quality, GrowSilhouetteReachesTheMarginExactly) {
   EXPECT_EQ(grown[(10 + 4) * w + 24], 0);   // distance 5.66
   const auto none = grow_silhouette(std::vector<std::uint8_t>(w * h, 0), w, h, 5.0);
   EXPECT_EQ(std::count(none.begin(), none.end(), 255), 0);
+}
+
+TEST(Raster, TheScanVisitsExactlyThePixelsWhoseCentreIsInside) {
+  // Slivers, slanted needles, triangles off the grid and over its edges,
+  // both orientations: every pixel of the grid is tested as the scan's own
+  // inside test does, and the scan must visit the same ones with the same
+  // barycentrics (it skips parts of each row it proves outside).
+  constexpr int w = 64, h = 48;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-20.0, 84.0), nudge(-0.6, 0.6);
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Vector2d p0(coordinate(random), coordinate(random)), p1(coordinate(random), coordinate(random)), p2;
+    // A quarter are needles: the third corner next to the line of the first two.
+    p2 = trial % 4 == 0 ? Eigen::Vector2d(0.5 * (p0 + p1) + Eigen::Vector2d(nudge(random), nudge(random)))
+                        : Eigen::Vector2d(coordinate(random), coordinate(random));
+    std::map<std::pair<int, int>, Eigen::Vector3d> visited;
+    rasterize_triangle(p0, p1, p2, w, h, [&](int x, int y, const Eigen::Vector3d& b) { visited[{x, y}] = b; });
+    const double area = (p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x();
+    std::size_t inside = 0;
+    for (int y = 0; y < h && std::abs(area) > 1e-12; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double cx = x + 0.5, cy = y + 0.5;
+        const double w0 = ((p2.x() - p1.x()) * (cy - p1.y()) - (p2.y() - p1.y()) * (cx - p1.x())) * (1.0 / area);
+        const double w1 = ((p0.x() - p2.x()) * (cy - p2.y()) - (p0.y() - p2.y()) * (cx - p2.x())) * (1.0 / area);
+        if (!(w0 >= 0 && w1 >= 0 && 1.0 - w0 - w1 >= 0)) continue;
+        ++inside;
+        const auto it = visited.find({x, y});
+        ASSERT_NE(it, visited.end()) << "trial " << trial << ": pixel " << x << ", " << y << " missed";
+        EXPECT_NEAR(it->second(0), w0, 1e-12);
+      }
+    EXPECT_EQ(visited.size(), inside) << "trial " << trial;
+  }
 }
 
 TEST(Raster, CoveredPixelsAndTheirOutline) {
