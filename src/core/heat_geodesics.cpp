@@ -74,20 +74,19 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   // before asks for a new ordering; the union is dropped when it grows 25 %
   // past the pattern itself (fill the factor would pay for on every solve).
   auto& fac = *factors_;
-  // A grown union keeps the ordering too: a few more edges hardly change
-  // the fill, and the symbolic analysis alone is a quarter of the ordering's cost.
+  // A grown union is ordered again: kept, the old ordering gave the 30 k
+  // lion's factor 15 times the flops for 2 % more edges (a flipped edge can
+  // join two vertices on either side of one of the ordering's separators).
   Eigen::SparseMatrix<double> structure = K;
   structure.coeffs().setZero();
-  bool same_pattern = false, keep_ordering = false;
+  bool same_pattern = false;
   if (fac.pattern.rows() == nv) {
     Eigen::SparseMatrix<double> grown = fac.pattern + structure;
     same_pattern = grown.nonZeros() == fac.pattern.nonZeros();
-    keep_ordering = grown.nonZeros() <= 1.25 * structure.nonZeros();
-    if (!same_pattern) fac.pattern = keep_ordering ? grown : structure;
+    if (!same_pattern) fac.pattern = grown.nonZeros() <= 1.25 * structure.nonZeros() ? grown : structure;
   } else {
     fac.pattern = structure;
   }
-  if (!same_pattern && !keep_ordering) fac.heat->set_ordering({});
   Eigen::SparseMatrix<double> heat = fac.pattern + t * K;
   Eigen::SparseMatrix<double> poisson = fac.pattern + K;
   const double shift = 1e-10 * std::max(1e-300, K.diagonal().mean());
@@ -98,11 +97,8 @@ void HeatGeodesics::factor(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   }
   factored_ = false;
   fac.heat->factor(heat, same_pattern, "heat geodesics (heat flow)");
-  // Both systems have one pattern: one ordering serves them, and then every later one.
-  if (!same_pattern) {
-    fac.heat->set_ordering(fac.heat->ordering());
-    fac.poisson->set_ordering(fac.heat->ordering());
-  }
+  // Both systems have one pattern: one ordering serves them.
+  if (!same_pattern) fac.poisson->set_ordering(fac.heat->ordering());
   fac.poisson->factor(poisson, same_pattern, "heat geodesics (the cotangent Laplacian)");
 
   // Gradients of the hat functions in each face's own plane (2D layout).

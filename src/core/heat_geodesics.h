@@ -41,8 +41,8 @@ public:
   [[nodiscard]] bool is_factored() const { return factored_; }
   /// How many times the heat system's sparsity pattern was analysed (see factor()).
   [[nodiscard]] int pattern_analyses() const;
-  /// How many fill-reducing orderings the two systems computed: the Poisson
-  /// system takes the heat system's, and a pattern grown by flips keeps it.
+  /// How many fill-reducing orderings the two systems computed: one per
+  /// analysis, since the Poisson system takes the heat system's.
   [[nodiscard]] int orderings() const;
 
 private:

@@ -42,9 +42,10 @@ public:
   /// The fill-reducing ordering of the last analysis (row k of the factor is
   /// row order[k] of A); empty before one, or for a solver that keeps none.
   [[nodiscard]] virtual std::vector<int> ordering() const = 0;
-  /// Later analyses use this ordering instead of computing one: a matrix on
-  /// the same vertices (another system of the mesh, a pattern grown by a few
-  /// edges) then costs only its symbolic analysis. Empty: compute one again.
+  /// Later analyses use this ordering instead of computing one: another
+  /// system of the same pattern then costs only its symbolic analysis. Not
+  /// for another pattern, even one a few edges larger: an edge across one
+  /// of the ordering's separators can multiply the fill. Empty: compute one.
   void set_ordering(std::vector<int> order) { given_order_ = std::move(order); }
 
 protected:

@@ -45,15 +45,11 @@ std::vector<Snapshot> steps(Solver& solver, int count) {
   return out;
 }
 
-/// Shapes equal to `tolerance` in mesh units, photo coordinates to 1000 times
-/// that in pixels, energies relatively to `tolerance` but never below 1e-7:
-/// a sum of squared residuals of a few pixels, whose rounding reached 4e-8
-/// of it where one solver factors the heat systems on a grown pattern in the
-/// kept ordering and the other on its own (measured).
+/// Shapes equal to `tolerance` in mesh units, photo coordinates to 1000 times that in pixels, energies relatively.
 void expect_same(const Snapshot& a, const Snapshot& b, double tolerance, const std::string& what) {
   EXPECT_LT((a.V - b.V).cwiseAbs().maxCoeff(), tolerance) << what;
   EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), tolerance * 1e3) << what;
-  EXPECT_NEAR(a.energy, b.energy, std::max(tolerance, 1e-7) * std::abs(b.energy)) << what;
+  EXPECT_NEAR(a.energy, b.energy, std::max(tolerance, 1e-9) * std::abs(b.energy)) << what;
   EXPECT_EQ(a.textured, b.textured) << what;
 }
 
