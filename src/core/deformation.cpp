@@ -550,9 +550,9 @@ struct Deformer::Impl {
         }
       }
       // A chunk of columns at a time: the right-hand sides and their solutions
-      // are two #V-tall temporaries, which on a large mesh for all 86 features
-      // at once cost more than Z itself.
-      const auto chunk = static_cast<std::size_t>(right_hand_sides_per_solve(n()));
+      // are two #V-tall temporaries, which for all 86 features at once cost
+      // more than Z itself.
+      constexpr std::size_t chunk = 32;
       for (std::size_t begin = 0; begin < missing.size(); begin += chunk) {
         const std::size_t count = std::min(chunk, missing.size() - begin);
         Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n(), static_cast<Eigen::Index>(count));

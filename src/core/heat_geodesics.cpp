@@ -130,7 +130,7 @@ Eigen::MatrixXd HeatGeodesics::distances(const std::vector<SurfacePoint>& source
   const Eigen::Index ns = static_cast<Eigen::Index>(sources.size());
   Eigen::MatrixXd D(nv, ns);
   const auto& fac = *factors_;
-  const Eigen::Index chunk = right_hand_sides_per_solve(nv); // bounds the temporaries' memory
+  constexpr Eigen::Index chunk = 32; // bounds the temporary memory to 32 columns
   for (Eigen::Index begin = 0; begin < ns; begin += chunk) {
     throw_if_cancelled(stop);
     const Eigen::Index cols = std::min(chunk, ns - begin);

@@ -5,7 +5,6 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
-#include <algorithm>
 #include <new>
 #include <string>
 
@@ -26,13 +25,14 @@ public:
     cholmod().final_ll = 1;
     // AMD alone: CHOLMOD's default also tries METIS on a matrix with much
     // fill, which on the deformation's 2-ring pattern took 6.8 of the
-    // analysis's 7.5 s at 476 k vertices to save 1.4 s of factorisation.
+    // analysis's 7.5 s at 476 k vertices to save 1.4 s of factorisation (at
+    // 1.1 M the two come out even; AMD's factor takes 6 % more memory).
     cholmod().nmethods = 1;
     cholmod().method[0].ordering = CHOLMOD_AMD;
-    // Simplicial below 100 flops per factor entry (CHOLMOD's default: 40):
-    // the lion's heat systems (51) factor and solve in half the time so, and
-    // the supernodal path wins from about 30 k vertices on.
-    cholmod().supernodal_switch = 100;
+    // Simplicial below 70 flops per factor entry (CHOLMOD's default: 40):
+    // the lion's heat systems (51 at 7.5 k vertices) then take 15 % less, and
+    // the supernodal path wins from the 30 k lion's (95) on (measured).
+    cholmod().supernodal_switch = 70;
   }
   /// Eigen's analyzePattern, with an ordering given or computed.
   void analyze(const SpMat& matrix, const std::vector<int>& order) {
@@ -142,12 +142,6 @@ void LinearSolver::factor(const SpMat& A, bool same_pattern, const char* what) {
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
   if (kind == LinearSolverKind::SimplicialLdlt) return std::make_unique<EigenSolver<EigenLdlt>>();
   return std::make_unique<EigenSolver<CholmodCholesky>>();
-}
-
-Eigen::Index right_hand_sides_per_solve(Eigen::Index rows) {
-  constexpr double kTemporaryBytes = 32.0 * 1024 * 1024;
-  const double fit = kTemporaryBytes / (sizeof(double) * static_cast<double>(std::max<Eigen::Index>(rows, 1)));
-  return std::max<Eigen::Index>(32, static_cast<Eigen::Index>(fit));
 }
 
 } // namespace morphotex::core

@@ -65,9 +65,4 @@ private:
 
 [[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
 
-/// How many right-hand sides of a system with `rows` rows to solve in one
-/// call: as many as keep a #rows-tall temporary under 32 MiB, and never fewer
-/// than 32, since each call reads the whole factor.
-[[nodiscard]] Eigen::Index right_hand_sides_per_solve(Eigen::Index rows);
-
 } // namespace morphotex::core
