@@ -19,6 +19,51 @@ void DepthBuffer::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
   });
 }
 
+DepthProbes::DepthProbes(int width, int height, const std::vector<int>& pixels)
+    : width_(width), height_(height), tiles_x_((width + tile - 1) / tile), tiles_y_((height + tile - 1) / tile) {
+  // Each distinct pixel is one probe, and the probes are sorted by tile so
+  // that a triangle visits only the tiles its box covers.
+  std::vector<int> distinct = pixels;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  const auto tile_of = [&](int pixel) { return (pixel / width / tile) * tiles_x_ + (pixel % width) / tile; };
+  tile_start_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_ + 1, 0);
+  for (int pixel : distinct) ++tile_start_[tile_of(pixel) + 1];
+  for (std::size_t t = 1; t < tile_start_.size(); ++t) tile_start_[t] += tile_start_[t - 1];
+  std::vector<int> next(tile_start_.begin(), tile_start_.end() - 1);
+  std::vector<int> probe_of_distinct(distinct.size());
+  probe_x_.resize(distinct.size());
+  probe_y_.resize(distinct.size());
+  for (std::size_t i = 0; i < distinct.size(); ++i) {
+    const int probe = next[tile_of(distinct[i])]++;
+    probe_of_distinct[i] = probe;
+    probe_x_[probe] = distinct[i] % width;
+    probe_y_[probe] = distinct[i] / width;
+  }
+  slot_of_.resize(pixels.size());
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+    slot_of_[i] = probe_of_distinct[std::lower_bound(distinct.begin(), distinct.end(), pixels[i]) - distinct.begin()];
+  depth_.assign(distinct.size(), std::numeric_limits<float>::infinity());
+}
+
+void DepthProbes::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                       const Eigen::Vector3d& corner_depth) {
+  const TriangleScan scan(p0, p1, p2, width_, height_);
+  if (scan.x1 < scan.x0 || scan.y1 < scan.y0) return;
+  // A box covers a dozen probes for every one inside: tested without branches.
+  Eigen::Vector3d b;
+  for (int ty = scan.y0 / tile; ty <= scan.y1 / tile; ++ty)
+    for (int tx = scan.x0 / tile; tx <= scan.x1 / tile; ++tx) {
+      const int t = ty * tiles_x_ + tx;
+      for (int probe = tile_start_[t]; probe < tile_start_[t + 1]; ++probe) {
+        const int x = probe_x_[probe], y = probe_y_[probe];
+        const bool inside = scan.covers(x, y, b) & (x >= scan.x0) & (x <= scan.x1) & (y >= scan.y0) & (y <= scan.y1);
+        const float z = static_cast<float>(b.dot(corner_depth));
+        depth_[probe] = inside ? std::min(depth_[probe], z) : depth_[probe];
+      }
+    }
+}
+
 std::vector<std::uint8_t> covered_pixels(const Eigen::MatrixXi& F, const Eigen::MatrixXd& points,
                                          const std::vector<std::uint8_t>& use, int width, int height) {
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(width) * height, 0);

@@ -25,19 +25,6 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
   const Eigen::MatrixXd N = face_normals(V, F);
   const double cos_limit = std::cos(settings.grazing_angle_degrees * std::numbers::pi / 180.0);
 
-  // Depth under the global camera: distance along its viewing direction.
-  const Eigen::Vector3d view = global.view_direction();
-  DepthBuffer depth(width, height);
-  Eigen::MatrixXd projected(V.rows(), 2);
-  Eigen::VectorXd vertex_depth = V * view;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) projected.row(v) = global.project(V.row(v).transpose()).transpose();
-  for (Eigen::Index f = 0; f < nf; ++f)
-    depth.draw(projected.row(F(f, 0)), projected.row(F(f, 1)), projected.row(F(f, 2)),
-               Eigen::Vector3d(vertex_depth(F(f, 0)), vertex_depth(F(f, 1)), vertex_depth(F(f, 2))));
-
-  const double tolerance = depth_tolerance(settings, settings.depth_tolerance > 0 ? 0.0 : mean_edge_length(V, F),
-                                           global.scale());
-
   // Each vertex's own camera's viewing direction, once (a vertex is in about six faces).
   std::vector<Eigen::Vector3d> vertex_view(static_cast<std::size_t>(V.rows()));
   parallel_for(vertex_view.size(), [&](std::size_t begin, std::size_t end) {
@@ -45,7 +32,11 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
       vertex_view[v] = AffineCamera::unpack(cameras.row(static_cast<Eigen::Index>(v))).view_direction();
   });
 
-  std::vector<std::uint8_t> textured(nf, 0);
+  // Every test but the depth, per face; a face that passes them probes the
+  // depth at the pixel of its centre.
+  const Eigen::Vector3d view = global.view_direction();
+  constexpr int no_probe = -1;
+  std::vector<int> probe_pixel(static_cast<std::size_t>(nf), no_probe);
   parallel_for(nf, [&](std::size_t begin, std::size_t end) {
     for (std::size_t f = begin; f < end; ++f) {
       const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
@@ -58,15 +49,35 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
       const Eigen::Vector2d p = global.project(centre);
       // Range first, then the cast (a far-off projection must not overflow int).
       if (!(p.x() >= 0 && p.y() >= 0 && p.x() < width && p.y() < height)) continue;
-      const int px = static_cast<int>(p.x()), py = static_cast<int>(p.y());
-      if (centre.dot(view) > depth.at(px, py) + tolerance) continue; // hidden
       const Eigen::Vector2d q = (uv.row(a) + uv.row(b) + uv.row(c)).transpose() / 3.0;
       if (!(q.x() >= 0 && q.y() >= 0 && q.x() < width && q.y() < height)) continue;
       const int qx = static_cast<int>(q.x()), qy = static_cast<int>(q.y());
       if (!alpha.empty() && alpha[static_cast<std::size_t>(qy) * width + qx] < 128) continue;
-      textured[f] = 1;
+      probe_pixel[f] = static_cast<int>(p.y()) * width + static_cast<int>(p.x());
     }
   });
+
+  // Depth under the global camera (distance along its viewing direction),
+  // nearest of every face, read only where a face asks.
+  std::vector<int> probed_faces, pixels;
+  for (Eigen::Index f = 0; f < nf; ++f)
+    if (probe_pixel[f] != no_probe) probed_faces.push_back(static_cast<int>(f)), pixels.push_back(probe_pixel[f]);
+  DepthProbes depth(width, height, pixels);
+  Eigen::MatrixXd projected(V.rows(), 2);
+  const Eigen::VectorXd vertex_depth = V * view;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) projected.row(v) = global.project(V.row(v).transpose()).transpose();
+  for (Eigen::Index f = 0; f < nf; ++f)
+    depth.draw(projected.row(F(f, 0)), projected.row(F(f, 1)), projected.row(F(f, 2)),
+               Eigen::Vector3d(vertex_depth(F(f, 0)), vertex_depth(F(f, 1)), vertex_depth(F(f, 2))));
+
+  const double tolerance = depth_tolerance(settings, settings.depth_tolerance > 0 ? 0.0 : mean_edge_length(V, F),
+                                           global.scale());
+  std::vector<std::uint8_t> textured(nf, 0);
+  for (std::size_t i = 0; i < probed_faces.size(); ++i) {
+    const int f = probed_faces[i];
+    const Eigen::Vector3d centre = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
+    if (centre.dot(view) <= depth.at(i) + tolerance) textured[f] = 1; // else hidden
+  }
   return textured;
 }
 
