@@ -82,7 +82,8 @@ std::vector<int> contour_vertices(const Eigen::MatrixXi& F, const std::vector<Ei
     const bool contour = e(3) < 0 || (N.row(e(2)).dot(view) < 0) != (N.row(e(3)).dot(view) < 0);
     if (contour) rim[e(0)] = rim[e(1)] = 1;
   }
-  // Which rim vertices the camera sees: a coarse depth buffer (at most 512 pixels across).
+  // Which rim vertices the camera sees: a coarse depth buffer (at most 512
+  // pixels across), read only around the rim (DepthProbes).
   const double coarse = std::min(1.0, 512.0 / std::max(width, height));
   const int cw = std::max(1, static_cast<int>(width * coarse)), ch = std::max(1, static_cast<int>(height * coarse));
   Eigen::MatrixXd P(V.rows(), 2);
@@ -92,35 +93,58 @@ std::vector<int> contour_vertices(const Eigen::MatrixXi& F, const std::vector<Ei
     P.row(i) = camera.project(x).transpose();
     depth(i) = view.dot(x);
   }
-  DepthBuffer buffer(cw, ch);
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    buffer.draw(coarse * P.row(F(t, 0)).transpose(), coarse * P.row(F(t, 1)).transpose(),
-                coarse * P.row(F(t, 2)).transpose(), Eigen::Vector3d(depth(F(t, 0)), depth(F(t, 1)), depth(F(t, 2))));
-  const double slack = 2.0 * mean_edge_length(V, F);
-  std::vector<int> seen;
+  // Per rim vertex: the 3 x 3 pixels around it (the nearest depth there, for
+  // pixel-wide contours), and with `normals` one pixel just beyond the rim
+  // along its outward direction (another part of the mesh there makes it an
+  // inner contour).
+  constexpr int no_pixel = -1;
+  struct RimProbe {
+    int vertex;
+    std::size_t first; // its pixels in `pixels`: 9 around it, then the one beyond (or no_pixel)
+  };
+  std::vector<RimProbe> rim_probes;
+  std::vector<int> pixels;
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
     if (!rim[i]) continue;
     const Eigen::Vector2d p = P.row(i).transpose();
     if (!(p.x() >= 0 && p.y() >= 0 && p.x() < width && p.y() < height)) continue;
+    rim_probes.push_back({static_cast<int>(i), pixels.size()});
     const int bx = std::min(cw - 1, static_cast<int>(p.x() * coarse)), by = std::min(ch - 1, static_cast<int>(p.y() * coarse));
-    // Hidden behind another part (the nearest depth around it, for pixel-wide contours).
-    float nearest_depth = std::numeric_limits<float>::infinity();
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int x = bx + dx, y = by + dy;
-        if (x >= 0 && y >= 0 && x < cw && y < ch) nearest_depth = std::min(nearest_depth, buffer.at(x, y));
+        pixels.push_back(x >= 0 && y >= 0 && x < cw && y < ch ? y * cw + x : no_pixel);
       }
-    if (depth(i) > nearest_depth + slack) continue;
+    int beyond = no_pixel;
     if (normals) {
-      // Just beyond the rim along its outward direction: another part of the mesh there makes it an inner contour.
       const Eigen::Vector2d out = camera.M * normals->row(i).transpose();
       if (out.norm() > 0) {
         const Eigen::Vector2d q = coarse * p + 2.0 * out.normalized();
         const int qx = static_cast<int>(std::floor(q.x())), qy = static_cast<int>(std::floor(q.y()));
-        if (qx >= 0 && qy >= 0 && qx < cw && qy < ch && std::isfinite(buffer.at(qx, qy))) continue;
+        if (qx >= 0 && qy >= 0 && qx < cw && qy < ch) beyond = qy * cw + qx;
       }
     }
-    seen.push_back(static_cast<int>(i));
+    pixels.push_back(beyond);
+  }
+  std::vector<int> probed; // pixels without the placeholders, and each entry's index in it
+  std::vector<std::size_t> probe_index(pixels.size());
+  for (std::size_t k = 0; k < pixels.size(); ++k)
+    if (pixels[k] != no_pixel) probe_index[k] = probed.size(), probed.push_back(pixels[k]);
+  DepthProbes buffer(cw, ch, probed);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    buffer.draw(coarse * P.row(F(t, 0)).transpose(), coarse * P.row(F(t, 1)).transpose(),
+                coarse * P.row(F(t, 2)).transpose(), Eigen::Vector3d(depth(F(t, 0)), depth(F(t, 1)), depth(F(t, 2))));
+  const auto depth_at = [&](std::size_t k) {
+    return pixels[k] == no_pixel ? std::numeric_limits<float>::infinity() : buffer.at(probe_index[k]);
+  };
+  const double slack = 2.0 * mean_edge_length(V, F);
+  std::vector<int> seen;
+  for (const RimProbe& r : rim_probes) {
+    float nearest_depth = std::numeric_limits<float>::infinity();
+    for (std::size_t k = r.first; k < r.first + 9; ++k) nearest_depth = std::min(nearest_depth, depth_at(k));
+    if (depth(r.vertex) > nearest_depth + slack) continue; // hidden behind another part
+    if (std::isfinite(depth_at(r.first + 9))) continue;    // an inner contour
+    seen.push_back(r.vertex);
   }
   return seen;
 }
