@@ -27,6 +27,16 @@ std::vector<float> face_stretch(const Eigen::MatrixXd& V, const Eigen::MatrixXi&
   return stretch;
 }
 
+/// With the outline on, the features pull this many times harder in the
+/// deformation. The outline's pairs, together as strong as all features, would
+/// otherwise drag them off their pixels wherever the photo's subject and the
+/// mesh disagree (another animal, a cup's handle on a bottle), and a feature
+/// is the user's word where an outline pixel is only a guess at a match.
+/// Measured (docs/accuracy.md): at 3 every demo's features land closer than
+/// with the features alone and the IoU stays; at 2 the bottle's are 24 %
+/// further; on the ground-truth cases 3 is as close as 1.
+constexpr double kFeatureStiffnessWithOutline = 3.0;
+
 } // namespace
 
 PhotoTerm::PhotoTerm(const ShapeFrame& frame, Photo photo, const PhotoParams& params)
@@ -100,10 +110,14 @@ void PhotoTerm::add_constraints(PhotoStep& step, const Eigen::MatrixXd& V, const
   if (deform_camera == DeformCamera::Local) {
     features_.add_local_constraints(*step.weights, step.cameras, frame, own);
   } else {
-    features_.add_global_constraints(step.global, *step.weights, own);
     if (OutlineTerm::active(photo_, params_, deform_camera)) {
+      ConstraintSet features;
+      features_.add_global_constraints(step.global, *step.weights, features);
+      own.add_scaled(features, kFeatureStiffnessWithOutline);
       step.pairs = outline_.pairs(frame, V, step.global, step.weights->omega.sum(), movable, photo_, params_);
       OutlineTerm::add_constraints(step.pairs, step.global, own);
+    } else {
+      features_.add_global_constraints(step.global, *step.weights, own);
     }
   }
   if (share >= 1) {

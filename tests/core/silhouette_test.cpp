@@ -410,3 +410,37 @@ TEST(Silhouette, KnownOutlinePairsPullWithoutAnAlphaChannel) {
   bad.known_outline[0].pixel.x() = kWidth + 10;
   EXPECT_THROW(Solver(bad, params), std::exception);
 }
+
+// The photo's subject is another shape than the mesh (as every demo's is: a
+// tiger for a lion): here a fatter bar, bent further than the features say.
+// The outline may reshape the contour, but the features stay where the user
+// put them: their error under the global camera at most 10 % above the
+// features alone, while the IoU rises.
+TEST(Silhouette, TheOutlineLeavesTheFeaturesOnTheirPixelsWhereTheSubjectDisagrees) {
+  const Mesh bar = capsule(1.0, 0.25, 32, 24);
+  const Mesh fat = capsule(1.0, 0.32, 32, 24);
+  const Eigen::MatrixXd posed = bend_about_z(bar.V, 0.7, 0.5, 0.1);
+  const std::vector<std::uint8_t> subject =
+      covered_pixels(fat.F, project(photo_camera(), bend_about_z(fat.V, 0.9, 0.5, 0.1)), {}, kWidth, kHeight);
+  BentEnd scene;
+  scene.subject = subject;
+  scene.problem = problem_with_subject(bar, subject);
+  add_true_features(scene.problem, posed, photo_camera(), 12, [&](Eigen::Index v) { return bar.V(v, 2) > 0.1; });
+  const auto mean_feature_error = [&](const Snapshot& snap) {
+    double sum = 0;
+    for (const Feature& f : scene.problem.features)
+      sum += (snap.global_camera.project(f.point.position(snap.V)) - f.pixel).norm();
+    return sum / static_cast<double>(scene.problem.features.size());
+  };
+  SolverParams params;
+  params.iterations = 60;
+  params.outline = 0;
+  const Snapshot without = solve(scene.problem, params);
+  params.outline = 1.0;
+  const Snapshot with = solve(scene.problem, params);
+  const double error_without = mean_feature_error(without), error_with = mean_feature_error(with);
+  EXPECT_LE(error_with, 1.1 * error_without) << error_with << " px with the outline, " << error_without << " without";
+  EXPECT_GT(iou(scene, with), iou(scene, without) + 0.02);
+  std::printf("features %.2f -> %.2f px with the outline; IoU %.3f -> %.3f\n", error_without, error_with,
+              iou(scene, without), iou(scene, with));
+}
