@@ -38,7 +38,7 @@ cp "$tmp/texture-only/preview.png" "$out/default-scene-texture-only.png"
   kill $!' _ "$bin" "examples/elephant.json" "$out/viewer.png")
 
 # name | orbit degrees | elevation ("" keeps the photo's)
-demos=("elephant -50 10" "bull 40 10" "camel -50 10" "bottle 50 25" "man -40 10")
+demos=("elephant -50 10" "bull -110 10" "camel -50 10" "bottle 50 25" "man -40 10")
 for entry in "${demos[@]}"; do
   read -r name orbit elevation <<<"$entry"
   scene="$root/examples/$name.json"

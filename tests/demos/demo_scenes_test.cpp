@@ -14,7 +14,10 @@
 #include <fstream>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -30,7 +33,9 @@ const fs::path examples = fs::path(MORPHOTEX_SOURCE_DIR) / "examples";
 
 /// Solves the scene into a fresh folder and returns its report.
 json solve(const std::string& demo, const std::string& flags) {
-  const fs::path out = fs::temp_directory_path() / ("morphotex_demo_" + demo + (flags.empty() ? "" : "_baseline"));
+  // A folder of its own per process and flags: ctest runs the demos' tests side by side.
+  const fs::path out = fs::temp_directory_path() / ("morphotex_demo_" + demo + "_" + std::to_string(getpid()) + "_" +
+                                                    std::to_string(std::hash<std::string>{}(flags)));
   fs::remove_all(out);
   const std::string command = binary() + " solve " + (examples / (demo + ".json")).string() + " --out " +
                               out.string() + " --no-preview " + flags + " > " + out.string() + ".log 2>&1";
@@ -86,7 +91,40 @@ TEST_P(DemoScene, ConvergesAndDeformationBeatsTexturingAlone) {
   EXPECT_EQ(deformed["flipped_textured_faces"].get<int>(), 0);
   const double textured = deformed["textured_faces"].get<double>() / deformed["faces"].get<double>();
   EXPECT_GT(textured, 0.2) << "share of faces that get the photo";
+
+  // The texture at the features, through the per-vertex cameras, is closer
+  // deformed than texture only.
+  EXPECT_LT(deformed["texture_reprojection_error"]["mean"].get<double>(),
+            baseline["texture_reprojection_error"]["mean"].get<double>());
 }
+
+// The outline reshapes the contour but leaves the features on their pixels:
+// their mean error at most 10 % above the features alone, the IoU higher.
+TEST_P(DemoScene, TheOutlineKeepsTheFeaturesOnTheirPixels) {
+  const json with_outline = solve(GetParam(), "");
+  const json features_only = solve(GetParam(), "--outline 0");
+  ASSERT_TRUE(with_outline.contains("reprojection_error"));
+  ASSERT_TRUE(features_only.contains("reprojection_error"));
+  const double with = with_outline["reprojection_error"]["mean"].get<double>();
+  const double without = features_only["reprojection_error"]["mean"].get<double>();
+  EXPECT_LE(with, 1.1 * without) << with << " px with the outline, " << without << " px with the features alone";
+  EXPECT_GT(with_outline["silhouette_iou"].get<double>(), features_only["silhouette_iou"].get<double>());
+}
+
+// A demo with its photo's mirror: the far side wears the mirror, so that most
+// of the surface takes a photo and the fill covers the rest.
+class DemoWithMirror : public DemoScene {};
+
+TEST_P(DemoWithMirror, MostOfTheSurfaceWearsAPhotoAndNothingIsBare) {
+  const json report = solve(GetParam(), "--fill");
+  ASSERT_TRUE(report.contains("textured_area"));
+  EXPECT_EQ(report["photos"].size(), 2u);
+  EXPECT_GE(report["textured_area"].get<double>(), 0.70);
+  EXPECT_LE(report["untextured_area"].get<double>(), 0.03);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DemoWithMirror, ::testing::Values("elephant", "bull"),
+                         [](const auto& info) { return info.param; });
 
 // The result sits where the input sat: the rigid motion its shape shared with
 // the fitted global camera went into the camera (the elephant came out turned
