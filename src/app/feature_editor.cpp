@@ -51,6 +51,13 @@ void FeatureEditor::change_params(const core::SolverParams& before, const core::
   params_ = after;
 }
 
+void FeatureEditor::change_plane(std::optional<core::SymmetryPlane> before, std::optional<core::SymmetryPlane> after) {
+  State was = state();
+  was.plane = std::move(before);
+  push_undo(std::move(was));
+  plane_ = std::move(after);
+}
+
 void FeatureEditor::set_derived(int photo, bool derived) {
   if (photo < 0) return;
   if (derived_.size() <= static_cast<std::size_t>(photo)) derived_.resize(static_cast<std::size_t>(photo) + 1, false);
@@ -157,6 +164,7 @@ void FeatureEditor::swap_in(State to, std::vector<State>& keep) {
     }
   photos_ = std::move(to.photos);
   params_ = std::move(to.params);
+  plane_ = std::move(to.plane);
   active_ = std::clamp(to.active, 0, photo_count() - 1);
   dirty_ = true;
   ++revision_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/solver.h"
+#include "core/symmetry.h"
 #include "io/scene.h"
 
 #include <optional>
@@ -66,14 +67,19 @@ public:
   void change_params(const core::SolverParams& before, const core::SolverParams& after);
   [[nodiscard]] const std::optional<core::SolverParams>& params() const { return params_; }
 
+  /// The mirror plane as the history knows it (scenes with a mirrored photo):
+  /// set when a scene is loaded (not an edit), then changed by change_plane
+  /// (one undoable step; the mirror's pairs of `before` with it).
+  void set_plane(std::optional<core::SymmetryPlane> plane) { plane_ = std::move(plane); }
+  void change_plane(std::optional<core::SymmetryPlane> before, std::optional<core::SymmetryPlane> after);
+  [[nodiscard]] const std::optional<core::SymmetryPlane>& plane() const { return plane_; }
+
   bool undo();
   bool redo();
   [[nodiscard]] bool can_undo() const { return !undo_.empty(); }
   [[nodiscard]] bool can_redo() const { return !redo_.empty(); }
   [[nodiscard]] bool dirty() const { return dirty_; }
   void mark_saved() { dirty_ = false; }
-  /// An edit of the scene outside the pairs and outlines (its mirror plane): unsaved, not in the history.
-  void mark_dirty() { dirty_ = true; }
   /// Increases with every change, so that views know when to refresh.
   [[nodiscard]] int revision() const { return revision_; }
 
@@ -85,9 +91,10 @@ private:
   struct State {
     std::vector<PhotoEdits> photos;
     std::optional<core::SolverParams> params;
+    std::optional<core::SymmetryPlane> plane;
     int active = 0;
   };
-  [[nodiscard]] State state() const { return {photos_, params_, active_}; }
+  [[nodiscard]] State state() const { return {photos_, params_, plane_, active_}; }
   /// Puts `to` in place and keeps the current state in `keep`; the photo
   /// that differs between the two becomes the active one.
   void swap_in(State to, std::vector<State>& keep);
@@ -98,6 +105,7 @@ private:
   std::vector<bool> derived_;
   int active_ = 0;
   std::optional<core::SolverParams> params_;
+  std::optional<core::SymmetryPlane> plane_;
   std::vector<State> undo_, redo_;
   bool dirty_ = false;
   int revision_ = 0;

@@ -36,6 +36,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   params_.deform = deform; // a view option (--no-deform), not a scene's
   io::apply_scene_params(scene_, params_);
   editor_.set_params(params_);
+  editor_.set_plane(scene_.symmetry_plane);
   snapshot_.reset();
   history_.clear();
   suggestions_.clear();
@@ -43,6 +44,11 @@ void SceneModel::adopt_scene(io::Scene scene) {
 }
 
 namespace {
+
+bool same_plane(const std::optional<core::SymmetryPlane>& a, const std::optional<core::SymmetryPlane>& b) {
+  if (!a || !b) return a.has_value() == b.has_value();
+  return a->normal == b->normal && a->offset == b->offset;
+}
 
 bool same_features(const FeatureEditor::Features& a, const FeatureEditor::Features& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const io::FeatureSpec& x, const io::FeatureSpec& y) {
@@ -206,6 +212,7 @@ bool SceneModel::restore_autosave() {
       masks.push_back(saved.photo_at(k).mirror_of ? editor_.mask(k) : saved.photo_at(k).mask.polygons);
     }
     editor_.replace_photos(std::move(features), std::move(masks)); // one undoable step, and unsaved
+    editor_.set_plane(scene_.symmetry_plane);                         // the step's plane: undone with it
     sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
@@ -235,6 +242,10 @@ void SceneModel::follow_mirrors(std::vector<int>& edited, bool photo_changed) {
 }
 
 bool SceneModel::set_symmetry_plane(std::optional<core::SymmetryPlane> plane) {
+  return apply_symmetry_plane(std::move(plane), true);
+}
+
+bool SceneModel::apply_symmetry_plane(std::optional<core::SymmetryPlane> plane, bool record) {
   if (!scene_.symmetry) {
     say("mirror plane: the scene has no mirrored photo");
     return false;
@@ -281,9 +292,11 @@ bool SceneModel::set_symmetry_plane(std::optional<core::SymmetryPlane> plane) {
   // A plane found is kept as given from now on: the file, the autosave and its restore say which.
   const bool found = !plane;
   scene_.symmetry_plane = scene_.symmetry->symmetry.plane;
+  // Recorded before the mirror's new pairs go in, so that the step undone brings back the old ones.
+  if (record) editor_.change_plane(kept_plane, scene_.symmetry_plane);
+  else editor_.set_plane(scene_.symmetry_plane);
   for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
     if (scene_.photo_at(k).mirror_of) editor_.set_derived_features(k, scene_.photo_at(k).features);
-  editor_.mark_dirty();
   const core::Symmetry& s = scene_.symmetry->symmetry;
   std::snprintf(line, sizeof line, "mirror plane%s: maps %.1f %% of the surface (RMS gap %.4f of the diagonal)",
                 found ? " found" : "", 100 * s.matched, s.rms);
@@ -386,6 +399,18 @@ bool SceneModel::undo_edit(bool redo) {
   const std::size_t before = earlier.size();
   if (editor_.active() != photo_before) on_photo_changed();
   suggestions_.clear(); // made for the features that were
+  // A mirror plane undone to: the mirror's pairs go through it again, solved from the original shape.
+  bool plane_changed = false;
+  if (scene_.symmetry && !same_plane(editor_.plane(), scene_.symmetry_plane)) {
+    plane_changed = apply_symmetry_plane(editor_.plane(), false);
+    bool sources_changed = false;
+    for (int k = 0; k < editor_.photo_count() && k < static_cast<int>(every_earlier.size()); ++k)
+      sources_changed |= !editor_.derived(k) && !same_features(every_earlier[static_cast<std::size_t>(k)], editor_.features(k));
+    if (!sources_changed) { // the step was the plane's alone
+      say(std::string(redo ? "redone: " : "undone: ") + message());
+      return true;
+    }
+  }
   const std::size_t outlines = active_photo().mask.polygons.size();
   bool features_changed = false;
   for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
@@ -401,7 +426,7 @@ bool SceneModel::undo_edit(bool redo) {
   const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
   if (!outlines_changed) {
     if (!params_what.empty()) apply_params(restart_from_original);
-    restart(false);
+    if (!plane_changed) restart(false); // else restarted from the original shape already
   }
   std::string what;
   const auto& now = editor_.features();
@@ -427,6 +452,7 @@ bool SceneModel::undo_edit(bool redo) {
     what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
             std::to_string(outlines) + ")";
   if (!params_what.empty()) what += (what.empty() ? "" : ", ") + params_what;
+  if (plane_changed) what += (what.empty() ? "" : ", ") + std::string("the mirror plane");
   const std::string photo = scene_.photo_count() > 1 ? "photo " + std::to_string(editor_.active()) + ", " : "";
   say(std::string(redo ? "redone" : "undone") + ": " + photo + what);
   return true;

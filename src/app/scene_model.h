@@ -52,7 +52,7 @@ public:
   /// core::detect_symmetry finds (nullopt). The mirrors' pairs are made again
   /// through it (io::update_mirrors) and solved from the original shape. A
   /// plane that maps too little of the mesh is refused (said) and the plane
-  /// before it kept. Unsaved until Save; not in the undo history. False when refused.
+  /// before it kept. Unsaved until Save; one undoable step. False when refused.
   bool set_symmetry_plane(std::optional<core::SymmetryPlane> plane);
   /// Clears every feature pair, one undoable step.
   void clear_all_features();
@@ -146,6 +146,8 @@ protected:
   io::ScenePhoto& edited_photo() { return scene_.photo_at(active_photo_index()); }
   /// Every photo's pairs from the editor into the scene.
   void take_editor_features();
+  /// set_symmetry_plane's work; \param record whether it is a new step of the history (not an undo's).
+  bool apply_symmetry_plane(std::optional<core::SymmetryPlane> plane, bool record);
 
   io::Scene scene_;
   FeatureEditor editor_;

@@ -307,7 +307,7 @@ void Viewer::build_mirror_plane_panel() {
     }
   }
   hint("Mirror the pairs through this plane and solve again from the original shape: the mirrored photo's\n"
-       "texture follows (saved with the scene; Ctrl+Z does not take it back)");
+       "texture follows (saved with the scene; Ctrl+Z takes it back)");
   ImGui::SameLine();
   if (ImGui::Button("find")) (void)set_symmetry_plane(std::nullopt);
   hint("Find the mesh's own mirror plane and use it at once (the solve starts again)");

@@ -683,3 +683,51 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   model.flush_autosave();
   fs::remove_all(dir);
 }
+
+// A mirror plane edit is one step of the history: undone, the plane before it
+// is back with the mirror's pairs through it and the solve starts again;
+// redone, the new plane again.
+TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
+  const fs::path dir = fresh("mirror_plane_undo");
+  const io::Scene made = save_mirrored_scene(dir);
+  const Eigen::MatrixXd& V = made.mesh.V;
+  const double mid = made.symmetry_plane->offset, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
+
+  TestModel model;
+  model.adopt_scene(io::load_scene((dir / "a.json").string()));
+  model.restart(true);
+  ASSERT_TRUE(wait_for([&] { return model.take_snapshot(); }));
+  const auto original = model.scene().photo_at(1).features;
+  const auto sources = model.editor().features(0);
+
+  ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}))
+      << model.message();
+  const auto moved = model.scene().photo_at(1).features;
+  ASSERT_TRUE(model.editor().can_undo());
+
+  const int generation = model.requested();
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_EQ(model.message().rfind("undone: mirror plane: maps", 0), 0u) << model.message();
+  ASSERT_TRUE(model.scene().symmetry_plane);
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid, 1e-12);
+  EXPECT_GT(model.requested(), generation) << "solved again";
+  const auto& back = model.scene().photo_at(1).features;
+  ASSERT_EQ(back.size(), original.size());
+  for (std::size_t j = 0; j < back.size(); ++j) {
+    EXPECT_EQ(back[j].face, original[j].face) << "the mirror's pair " << j << " through the plane before";
+    EXPECT_EQ(model.editor().features(1)[j].face, original[j].face);
+  }
+  ASSERT_EQ(model.editor().features(0).size(), sources.size()) << "the pairs themselves are untouched";
+
+  ASSERT_TRUE(model.undo_edit(true));
+  EXPECT_EQ(model.message().rfind("redone: mirror plane: maps", 0), 0u) << model.message();
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-12);
+  for (std::size_t j = 0; j < moved.size(); ++j) EXPECT_EQ(model.scene().photo_at(1).features[j].face, moved[j].face);
+  ASSERT_TRUE(wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  }));
+  EXPECT_EQ(model.worker().status().error, "");
+  model.flush_autosave();
+  fs::remove_all(dir);
+}
