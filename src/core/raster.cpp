@@ -21,6 +21,11 @@ void DepthBuffer::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
 
 DepthProbes::DepthProbes(int width, int height, const std::vector<int>& pixels)
     : width_(width), height_(height), tiles_x_((width + tile - 1) / tile), tiles_y_((height + tile - 1) / tile) {
+  if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) <= dense_pixels_per_probe * pixels.size()) {
+    dense_.emplace(width, height);
+    pixels_ = pixels;
+    return;
+  }
   // Each distinct pixel is one probe, and the probes are sorted by tile so
   // that a triangle visits only the tiles its box covers.
   std::vector<int> distinct = pixels;
@@ -48,6 +53,7 @@ DepthProbes::DepthProbes(int width, int height, const std::vector<int>& pixels)
 
 void DepthProbes::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
                        const Eigen::Vector3d& corner_depth) {
+  if (dense_) return dense_->draw(p0, p1, p2, corner_depth);
   const TriangleScan scan(p0, p1, p2, width_, height_);
   if (scan.x1 < scan.x0 || scan.y1 < scan.y0) return;
   // A box covers a dozen probes for every one inside: tested without branches.

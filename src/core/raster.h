@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -91,10 +92,17 @@ public:
   void draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
             const Eigen::Vector3d& corner_depth);
   /// The depth at pixels[i] of the constructor's list (+inf where nothing was drawn).
-  [[nodiscard]] float at(std::size_t i) const { return depth_[slot_of_[i]]; }
+  [[nodiscard]] float at(std::size_t i) const {
+    return dense_ ? dense_->depth(pixels_[i]) : depth_[slot_of_[i]];
+  }
 
 private:
   static constexpr int tile = 8; ///< pixels per side of the buckets the probes are sorted into
+  /// A grid of at most this many pixels per probe is drawn whole: sorting the
+  /// probes would cost more than filling it (a small photo, a dense mesh).
+  static constexpr std::size_t dense_pixels_per_probe = 16;
+  std::optional<DepthBuffer> dense_;
+  std::vector<int> pixels_; ///< the constructor's list, read in the dense case
   int width_, height_, tiles_x_, tiles_y_;
   std::vector<int> slot_of_;      ///< per given pixel, its probe
   std::vector<int> tile_start_;   ///< probes of tile t: [tile_start_[t], tile_start_[t + 1])

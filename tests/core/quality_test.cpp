@@ -101,33 +101,39 @@ TEST(Raster, TheScanVisitsExactlyThePixelsWhoseCentreIsInside) {
 TEST(Raster, DepthProbesHoldWhatTheFullBufferHoldsThere) {
   // Overlapping triangles of every size at random depths, some over the
   // grid's edges; the probes (repeats, corners and empty pixels among them)
-  // must read the full buffer's value to the bit.
+  // must read the full buffer's value to the bit: few probes (sorted into
+  // tiles) and many (the grid drawn whole).
   constexpr int w = 61, h = 47; // not multiples of the probes' tiles
-  std::mt19937 random(11);
-  std::uniform_real_distribution<double> coordinate(-10.0, 70.0), depth(-5.0, 5.0), size(0.2, 30.0);
-  std::uniform_int_distribution<int> pixel(0, w * h - 1);
-  std::vector<int> pixels = {0, w - 1, (h - 1) * w, w * h - 1};
-  for (int i = 0; i < 600; ++i) pixels.push_back(pixel(random));
-  pixels.push_back(pixels[10]);
-  DepthBuffer full(w, h);
-  DepthProbes probes(w, h, pixels);
-  for (int t = 0; t < 300; ++t) {
-    const Eigen::Vector2d c(coordinate(random), coordinate(random));
-    const double s = size(random);
-    const Eigen::Vector2d p0 = c + s * Eigen::Vector2d::Random(), p1 = c + s * Eigen::Vector2d::Random(),
-                          p2 = c + s * Eigen::Vector2d::Random();
-    const Eigen::Vector3d d(depth(random), depth(random), depth(random));
-    full.draw(p0, p1, p2, d);
-    probes.draw(p0, p1, p2, d);
+  int empty = 0;                // probes under no triangle, over both runs
+  for (const int count : {60, 600}) {
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> coordinate(-10.0, 70.0), depth(-5.0, 5.0), size(0.2, 30.0);
+    std::uniform_int_distribution<int> pixel(0, w * h - 1);
+    std::vector<int> pixels = {0, w - 1, (h - 1) * w, w * h - 1};
+    for (int i = 0; i < count; ++i) pixels.push_back(pixel(random));
+    pixels.push_back(pixels[10]);
+    DepthBuffer full(w, h);
+    DepthProbes probes(w, h, pixels);
+    for (int t = 0; t < 300; ++t) {
+      const Eigen::Vector2d c(coordinate(random), coordinate(random));
+      const double s = size(random);
+      const Eigen::Vector2d p0 = c + s * Eigen::Vector2d::Random(), p1 = c + s * Eigen::Vector2d::Random(),
+                            p2 = c + s * Eigen::Vector2d::Random();
+      const Eigen::Vector3d d(depth(random), depth(random), depth(random));
+      full.draw(p0, p1, p2, d);
+      probes.draw(p0, p1, p2, d);
+    }
+    int drawn = 0;
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      const float expected = full.at(pixels[i] % w, pixels[i] / w);
+      drawn += std::isfinite(expected);
+      EXPECT_EQ(probes.at(i), expected) << count << " probes; probe " << i << " at pixel " << pixels[i] % w << ", "
+                                        << pixels[i] / w;
+    }
+    EXPECT_GT(drawn, count / 2) << "most probes lie under some triangle";
+    empty += static_cast<int>(pixels.size()) - drawn;
   }
-  int drawn = 0;
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    const float expected = full.at(pixels[i] % w, pixels[i] / w);
-    drawn += std::isfinite(expected);
-    EXPECT_EQ(probes.at(i), expected) << "probe " << i << " at pixel " << pixels[i] % w << ", " << pixels[i] / w;
-  }
-  EXPECT_GT(drawn, 300); // most probes lie under some triangle
-  EXPECT_LT(drawn, static_cast<int>(pixels.size())); // and some under none
+  EXPECT_GT(empty, 0) << "and some under none";
 }
 
 TEST(Raster, CoveredPixelsAndTheirOutline) {
