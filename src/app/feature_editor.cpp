@@ -156,7 +156,8 @@ void FeatureEditor::swap_in(State to, std::vector<State>& keep) {
   // The photo the step changes is the one to look at; a step of the settings alone keeps the one in front.
   to.active = active_;
   for (std::size_t k = 0; k < to.photos.size() && k < photos_.size(); ++k)
-    if (to.photos[k].mask != photos_[k].mask ||
+    if (derived(static_cast<int>(k))) continue; // a mirror's pairs follow its source's (or the plane's)
+    else if (to.photos[k].mask != photos_[k].mask ||
         !std::equal(to.photos[k].features.begin(), to.photos[k].features.end(), photos_[k].features.begin(),
                     photos_[k].features.end(), same_feature)) {
       to.active = static_cast<int>(k);

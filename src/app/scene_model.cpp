@@ -36,7 +36,7 @@ void SceneModel::adopt_scene(io::Scene scene) {
   params_.deform = deform; // a view option (--no-deform), not a scene's
   io::apply_scene_params(scene_, params_);
   editor_.set_params(params_);
-  editor_.set_plane(scene_.symmetry_plane);
+  editor_.set_plane(plane_in_use()); // found or given: an undo back to it needs no search
   snapshot_.reset();
   history_.clear();
   suggestions_.clear();
@@ -191,8 +191,7 @@ bool SceneModel::restore_autosave() {
     }
     io::check_scene_features(saved, false);
     // Its mirrors' pairs are its sources' pairs mirrored, through its own mirror plane where it has another.
-    if (scene_.symmetry && saved.symmetry_plane && (!scene_.symmetry_plane || saved.symmetry_plane->normal != scene_.symmetry_plane->normal ||
-                                                    saved.symmetry_plane->offset != scene_.symmetry_plane->offset)) {
+    if (scene_.symmetry && saved.symmetry_plane && !same_plane(saved.symmetry_plane, scene_.symmetry_plane)) {
       const auto kept_plane = scene_.symmetry_plane;
       const auto kept = scene_.symmetry;
       scene_.symmetry_plane = saved.symmetry_plane;
@@ -212,7 +211,7 @@ bool SceneModel::restore_autosave() {
       masks.push_back(saved.photo_at(k).mirror_of ? editor_.mask(k) : saved.photo_at(k).mask.polygons);
     }
     editor_.replace_photos(std::move(features), std::move(masks)); // one undoable step, and unsaved
-    editor_.set_plane(scene_.symmetry_plane);                         // the step's plane: undone with it
+    editor_.set_plane(plane_in_use());                                // the step's plane: undone with it
     sync_mask();
     say("restored unsaved edits from " + path + " (Ctrl+S keeps them, Ctrl+Z steps back)");
     return true;
@@ -239,6 +238,10 @@ void SceneModel::follow_mirrors(std::vector<int>& edited, bool photo_changed) {
     if (std::find(edited.begin(), edited.end(), k) == edited.end()) edited.push_back(k);
   }
   if (photo_changed) on_photo_changed(); // the mirrors' pictures follow the subject drawn
+}
+
+std::optional<core::SymmetryPlane> SceneModel::plane_in_use() const {
+  return scene_.symmetry ? std::optional(scene_.symmetry->symmetry.plane) : scene_.symmetry_plane;
 }
 
 bool SceneModel::set_symmetry_plane(std::optional<core::SymmetryPlane> plane) {
@@ -270,6 +273,7 @@ bool SceneModel::apply_symmetry_plane(std::optional<core::SymmetryPlane> plane, 
     solvable = false;
   }
   const auto kept_plane = scene_.symmetry_plane;
+  const core::SymmetryPlane in_use = scene_.symmetry->symmetry.plane; // given or found
   const auto kept = scene_.symmetry;
   const auto kept_features = [&] {
     std::vector<std::vector<io::FeatureSpec>> out;
@@ -293,7 +297,7 @@ bool SceneModel::apply_symmetry_plane(std::optional<core::SymmetryPlane> plane, 
   const bool found = !plane;
   scene_.symmetry_plane = scene_.symmetry->symmetry.plane;
   // Recorded before the mirror's new pairs go in, so that the step undone brings back the old ones.
-  if (record) editor_.change_plane(kept_plane, scene_.symmetry_plane);
+  if (record && !same_plane(in_use, scene_.symmetry_plane)) editor_.change_plane(in_use, scene_.symmetry_plane);
   else editor_.set_plane(scene_.symmetry_plane);
   for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
     if (scene_.photo_at(k).mirror_of) editor_.set_derived_features(k, scene_.photo_at(k).features);
@@ -399,19 +403,29 @@ bool SceneModel::undo_edit(bool redo) {
   const std::size_t before = earlier.size();
   if (editor_.active() != photo_before) on_photo_changed();
   suggestions_.clear(); // made for the features that were
-  // A mirror plane undone to: the mirror's pairs go through it again, solved from the original shape.
-  bool plane_changed = false;
-  if (scene_.symmetry && !same_plane(editor_.plane(), scene_.symmetry_plane)) {
-    plane_changed = apply_symmetry_plane(editor_.plane(), false);
-    bool sources_changed = false;
-    for (int k = 0; k < editor_.photo_count() && k < static_cast<int>(every_earlier.size()); ++k)
-      sources_changed |= !editor_.derived(k) && !same_features(every_earlier[static_cast<std::size_t>(k)], editor_.features(k));
-    if (!sources_changed) { // the step was the plane's alone
-      say(std::string(redo ? "redone: " : "undone: ") + message());
-      return true;
+  // A mirror plane undone to: the mirror's pairs go through it again, solved
+  // from the original shape. The subject's outlines of the step go in first,
+  // so that this restart, from the original shape, is the last one.
+  const std::size_t outlines = active_photo().mask.polygons.size();
+  const bool plane_differs = scene_.symmetry && !same_plane(editor_.plane(), plane_in_use());
+  std::optional<bool> outlines_synced;
+  std::string plane_what;
+  if (plane_differs) {
+    outlines_synced = sync_mask();
+    if (apply_symmetry_plane(editor_.plane(), false)) {
+      plane_what = message(); // "mirror plane: maps ..."
+    } else {
+      // Refused (it was taken once; the pairs it mirrors may have changed since):
+      // the plane in use stays, in the history's state too, with its mirror's pairs.
+      plane_what = "the mirror plane kept (" + message() + ")";
+      editor_.set_plane(plane_in_use());
+      take_editor_features();
+      io::update_mirrors(scene_);
+      for (int k = 1; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
+        if (scene_.photo_at(k).mirror_of) editor_.set_derived_features(k, scene_.photo_at(k).features);
+      restart(false);
     }
   }
-  const std::size_t outlines = active_photo().mask.polygons.size();
   bool features_changed = false;
   for (int k = 0; k < scene_.photo_count() && k < editor_.photo_count(); ++k)
     features_changed |= !same_features(scene_.photo_at(k).features, editor_.features(k));
@@ -423,10 +437,10 @@ bool SceneModel::undo_edit(bool redo) {
     if (params_what.empty()) params_what = "the further photos' settings"; // only a photo k > 0's differ
     params_ = *recorded;
   }
-  const bool outlines_changed = sync_mask(); // restarts the solver with the new subject
-  if (!outlines_changed) {
+  const bool outlines_changed = outlines_synced ? *outlines_synced : sync_mask(); // restarts with the new subject
+  if (!outlines_changed && !plane_differs) { // a plane restarted the solve already
     if (!params_what.empty()) apply_params(restart_from_original);
-    if (!plane_changed) restart(false); // else restarted from the original shape already
+    restart(false);
   }
   std::string what;
   const auto& now = editor_.features();
@@ -445,15 +459,16 @@ bool SceneModel::undo_edit(bool redo) {
     what = changed.size() == 1 ? label(changed[0]) + (renamed ? " renamed" : " moved")
                                : std::to_string(changed.size()) + " pairs moved";
   } else if (now.size() != before || (features_changed && params_what.empty()) ||
-             (!outlines_changed && params_what.empty())) {
+             (!outlines_changed && params_what.empty() && plane_what.empty())) {
     what = std::to_string(now.size()) + " pairs (were " + std::to_string(before) + ")";
   }
   if (outlines_changed)
     what += (what.empty() ? "" : ", ") + std::to_string(editor_.mask().size()) + " subject outlines (were " +
             std::to_string(outlines) + ")";
   if (!params_what.empty()) what += (what.empty() ? "" : ", ") + params_what;
-  if (plane_changed) what += (what.empty() ? "" : ", ") + std::string("the mirror plane");
-  const std::string photo = scene_.photo_count() > 1 ? "photo " + std::to_string(editor_.active()) + ", " : "";
+  if (!plane_what.empty()) what += (what.empty() ? "" : ", ") + plane_what;
+  const bool plane_alone = !plane_what.empty() && what == plane_what; // a step of no photo's
+  const std::string photo = scene_.photo_count() > 1 && !plane_alone ? "photo " + std::to_string(editor_.active()) + ", " : "";
   say(std::string(redo ? "redone" : "undone") + ": " + photo + what);
   return true;
 }

@@ -43,7 +43,7 @@ public:
   [[nodiscard]] bool step_waiting() const;
   /// Puts the worker's newest failure in the status message, once.
   void report_worker_error();
-  /// Undo (or redo) one edit of features or outlines, and say what it did; false if none.
+  /// Undo (or redo) one edit (pairs, outlines, sliders, the mirror plane), and say what it did; false if none.
   bool undo_edit(bool redo);
   /// Takes the editor's subject outlines into the scene (its image composed
   /// again, the solver told) when they differ from it; true when they did.
@@ -146,6 +146,8 @@ protected:
   io::ScenePhoto& edited_photo() { return scene_.photo_at(active_photo_index()); }
   /// Every photo's pairs from the editor into the scene.
   void take_editor_features();
+  /// The mirror plane the mirrors go through now, found or given (none without a mirror).
+  [[nodiscard]] std::optional<core::SymmetryPlane> plane_in_use() const;
   /// set_symmetry_plane's work; \param record whether it is a new step of the history (not an undo's).
   bool apply_symmetry_plane(std::optional<core::SymmetryPlane> plane, bool record);
 

@@ -34,7 +34,9 @@ std::vector<float> face_stretch(const Eigen::MatrixXd& V, const Eigen::MatrixXi&
 /// is the user's word where an outline pixel is only a guess at a match.
 /// Measured (docs/accuracy.md): at 3 every demo's features land closer than
 /// with the features alone and the IoU stays; at 2 the bottle's are 24 %
-/// further; on the ground-truth cases 3 is as close as 1.
+/// further; on the ground-truth cases 3 is as close as 1. Eq. 1's energy, which
+/// the convergence test and the outline's settling follow, keeps the features
+/// at their own weight: the stiffness is the deformation's, not the report's.
 constexpr double kFeatureStiffnessWithOutline = 3.0;
 
 } // namespace

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace morphotex::core {
 
@@ -21,6 +23,12 @@ void DepthBuffer::draw(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
 
 DepthProbes::DepthProbes(int width, int height, const std::vector<int>& pixels)
     : width_(width), height_(height), tiles_x_((width + tile - 1) / tile), tiles_y_((height + tile - 1) / tile) {
+  const auto cells = static_cast<std::int64_t>(width) * height;
+  if (width < 0 || height < 0 || cells > std::numeric_limits<int>::max())
+    throw std::invalid_argument("depth probes: a grid of " + std::to_string(width) + " x " + std::to_string(height) +
+                                " pixels does not fit int indices");
+  for (int pixel : pixels)
+    if (pixel < 0 || pixel >= cells) throw std::out_of_range("depth probes: pixel " + std::to_string(pixel) + " is off the grid");
   if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) <= dense_pixels_per_probe * pixels.size()) {
     dense_.emplace(width, height);
     pixels_ = pixels;

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace morphotex::core {
@@ -53,7 +54,8 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
       if (!(q.x() >= 0 && q.y() >= 0 && q.x() < width && q.y() < height)) continue;
       const int qx = static_cast<int>(q.x()), qy = static_cast<int>(q.y());
       if (!alpha.empty() && alpha[static_cast<std::size_t>(qy) * width + qx] < 128) continue;
-      probe_pixel[f] = static_cast<int>(p.y()) * width + static_cast<int>(p.x());
+      // In 64 bits: DepthProbes refuses a grid whose indices do not fit an int.
+      probe_pixel[f] = static_cast<int>(static_cast<std::int64_t>(p.y()) * width + static_cast<std::int64_t>(p.x()));
     }
   });
 
@@ -62,6 +64,7 @@ std::vector<std::uint8_t> textured_faces(const Eigen::MatrixXd& V, const Eigen::
   std::vector<int> probed_faces, pixels;
   for (Eigen::Index f = 0; f < nf; ++f)
     if (probe_pixel[f] != no_probe) probed_faces.push_back(static_cast<int>(f)), pixels.push_back(probe_pixel[f]);
+  if (probed_faces.empty()) return std::vector<std::uint8_t>(static_cast<std::size_t>(nf), 0);
   DepthProbes depth(width, height, pixels);
   Eigen::MatrixXd projected(V.rows(), 2);
   const Eigen::VectorXd vertex_depth = V * view;

@@ -704,6 +704,10 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
       << model.message();
   const auto moved = model.scene().photo_at(1).features;
   ASSERT_TRUE(model.editor().can_undo());
+  ASSERT_EQ(moved.size(), original.size());
+  bool differs = false;
+  for (std::size_t j = 0; j < moved.size(); ++j) differs |= moved[j].face != original[j].face || moved[j].bary != original[j].bary;
+  ASSERT_TRUE(differs) << "the new plane moved the mirror's points";
 
   const int generation = model.requested();
   ASSERT_TRUE(model.undo_edit(false));
@@ -715,14 +719,24 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
   ASSERT_EQ(back.size(), original.size());
   for (std::size_t j = 0; j < back.size(); ++j) {
     EXPECT_EQ(back[j].face, original[j].face) << "the mirror's pair " << j << " through the plane before";
+    EXPECT_EQ(back[j].bary, original[j].bary);
     EXPECT_EQ(model.editor().features(1)[j].face, original[j].face);
   }
   ASSERT_EQ(model.editor().features(0).size(), sources.size()) << "the pairs themselves are untouched";
+  EXPECT_EQ(model.editor().active(), 0) << "the mirror's tab, which takes no edits, is not brought to the front";
+  EXPECT_TRUE(model.editor().can_redo());
 
   ASSERT_TRUE(model.undo_edit(true));
   EXPECT_EQ(model.message().rfind("redone: mirror plane: maps", 0), 0u) << model.message();
   EXPECT_NEAR(model.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-12);
-  for (std::size_t j = 0; j < moved.size(); ++j) EXPECT_EQ(model.scene().photo_at(1).features[j].face, moved[j].face);
+  for (std::size_t j = 0; j < moved.size(); ++j) {
+    EXPECT_EQ(model.scene().photo_at(1).features[j].face, moved[j].face);
+    EXPECT_EQ(model.scene().photo_at(1).features[j].bary, moved[j].bary);
+  }
+  // The same plane again is no step of the history.
+  ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}));
+  ASSERT_TRUE(model.undo_edit(false));
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid, 1e-12) << "one undo takes the plane back";
   ASSERT_TRUE(wait_for([&] {
     model.take_snapshot();
     return model.snapshot() && model.snapshot()->generation == model.requested();

@@ -117,8 +117,9 @@ TEST(Raster, DepthProbesHoldWhatTheFullBufferHoldsThere) {
     for (int t = 0; t < 300; ++t) {
       const Eigen::Vector2d c(coordinate(random), coordinate(random));
       const double s = size(random);
-      const Eigen::Vector2d p0 = c + s * Eigen::Vector2d::Random(), p1 = c + s * Eigen::Vector2d::Random(),
-                            p2 = c + s * Eigen::Vector2d::Random();
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      const auto corner = [&] { return Eigen::Vector2d(c + s * Eigen::Vector2d(unit(random), unit(random))); };
+      const Eigen::Vector2d p0 = corner(), p1 = corner(), p2 = corner();
       const Eigen::Vector3d d(depth(random), depth(random), depth(random));
       full.draw(p0, p1, p2, d);
       probes.draw(p0, p1, p2, d);

@@ -94,21 +94,18 @@ TEST_P(DemoScene, ConvergesAndDeformationBeatsTexturingAlone) {
 
   // The texture at the features, through the per-vertex cameras, is closer
   // deformed than texture only.
-  EXPECT_LT(deformed["texture_reprojection_error"]["mean"].get<double>(),
-            baseline["texture_reprojection_error"]["mean"].get<double>());
-}
+  EXPECT_LT(deformed.at("texture_reprojection_error").at("mean").get<double>(),
+            baseline.at("texture_reprojection_error").at("mean").get<double>());
 
-// The outline reshapes the contour but leaves the features on their pixels:
-// their mean error at most 10 % above the features alone, the IoU higher.
-TEST_P(DemoScene, TheOutlineKeepsTheFeaturesOnTheirPixels) {
-  const json with_outline = solve(GetParam(), "");
+  // The outline reshapes the contour but leaves the features on their
+  // pixels: their mean error at most 10 % above the features alone, the IoU
+  // higher (demos whose photo has a subject).
+  if (!deformed.contains("silhouette_iou")) return;
   const json features_only = solve(GetParam(), "--outline 0");
-  ASSERT_TRUE(with_outline.contains("reprojection_error"));
   ASSERT_TRUE(features_only.contains("reprojection_error"));
-  const double with = with_outline["reprojection_error"]["mean"].get<double>();
   const double without = features_only["reprojection_error"]["mean"].get<double>();
-  EXPECT_LE(with, 1.1 * without) << with << " px with the outline, " << without << " px with the features alone";
-  EXPECT_GT(with_outline["silhouette_iou"].get<double>(), features_only["silhouette_iou"].get<double>());
+  EXPECT_LE(after, 1.1 * without) << after << " px with the outline, " << without << " px with the features alone";
+  EXPECT_GT(deformed["silhouette_iou"].get<double>(), features_only.at("silhouette_iou").get<double>());
 }
 
 // A demo with its photo's mirror: the far side wears the mirror, so that most
