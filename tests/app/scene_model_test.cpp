@@ -745,3 +745,38 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
   model.flush_autosave();
   fs::remove_all(dir);
 }
+
+// An autosave that brought a mirror plane back is one step: undone, the
+// plane of the file is back with the mirror's pairs through it.
+TEST(SceneModel, UndoingARestoredAutosaveTakesItsMirrorPlaneBack) {
+  const fs::path dir = fresh("mirror_plane_restore_undo");
+  const io::Scene made = save_mirrored_scene(dir);
+  const Eigen::MatrixXd& V = made.mesh.V;
+  const double mid = made.symmetry_plane->offset, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  {
+    TestModel model;
+    model.adopt_scene(io::load_scene((dir / "a.json").string()));
+    ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}));
+    model.flush_autosave();
+  }
+  TestModel again;
+  again.adopt_scene(io::load_scene((dir / "a.json").string()));
+  const auto original = again.scene().photo_at(1).features;
+  ASSERT_TRUE(again.restore_autosave()) << again.message();
+  ASSERT_NEAR(again.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-9);
+  ASSERT_TRUE(again.undo_edit(false));
+  EXPECT_NE(again.message().find("mirror plane: maps"), std::string::npos) << again.message();
+  ASSERT_TRUE(again.scene().symmetry_plane);
+  EXPECT_NEAR(again.scene().symmetry_plane->offset, mid, 1e-12);
+  const auto& back = again.scene().photo_at(1).features;
+  ASSERT_EQ(back.size(), original.size());
+  for (std::size_t j = 0; j < back.size(); ++j) {
+    EXPECT_EQ(back[j].face, original[j].face) << "the mirror's pair " << j << " through the file's plane";
+    EXPECT_EQ(back[j].bary, original[j].bary);
+  }
+  // Redone, the restored plane again.
+  ASSERT_TRUE(again.undo_edit(true));
+  EXPECT_NEAR(again.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-9) << again.message();
+  again.flush_autosave();
+  fs::remove_all(dir);
+}
