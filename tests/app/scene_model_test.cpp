@@ -545,6 +545,29 @@ io::Scene save_mirrored_scene(const fs::path& dir) {
   return made;
 }
 
+/// That mirrored scene's mirror plane shifted by 2 % of the tube's depth: still a mirror of it.
+core::SymmetryPlane shifted_plane(const io::Scene& made) {
+  const Eigen::MatrixXd& V = made.mesh.V;
+  return {Eigen::Vector3d::UnitZ(), made.symmetry_plane->offset + 0.02 * (V.col(2).maxCoeff() - V.col(2).minCoeff())};
+}
+
+/// Waits for the snapshot of the newest restart.
+bool solved_newest(TestModel& model) {
+  return wait_for([&] {
+    model.take_snapshot();
+    return model.snapshot() && model.snapshot()->generation == model.requested();
+  });
+}
+
+/// The same surface points, pair by pair.
+void expect_same_points(const std::vector<io::FeatureSpec>& got, const std::vector<io::FeatureSpec>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t j = 0; j < got.size(); ++j) {
+    EXPECT_EQ(got[j].face, want[j].face) << "pair " << j;
+    EXPECT_EQ(got[j].bary, want[j].bary) << "pair " << j;
+  }
+}
+
 } // namespace
 
 TEST(SceneModel, AMirroredPhotosPairsFollowThePhotoItMirrors) {
@@ -675,10 +698,7 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
   EXPECT_TRUE(model.scene().symmetry->detected);
   ASSERT_TRUE(model.scene().symmetry_plane) << "a plane found is kept as given: saved and autosaved so";
   EXPECT_EQ(model.scene().symmetry_plane->normal, model.scene().symmetry->symmetry.plane.normal);
-  ASSERT_TRUE(wait_for([&] {
-    model.take_snapshot();
-    return model.snapshot() && model.snapshot()->generation == model.requested();
-  }));
+  ASSERT_TRUE(solved_newest(model));
   EXPECT_EQ(model.worker().status().error, "");
   model.flush_autosave();
   fs::remove_all(dir);
@@ -690,8 +710,7 @@ TEST(SceneModel, AnEditedMirrorPlaneMirrorsThePairsAgainOrIsRefused) {
 TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
   const fs::path dir = fresh("mirror_plane_undo");
   const io::Scene made = save_mirrored_scene(dir);
-  const Eigen::MatrixXd& V = made.mesh.V;
-  const double mid = made.symmetry_plane->offset, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  const core::SymmetryPlane shifted = shifted_plane(made);
 
   TestModel model;
   model.adopt_scene(io::load_scene((dir / "a.json").string()));
@@ -700,8 +719,7 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
   const auto original = model.scene().photo_at(1).features;
   const auto sources = model.editor().features(0);
 
-  ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}))
-      << model.message();
+  ASSERT_TRUE(model.set_symmetry_plane(shifted)) << model.message();
   const auto moved = model.scene().photo_at(1).features;
   ASSERT_TRUE(model.editor().can_undo());
   ASSERT_EQ(moved.size(), original.size());
@@ -713,34 +731,23 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
   ASSERT_TRUE(model.undo_edit(false));
   EXPECT_EQ(model.message().rfind("undone: mirror plane: maps", 0), 0u) << model.message();
   ASSERT_TRUE(model.scene().symmetry_plane);
-  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid, 1e-12);
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, made.symmetry_plane->offset, 1e-12);
   EXPECT_GT(model.requested(), generation) << "solved again";
-  const auto& back = model.scene().photo_at(1).features;
-  ASSERT_EQ(back.size(), original.size());
-  for (std::size_t j = 0; j < back.size(); ++j) {
-    EXPECT_EQ(back[j].face, original[j].face) << "the mirror's pair " << j << " through the plane before";
-    EXPECT_EQ(back[j].bary, original[j].bary);
-    EXPECT_EQ(model.editor().features(1)[j].face, original[j].face);
-  }
+  expect_same_points(model.scene().photo_at(1).features, original); // through the plane before
+  expect_same_points(model.editor().features(1), original);
   ASSERT_EQ(model.editor().features(0).size(), sources.size()) << "the pairs themselves are untouched";
   EXPECT_EQ(model.editor().active(), 0) << "the mirror's tab, which takes no edits, is not brought to the front";
   EXPECT_TRUE(model.editor().can_redo());
 
   ASSERT_TRUE(model.undo_edit(true));
   EXPECT_EQ(model.message().rfind("redone: mirror plane: maps", 0), 0u) << model.message();
-  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-12);
-  for (std::size_t j = 0; j < moved.size(); ++j) {
-    EXPECT_EQ(model.scene().photo_at(1).features[j].face, moved[j].face);
-    EXPECT_EQ(model.scene().photo_at(1).features[j].bary, moved[j].bary);
-  }
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, shifted.offset, 1e-12);
+  expect_same_points(model.scene().photo_at(1).features, moved);
   // The same plane again is no step of the history.
-  ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}));
+  ASSERT_TRUE(model.set_symmetry_plane(shifted));
   ASSERT_TRUE(model.undo_edit(false));
-  EXPECT_NEAR(model.scene().symmetry_plane->offset, mid, 1e-12) << "one undo takes the plane back";
-  ASSERT_TRUE(wait_for([&] {
-    model.take_snapshot();
-    return model.snapshot() && model.snapshot()->generation == model.requested();
-  }));
+  EXPECT_NEAR(model.scene().symmetry_plane->offset, made.symmetry_plane->offset, 1e-12) << "one undo takes the plane back";
+  ASSERT_TRUE(solved_newest(model));
   EXPECT_EQ(model.worker().status().error, "");
   model.flush_autosave();
   fs::remove_all(dir);
@@ -751,32 +758,26 @@ TEST(SceneModel, AMirrorPlaneEditIsUndoneAndRedone) {
 TEST(SceneModel, UndoingARestoredAutosaveTakesItsMirrorPlaneBack) {
   const fs::path dir = fresh("mirror_plane_restore_undo");
   const io::Scene made = save_mirrored_scene(dir);
-  const Eigen::MatrixXd& V = made.mesh.V;
-  const double mid = made.symmetry_plane->offset, depth = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  const core::SymmetryPlane shifted = shifted_plane(made);
   {
     TestModel model;
     model.adopt_scene(io::load_scene((dir / "a.json").string()));
-    ASSERT_TRUE(model.set_symmetry_plane(core::SymmetryPlane{Eigen::Vector3d::UnitZ(), mid + 0.02 * depth}));
+    ASSERT_TRUE(model.set_symmetry_plane(shifted));
     model.flush_autosave();
   }
   TestModel again;
   again.adopt_scene(io::load_scene((dir / "a.json").string()));
   const auto original = again.scene().photo_at(1).features;
   ASSERT_TRUE(again.restore_autosave()) << again.message();
-  ASSERT_NEAR(again.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-9);
+  ASSERT_NEAR(again.scene().symmetry_plane->offset, shifted.offset, 1e-9);
   ASSERT_TRUE(again.undo_edit(false));
   EXPECT_NE(again.message().find("mirror plane: maps"), std::string::npos) << again.message();
   ASSERT_TRUE(again.scene().symmetry_plane);
-  EXPECT_NEAR(again.scene().symmetry_plane->offset, mid, 1e-12);
-  const auto& back = again.scene().photo_at(1).features;
-  ASSERT_EQ(back.size(), original.size());
-  for (std::size_t j = 0; j < back.size(); ++j) {
-    EXPECT_EQ(back[j].face, original[j].face) << "the mirror's pair " << j << " through the file's plane";
-    EXPECT_EQ(back[j].bary, original[j].bary);
-  }
+  EXPECT_NEAR(again.scene().symmetry_plane->offset, made.symmetry_plane->offset, 1e-12);
+  expect_same_points(again.scene().photo_at(1).features, original); // through the file's plane
   // Redone, the restored plane again.
   ASSERT_TRUE(again.undo_edit(true));
-  EXPECT_NEAR(again.scene().symmetry_plane->offset, mid + 0.02 * depth, 1e-9) << again.message();
+  EXPECT_NEAR(again.scene().symmetry_plane->offset, shifted.offset, 1e-9) << again.message();
   again.flush_autosave();
   fs::remove_all(dir);
 }
